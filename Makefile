@@ -1,0 +1,23 @@
+# Two commands matter (README): `make run` and `make test`. Each sets up what is missing first.
+PY := .venv/bin/python
+SCENE ?= examples/example3_network.toml
+OUT ?= runs/main
+
+.PHONY: setup run test report bench clean
+setup:
+	@bash scripts/setup.sh
+
+run: setup
+	@$(PY) -m fdem.cli run $(SCENE) --out $(OUT)
+
+test: setup
+	@$(PY) -m pytest -q -p no:cacheprovider tests
+
+report: setup
+	@$(PY) -m fdem.cli verify --out docs/verification
+
+bench: setup
+	@$(PY) -m fdem.cli bench --json docs/bench.json
+
+clean:
+	rm -rf runs .venv

@@ -1,0 +1,18 @@
+"""fdem: combined finite-discrete element hydraulic-fracturing simulator (after Yan et al. 2016, Y-flow).
+
+Python API (docs/api.md):
+    scene = fdem.load_scene("examples/example2_crack.toml")
+    sim = fdem.Simulation(scene)
+    sim.run(steps=1000)
+    sim.fields()["fluid_pressure"]
+"""
+from ._env import check_environment
+
+check_environment(verbose=False)
+
+from .errors import SceneError, NumericalError  # noqa: E402
+from .scene import load_scene, parse_scene  # noqa: E402
+from .simulation import Simulation  # noqa: E402
+
+__version__ = "0.1.0"
+__all__ = ["load_scene", "parse_scene", "Simulation", "SceneError", "NumericalError"]

@@ -1,0 +1,402 @@
+"""Physical effects: each owns its arrays and kernels and plugs into the time loop.
+
+The Simulation builds only the effects a scene enables, so a dry scene allocates no fluid arrays and
+a rigid seepage-only scene allocates no joints and calls no solid kernel. Hooks (all optional):
+  solid_forces(sim)   add internal forces into sim.node_f, external ones (loads, gravity) into sim.node_fext
+  on_broken(sim, js)  joints js just broke
+  fluid_advance(sim, dt)
+  coupling_forces(sim)
+  stable_dt(sim)      -> (dt, reason) or None
+  energies(sim)       -> dict of scalars for history.csv
+  fields(sim)         -> dict of arrays
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import NumericalError
+from .kernels import elastic, fluid, integrate, joints, network
+from .model import boundary_faces, boundary_nodes, csr_from_pairs
+
+
+def _material_array(sim, key, per="tri"):
+    mats = [sim.scene["materials"][n] for n in sim.mesh.material_names]
+    vals = np.array([m[key] for m in mats], dtype=np.float64)
+    idx = sim.model.tri_material if per == "tri" else sim.model.joint_material
+    return vals[idx]
+
+
+class Effect:
+    name = "effect"
+
+
+class Elasticity(Effect):
+    """Constant-strain triangles: finite-rotation St Venant-Kirchhoff, plane strain or stress, in-situ pre-stress."""
+    name = "elasticity"
+
+    def __init__(self, sim):
+        m = sim.model
+        plane_stress = sim.scene["model"]["plane"] == "stress"
+        E = _material_array(sim, "youngs_modulus")
+        nu = _material_array(sim, "poisson_ratio")
+        self.lam = np.empty(m.n_triangles)
+        self.mu = np.empty(m.n_triangles)
+        for t in range(m.n_triangles):
+            self.lam[t], self.mu[t] = elastic.lame_parameters(E[t], nu[t], plane_stress)
+        self.rho = _material_array(sim, "density")
+        self.visc = np.zeros(m.n_triangles)
+        s0 = sim.scene["in_situ_stress"]
+        self.sigma0 = np.tile(np.array([s0["sxx"], s0["syy"], s0["sxy"]]), (m.n_triangles, 1))
+        self.stress = np.zeros((m.n_triangles, 3))
+        self.p_wave = np.sqrt((self.lam + 2 * self.mu) / self.rho)
+
+    def solid_forces(self, sim):
+        m = sim.model
+        elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu,
+                                self.visc, self.sigma0, sim.node_f, self.stress)
+
+    def stable_dt(self, sim):
+        dt = sim.model.tri_h / self.p_wave
+        t = int(np.argmin(dt))
+        return float(dt[t]), f"P-wave crossing of triangle {t} (h = {sim.model.tri_h[t]:.3g} m, c_p = {self.p_wave[t]:.4g} m/s)"
+
+    def energies(self, sim):
+        m = sim.model
+        return {"elastic_energy": elastic.triangle_strain_energy(sim.node_x, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu)}
+
+    def fields(self, sim):
+        return {"stress": self.stress}
+
+
+class Damping(Effect):
+    """Munjiza's viscous material damping (per-material ratio of 2 h sqrt(E rho)) and global mass damping."""
+    name = "damping"
+
+    def __init__(self, sim):
+        el = sim.effect("elasticity")
+        ratio = _material_array(sim, "damping_ratio")
+        E = _material_array(sim, "youngs_modulus")
+        el.visc[:] = ratio * 2.0 * sim.model.tri_h * np.sqrt(E * el.rho)
+        sim.damping_c = sim.scene["model"]["global_damping"]
+
+
+class Cohesion(Effect):
+    """Cohesive joints: pre-peak penalty, Mohr-Coulomb strength, Munjiza softening, mixed-mode damage, breakage."""
+    name = "cohesion"
+
+    def __init__(self, sim):
+        m = sim.model
+        nj = m.n_joints
+        self.h = m.joint_length0.copy()
+        self.ft = _material_array(sim, "tensile_strength", "joint")
+        self.c = _material_array(sim, "cohesion", "joint")
+        self.tanphi = np.tan(np.radians(_material_array(sim, "friction_angle", "joint")))
+        self.pf = _material_array(sim, "pf", "joint")
+        GI = _material_array(sim, "GI", "joint")
+        GII = _material_array(sim, "GII", "joint")
+        zint = SOFTENING_INTEGRAL
+        op = 2 * self.ft * self.h / self.pf
+        sp = 2 * self.c * self.h / self.pf
+        # the whole curve is counted: (2/3) f p_peak (pre-peak) + f (r - peak) * int z = G
+        self.dopen = (GI - 2.0 / 3.0 * self.ft * op) / (zint * self.ft)
+        self.dslip = (GII - 2.0 / 3.0 * self.c * sp) / (zint * self.c)
+        bad = np.flatnonzero(m.joint_breakable & ((self.dopen <= 0) | (self.dslip <= 0)))
+        if len(bad):
+            j = int(bad[0])
+            raise NumericalError(
+                f"joint {j}: fracture energy too small for its pre-peak curve (GI = {GI[j]:.3g} J/m^2 needs > "
+                f"{2 / 3 * self.ft[j] * op[j]:.3g}); raise pf or GI, or refine", entity=f"joint {j}",
+                cause="GI below the pre-peak elastic energy")
+        self.broken = m.joint_preset.copy()
+        self.damage = np.zeros((nj, 2))
+        self.damage[self.broken] = 1.0
+        self.state = np.zeros((nj, 2, 4))
+        self.work = np.zeros(nj)
+        self.newly = np.zeros(nj, dtype=np.bool_)
+        self.force = np.zeros((nj, 4, 2))
+        self.events = []   # (step, joint, mode, x, y)
+
+    def solid_forces(self, sim):
+        m = sim.model
+        nb = joints.joint_forces(sim.node_x, m.joint_nodes, self.h, self.ft, self.c, self.tanphi, self.pf, self.dopen,
+                                 self.dslip, m.joint_breakable, self.broken, self.damage, self.state, self.work,
+                                 self.newly, self.force)
+        joints.gather_slots(m.node_joint_ptr, m.node_joint_slot, self.force.reshape(-1, 2), sim.node_f)
+        if nb:
+            js = np.flatnonzero(self.newly)
+            for j in js:
+                o = np.abs(self.state[j, :, 0]).max()
+                s = np.abs(self.state[j, :, 1]).max()
+                mode = "I" if o >= s else "II"
+                x, y = sim.node_x[m.joint_nodes[j, :2]].mean(axis=0)
+                self.events.append((sim.step_count, int(j), mode, float(x), float(y)))
+            sim.joints_broken(js)
+
+    def stable_dt(self, sim):
+        m = sim.model
+        # Gershgorin bound per node: omega^2 <= 2 sum(k_spring) / m, k_spring = pf L / (2 h) = pf / 2 per end
+        k = np.zeros(m.n_nodes)
+        np.add.at(k, m.joint_nodes.ravel(), np.repeat(self.pf / 2.0, 4))
+        el = sim.effect("elasticity")
+        w_tri = np.repeat(2.0 * el.p_wave / m.tri_h, 3)
+        w2 = w_tri ** 2 + 2.0 * k / m.node_mass
+        n = int(np.argmax(w2))
+        return float(2.0 / np.sqrt(w2[n])), f"joint penalty pf = {self.pf.max():.3g} Pa with triangle stiffness at node {n}"
+
+    def energies(self, sim):
+        return {"joint_work": float(self.work.sum()), "fracture_dissipated": float(self.work[self.broken & ~sim.model.joint_preset].sum()),
+                "broken_joints": int((self.broken & ~sim.model.joint_preset).sum())}
+
+    def fields(self, sim):
+        return {"joint_damage": self.damage.mean(axis=1), "joint_broken": self.broken}
+
+
+class Gravity(Effect):
+    name = "gravity"
+
+    def __init__(self, sim):
+        g = np.asarray(sim.scene["model"]["gravity"])
+        self.force = sim.model.node_mass[:, None] * g[None, :]
+
+    def solid_forces(self, sim):
+        sim.node_fext += self.force
+
+
+class Loads(Effect):
+    """Tractions and pressures on boundaries (pressure follows the deformed faces); velocities via the integrator."""
+    name = "loads"
+
+    def __init__(self, sim):
+        m = sim.model
+        self.traction = np.zeros((m.n_nodes, 2))
+        faces, p = [], []
+        for bc in sim.scene["mechanical_bc"]:
+            edges = sim.edges_named(bc["boundary"])
+            if bc["type"] == "traction":
+                f = boundary_faces(m, edges)
+                L = np.linalg.norm(m.node_x0[f[:, 1]] - m.node_x0[f[:, 0]], axis=1)
+                for col in range(2):
+                    np.add.at(self.traction[:, col], f[:, 0], 0.5 * L * bc["value"][col])
+                    np.add.at(self.traction[:, col], f[:, 1], 0.5 * L * bc["value"][col])
+            elif bc["type"] == "pressure":
+                f = boundary_faces(m, edges)
+                faces.append(f)
+                p.append(np.full(len(f), bc["value"][0]))
+        self.faces = np.vstack(faces) if faces else np.zeros((0, 2), dtype=np.int64)
+        self.p = np.concatenate(p) if p else np.zeros(0)
+
+    def solid_forces(self, sim):
+        sim.node_fext += self.traction
+        if len(self.faces):
+            integrate.face_pressure_forces(sim.node_x, self.faces, self.p, self.p, sim.node_fext)
+
+
+class FluidFlow(Effect):
+    """Cubic-law flow in crack elements of the hydraulic fracture network (Eqs. 2-10) and the network update."""
+    name = "fluid_flow"
+
+    def __init__(self, sim):
+        m, fl = sim.model, sim.scene["fluid"]
+        self.Kw, self.mu, self.rho_g = fl["bulk_modulus"], fl["viscosity"], fl["density"] * fl["gravity"]
+        self.a0, self.ares, self.amax = fl["a0"], fl["ares"], fl["amax"]
+        self.fixed_aperture = fl["aperture"] == "fixed"
+        # candidate crack elements: edges that are or may become cracks
+        if fl["flow_paths"] == "all_edges":
+            cand = np.flatnonzero(m.edge_internal)
+        else:
+            cand = np.flatnonzero(m.edge_preset)
+            if m.joint_edge is not None:
+                cand = np.union1d(cand, m.joint_edge[m.joint_breakable | m.joint_preset])
+        # seepage needs every edge to be a candidate; hydraulic boundaries add their vertices
+        ev = m.edge_vertices[cand]
+        bc_verts = [np.unique(sim.edges_named(bc["boundary"])) for bc in sim.scene["hydraulic_bc"]]
+        verts = np.unique(np.concatenate([ev.ravel()] + bc_verts)) if len(ev) or bc_verts else np.zeros(0, np.int64)
+        self.vertex = verts                                   # (nf,) mesh vertex of each fluid node
+        vmap = -np.ones(len(sim.mesh.points), dtype=np.int64)
+        vmap[verts] = np.arange(len(verts))
+        self.vertex_to_fluid = vmap
+        nf, nc = len(verts), len(cand)
+        self.crack_edge = cand
+        self.crack_f0 = vmap[ev[:, 0]].copy()
+        self.crack_f1 = vmap[ev[:, 1]].copy()
+        self.crack_joint = m.edge_joint[cand].copy() if m.edge_joint is not None else -np.ones(nc, dtype=np.int64)
+        pts = sim.mesh.points
+        self.crack_length = np.linalg.norm(pts[ev[:, 1]] - pts[ev[:, 0]], axis=1)
+        self.crack_aperture = np.full(nc, self.a0)
+        self.crack_q = np.zeros(nc)
+        if fl["flow_paths"] == "all_edges":
+            self.crack_active = np.ones(nc, dtype=np.bool_)
+        else:
+            self.crack_active = m.edge_preset[cand].copy()   # pre-set cracks; broken joints join via on_cracks
+        self.crack_in_network = np.zeros(nc, dtype=np.bool_)
+        # fluid node -> crack CSR with signs (+1: flow enters the node when q > 0)
+        owner = np.concatenate([self.crack_f0, self.crack_f1])
+        ptr, order = csr_from_pairs(owner, nf)
+        self.ptr = ptr
+        self.fcrack = np.concatenate([np.arange(nc), np.arange(nc)])[order]
+        self.fsign = np.concatenate([-np.ones(nc), np.ones(nc)])[order]
+        self.y = pts[verts, 1].copy()
+        self.p = np.zeros(nf)
+        self.s = np.zeros(nf)
+        self.m = np.zeros(nf)
+        self.V = np.zeros(nf)
+        self.Q = np.zeros(nf)
+        self.ksum = np.zeros(nf)
+        self.inject = np.zeros(nf)
+        self.supply = np.zeros(nf)
+        self.in_network = np.zeros(nf, dtype=np.bool_)
+        self.bc_kind = np.zeros(nf, dtype=np.int64)
+        self.bc_p = np.zeros(nf)
+        self.bc = []
+        for bc in sim.scene["hydraulic_bc"]:
+            nodes = vmap[np.unique(sim.edges_named(bc["boundary"]))]
+            self.bc.append((bc, nodes))
+            self.in_network[nodes] = True
+        self.injected = 0.0
+        self.boundary_in = 0.0
+        self.boundary_out = 0.0
+        self.mass0 = 0.0
+        self.subcycles_used = 1
+        self.apply_boundaries(sim, 0)
+        if self.fixed_aperture:
+            self.crack_aperture[:] = self.a0
+        network.grow_network(np.flatnonzero(self.crack_active), self.crack_f0, self.crack_f1, self.crack_active,
+                             self.crack_in_network, self.in_network, self.ptr, self.fcrack)
+        self.refresh(sim)
+        s0 = sim.scene["fluid"]["initial_saturation"]
+        if s0 > 0:
+            free = self.in_network & (self.bc_kind != 1)
+            self.s[free] = s0
+            self.m[free] = s0 * self.V[free]
+        self.fill_boundary_nodes()
+
+    # -- boundaries ---------------------------------------------------------------------------------------
+    def apply_boundaries(self, sim, step):
+        self.inject[:] = 0.0
+        for bc, nodes in self.bc:
+            kind = bc["type"]
+            if kind == "pressure":
+                self.bc_kind[nodes], self.bc_p[nodes] = 1, bc["value"]
+            elif kind == "ramp":
+                self.bc_kind[nodes], self.bc_p[nodes] = 1, bc["value"] + bc["rate"] * step
+            elif kind == "hydrostatic":
+                p = self.rho_g * (bc["level"] - self.y[nodes])
+                wet = p > 0
+                self.bc_kind[nodes[wet]], self.bc_p[nodes[wet]] = 1, p[wet]
+                self.bc_kind[nodes[~wet]], self.bc_p[nodes[~wet]] = 2, 0.0
+            elif kind == "seepage":
+                self.bc_kind[nodes], self.bc_p[nodes] = 2, 0.0
+            elif kind == "injection":
+                live = nodes[self.in_network[nodes]]
+                if len(live):
+                    self.inject[live] += bc["rate"] / len(live)
+
+    def fill_boundary_nodes(self):
+        held = (self.bc_kind == 1) & self.in_network
+        self.m[held] = self.V[held] * (1.0 + self.bc_p[held] / self.Kw)
+        self.p[held] = self.bc_p[held]
+        self.s[held] = np.where(self.V[held] > 0, 1.0, 0.0)
+        self.mass0 = float(self.m.sum())
+
+    # -- network --------------------------------------------------------------------------------------------
+    def on_cracks(self, sim, cracks):
+        self.crack_active[cracks] = True
+        network.grow_network(np.asarray(cracks, dtype=np.int64), self.crack_f0, self.crack_f1, self.crack_active,
+                             self.crack_in_network, self.in_network, self.ptr, self.fcrack)
+
+    def refresh(self, sim):
+        if not self.fixed_aperture and sim.has("coupling"):
+            un, _ = joints.joint_openings(sim.node_x, sim.model.joint_nodes)
+            fluid.mechanical_apertures(un, self.crack_joint, self.a0, self.ares, self.amax, self.crack_aperture)
+        fluid.crack_flows(self.crack_f0, self.crack_f1, self.crack_in_network, self.crack_aperture, self.crack_length,
+                          self.p, self.s, self.y, self.rho_g, self.mu, self.crack_q)
+        fluid.node_volumes_and_inflow(self.ptr, self.fcrack, self.fsign, self.crack_q, self.crack_in_network,
+                                      self.crack_aperture, self.crack_length, self.mu, self.V, self.Q, self.ksum)
+
+    def stable_dt(self, sim):
+        self.refresh(sim)
+        free = self.in_network & (self.bc_kind != 1)
+        dt = fluid.stable_step(self.V, self.ksum, free, self.Kw)
+        if not np.isfinite(dt):
+            return None
+        ratio = np.where(free & (self.ksum > 0), self.V / np.maximum(self.Kw * self.ksum, 1e-300), np.inf)
+        n = int(np.argmin(ratio))
+        return float(dt), f"fluid node {n} (Eq. 10: V / (Kw sum k), vertex {int(self.vertex[n])})"
+
+    def fluid_advance(self, sim, dt):
+        if sim.fluid_subcycles_fixed:
+            nsub = sim.fluid_subcycles_fixed
+        else:
+            nsub = 1
+            if sim.solid:
+                self.refresh(sim)
+                free = self.in_network & (self.bc_kind != 1)
+                dtf = fluid.stable_step(self.V, self.ksum, free, self.Kw)
+                if np.isfinite(dtf):
+                    nsub = max(1, int(math.ceil(dt / (sim.scene["time"]["safety"] * dtf))))
+        self.subcycles_used = max(self.subcycles_used, nsub)
+        h = dt / nsub
+        for _ in range(nsub):
+            self.apply_boundaries(sim, sim.step_count)
+            self.refresh(sim)
+            fluid.update_nodes(self.m, self.V, self.Q, self.inject, self.in_network, self.bc_kind, self.bc_p, self.Kw, h,
+                               self.p, self.s, self.supply)
+            sup = self.supply
+            self.boundary_in += float(sup[sup > 0].sum())
+            self.boundary_out -= float(sup[sup < 0].sum())
+            self.injected += float(self.inject.sum()) * h
+        self.check(sim)
+
+    def check(self, sim):
+        bad = np.flatnonzero(~np.isfinite(self.p) | (self.m < -1e-12 * max(self.V.max(initial=0.0), 1e-30)))
+        if len(bad):
+            n = int(bad[0])
+            raise NumericalError(
+                f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}, y = {self.y[n]:.4g} m) has "
+                f"{'non-finite pressure' if not np.isfinite(self.p[n]) else 'negative stored volume %.3e m^2' % self.m[n]}; "
+                f"likely cause: time step {sim.dt:.3e} s above the fluid stable step (Eq. 10)",
+                step=sim.step_count, entity=f"fluid node {n}", cause="dt above the fluid stable step")
+        pmax = float(np.abs(self.p).max(initial=0.0))
+        if pmax > sim.pressure_limit:
+            n = int(np.argmax(np.abs(self.p)))
+            raise NumericalError(
+                f"step {sim.step_count}: fluid node {n} pressure {self.p[n]:.4g} Pa beyond the bound {sim.pressure_limit:.3g} Pa; "
+                f"likely cause: a crack closing to zero volume (negative volume change) or dt above the fluid stable step",
+                step=sim.step_count, entity=f"fluid node {n}", cause="runaway pressure")
+
+    def mass_balance(self):
+        stored = float(self.m.sum())
+        net = self.mass0 + self.injected + self.boundary_in - self.boundary_out
+        scale = max(abs(stored), abs(net), self.injected + self.boundary_in, 1e-300)
+        return stored, (stored - net) / scale
+
+    def energies(self, sim):
+        stored, err = self.mass_balance()
+        return {"fluid_stored": stored, "fluid_injected": self.injected, "fluid_inflow": self.boundary_in,
+                "fluid_outflow": self.boundary_out, "fluid_mass_error": err,
+                "max_pressure": float(self.p.max(initial=0.0)), "network_cracks": int(self.crack_in_network.sum())}
+
+    def fields(self, sim):
+        return {"fluid_pressure": self.p, "fluid_saturation": self.s, "fluid_in_network": self.in_network,
+                "crack_aperture": self.crack_aperture, "crack_in_network": self.crack_in_network}
+
+
+class Coupling(Effect):
+    """Fluid pressure on both faces of in-network cracks (Eq. 11) and apertures from the joint openings (Fig. 5)."""
+    name = "coupling"
+
+    def __init__(self, sim):
+        self.fl = sim.effect("fluid_flow")
+
+    def coupling_forces(self, sim):
+        f = self.fl
+        fluid.crack_pressure_forces(sim.node_x, sim.model.joint_nodes, f.crack_joint, f.crack_f0, f.crack_f1,
+                                    f.crack_in_network, f.p, sim.node_fext)
+
+
+SOFTENING_INTEGRAL = joints.softening_integral()
+
+EFFECT_CLASSES = {"elasticity": Elasticity, "damping": Damping, "cohesion": Cohesion, "gravity": Gravity,
+                  "loads": Loads, "fluid_flow": FluidFlow, "coupling": Coupling}

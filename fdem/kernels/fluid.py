@@ -1,0 +1,154 @@
+"""Fracture flow (Yan et al. 2016, Sect. 3): cubic law with gravity, upstream saturation weight, the
+pressure/saturation update written in conservative (mass) form, and the explicit stable step.
+
+Fluid node n stores the fluid volume m_n = V_n (s_n + p_n / Kw) (m^3 per m of thickness). An update
+adds Q_n dt exactly and then recovers (p, s): m >= V gives s = 1, p = Kw (m / V - 1) (Eq. 7 to first
+order, including the -Kw dV/V term); m < V gives p = 0, s = m / V (Eq. 9). Mass is conserved to
+rounding, which the mass-balance monitor checks.
+"""
+import math
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def saturation_weight(s):
+    """fs = s^2 (3 - 2 s), Eq. 5; s clipped to [0, 1]."""
+    if s <= 0.0:
+        return 0.0
+    if s >= 1.0:
+        return 1.0
+    return s * s * (3.0 - 2.0 * s)
+
+
+@njit(parallel=True, cache=True)
+def crack_flows(crack_f0, crack_f1, crack_in_network, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y,
+                rho_g, viscosity, crack_q):
+    """Flow from end 0 to end 1 of each crack (nc,) m^2/s: fs(upstream) a^3 / (12 mu L) (p0 - p1 + rho g (y0 - y1))."""
+    for c in prange(crack_f0.shape[0]):
+        if not crack_in_network[c]:
+            crack_q[c] = 0.0
+            continue
+        i, j = crack_f0[c], crack_f1[c]
+        a = crack_aperture[c]
+        k = a * a * a / (12.0 * viscosity * crack_length[c])
+        dp = fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[i] - fluid_y[j])
+        q = k * dp
+        if q > 0.0:
+            q *= saturation_weight(fluid_s[i])
+        else:
+            q *= saturation_weight(fluid_s[j])
+        crack_q[c] = q
+
+
+@njit(parallel=True, cache=True)
+def node_volumes_and_inflow(fluid_ptr, fluid_crack, fluid_sign, crack_q, crack_in_network, crack_aperture,
+                            crack_length, viscosity, fluid_V, fluid_Q, fluid_ksum):
+    """Per fluid node: volume V (Eq. 8, m^2), net inflow Q (Eq. 6, m^2/s) and the sum of a^3/(12 mu L) (for Eq. 10)."""
+    for n in prange(fluid_ptr.shape[0] - 1):
+        V = 0.0
+        Q = 0.0
+        ks = 0.0
+        for k in range(fluid_ptr[n], fluid_ptr[n + 1]):
+            c = fluid_crack[k]
+            if crack_in_network[c]:
+                a = crack_aperture[c]
+                V += 0.5 * a * crack_length[c]
+                Q += fluid_sign[k] * crack_q[c]
+                ks += a * a * a / (12.0 * viscosity * crack_length[c])
+        fluid_V[n] = V
+        fluid_Q[n] = Q
+        fluid_ksum[n] = ks
+
+
+@njit(cache=True)
+def stable_step(fluid_V, fluid_ksum, fluid_in_network, bulk_modulus):
+    """Eq. 10: min over network nodes of V / (Kw sum k_i) (s); inf when no node has a flow path."""
+    dt = np.inf
+    for n in range(fluid_V.shape[0]):
+        if fluid_in_network[n] and fluid_ksum[n] > 0.0 and fluid_V[n] > 0.0:
+            d = fluid_V[n] / (bulk_modulus * fluid_ksum[n])
+            if d < dt:
+                dt = d
+    return dt
+
+
+@njit(parallel=True, cache=True)
+def update_nodes(fluid_m, fluid_V, fluid_Q, fluid_inject, fluid_in_network, fluid_bc_kind, fluid_bc_p, bulk_modulus,
+                 dt, fluid_p, fluid_s, fluid_supply):
+    """Advance stored volume m (nf,) by (Q + injection) dt, recover p and s; hold boundary nodes.
+
+    bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains: p <= 0). fluid_supply (nf,) receives the
+    volume the boundary added (positive) or removed (negative) this step (m^2).
+    """
+    for n in prange(fluid_m.shape[0]):
+        fluid_supply[n] = 0.0
+        if not fluid_in_network[n]:
+            continue
+        V = fluid_V[n]
+        m_new = fluid_m[n] + (fluid_Q[n] + fluid_inject[n]) * dt
+        kind = fluid_bc_kind[n]
+        if kind == 1:
+            p = fluid_bc_p[n]
+            target = V * (1.0 + p / bulk_modulus)
+            fluid_supply[n] = target - m_new
+            m_new = target
+        elif kind == 2 and m_new > V:
+            fluid_supply[n] = V - m_new
+            m_new = V
+        if m_new < 0.0:
+            # more left than was there: a time step above the stable one (the guard reports it)
+            fluid_m[n] = m_new
+            fluid_p[n] = 0.0
+            fluid_s[n] = 0.0
+            continue
+        fluid_m[n] = m_new
+        if V <= 0.0:
+            fluid_p[n] = 0.0
+            fluid_s[n] = 0.0 if m_new <= 0.0 else 1.0
+        elif m_new >= V:
+            fluid_s[n] = 1.0
+            fluid_p[n] = bulk_modulus * (m_new / V - 1.0)
+        else:
+            fluid_s[n] = m_new / V
+            fluid_p[n] = 0.0
+
+
+@njit(cache=True)
+def crack_pressure_forces(node_x, joint_nodes, crack_joint, crack_f0, crack_f1, crack_in_network, fluid_p, node_f):
+    """Fluid pressure on both faces of each in-network crack as consistent nodal forces (Eq. 11); serial."""
+    for c in range(crack_joint.shape[0]):
+        j = crack_joint[c]
+        if j < 0 or not crack_in_network[c]:
+            continue
+        pa, pb = fluid_p[crack_f0[c]], fluid_p[crack_f1[c]]
+        if pa == 0.0 and pb == 0.0:
+            continue
+        n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+        for side in range(2):
+            if side == 0:
+                a, b, p0, p1 = n0, n1, pa, pb       # face of triangle A, CCW
+            else:
+                a, b, p0, p1 = m1, m0, pb, pa       # face of triangle B, CCW
+            dx = node_x[b, 0] - node_x[a, 0]
+            dy = node_x[b, 1] - node_x[a, 1]
+            wa = (2.0 * p0 + p1) / 6.0
+            wb = (p0 + 2.0 * p1) / 6.0
+            node_f[a, 0] -= wa * dy
+            node_f[a, 1] += wa * dx
+            node_f[b, 0] -= wb * dy
+            node_f[b, 1] += wb * dx
+
+
+@njit(cache=True)
+def mechanical_apertures(un, crack_joint, a0, ares, amax, crack_aperture):
+    """a = a0 + u_n bounded to [ares, amax] (Fig. 5) for cracks on joints; others keep a0."""
+    for c in range(crack_joint.shape[0]):
+        j = crack_joint[c]
+        a = a0 if j < 0 else a0 + un[j]
+        if a < ares:
+            a = ares
+        elif a > amax:
+            a = amax
+        crack_aperture[c] = a

@@ -1,0 +1,382 @@
+"""Geometry to triangles (gmsh, or a structured grid), .msh files in (meshio), named edge sets and a quality check.
+
+A Mesh holds vertex coordinates (nv, 2) m, triangles (nt, 3) counter-clockwise, the material index of
+each triangle (nt,), and named edge sets {name: (k, 2) vertex pairs} for boundaries, holes and
+pre-set cracks. Edge names are found geometrically from the scene shapes, so they are the same for
+gmsh and structured meshes.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import SceneError
+
+
+@dataclass
+class Mesh:
+    """Triangulation: points (nv,2) m, triangles (nt,3) CCW, tri_material (nt,), named edge sets."""
+    points: np.ndarray
+    triangles: np.ndarray
+    tri_material: np.ndarray
+    material_names: list
+    boundary_edges: dict = field(default_factory=dict)   # name -> (k,2) vertex pairs on the outer/hole boundary
+    crack_edges: dict = field(default_factory=dict)      # name -> (k,2) vertex pairs on pre-set cracks
+    min_angle_deg: float = 0.0
+
+
+def build_mesh(scene) -> Mesh:
+    """Mesh the scene geometry (or read its mesh file), name its edge sets, and check its quality."""
+    g = scene["geometry"]
+    mats = list(scene["materials"])
+    if g["mesh_file"]:
+        mesh = _read_msh(scene, mats)
+    elif g["structured"]:
+        mesh = _structured(scene, mats)
+    else:
+        mesh = _gmsh(scene, mats)
+    check_quality(mesh, scene.path)
+    if not g["mesh_file"]:
+        _name_edges(mesh, scene)
+    return mesh
+
+
+# --- structured grid ---------------------------------------------------------------------------------
+def _structured(scene, mats):
+    g = scene["geometry"]
+    r = g["rectangles"][0]
+    (x0, y0), (w, hgt) = r["corner"], r["size"]
+    nx = max(1, int(round(w / g["mesh_size"])))
+    ny = max(1, int(round(hgt / g["mesh_size"])))
+    xs, ys = np.linspace(x0, x0 + w, nx + 1), np.linspace(y0, y0 + hgt, ny + 1)
+    X, Y = np.meshgrid(xs, ys)  # (ny+1, nx+1)
+    points = np.column_stack([X.ravel(), Y.ravel()])
+    vid = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    a, b, c, d = vid[:-1, :-1].ravel(), vid[:-1, 1:].ravel(), vid[1:, 1:].ravel(), vid[1:, :-1].ravel()
+    # alternate the diagonal cell by cell, so the edge network is isotropic on average (K_xy = 0)
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny))
+    alt = ((ii + jj) % 2 == 1).ravel()
+    t1 = np.where(alt[:, None], np.column_stack([a, b, d]), np.column_stack([a, b, c]))
+    t2 = np.where(alt[:, None], np.column_stack([b, c, d]), np.column_stack([a, c, d]))
+    tris = np.vstack([t1, t2])
+    mat = np.full(len(tris), mats.index(r["material"]), dtype=np.int64)
+    return Mesh(points, tris.astype(np.int64), mat, mats)
+
+
+# --- gmsh ----------------------------------------------------------------------------------------------
+def _gmsh(scene, mats):
+    import gmsh
+
+    g = scene["geometry"]
+    h = g["mesh_size"]
+    gmsh.initialize(interruptible=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.option.setNumber("General.NumThreads", 1)
+        gmsh.model.add("scene")
+        occ = gmsh.model.occ
+        shapes, shape_mat = [], []
+        for r in g["rectangles"]:
+            shapes.append((2, occ.addRectangle(r["corner"][0], r["corner"][1], 0, r["size"][0], r["size"][1])))
+            shape_mat.append(mats.index(r["material"]))
+        for p in g["polygons"]:
+            pts = [occ.addPoint(x, y, 0) for x, y in p["points"]]
+            lines = [occ.addLine(pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts))]
+            shapes.append((2, occ.addPlaneSurface([occ.addCurveLoop(lines)])))
+            shape_mat.append(mats.index(p["material"]))
+        holes = [(2, occ.addDisk(hl["center"][0], hl["center"][1], 0, hl["radius"], hl["radius"])) for hl in g["holes"]]
+        cracks = [(1, occ.addLine(occ.addPoint(*c["start"], 0), occ.addPoint(*c["end"], 0))) for c in g["cracks"]]
+        occ.synchronize()
+        # fragment first so overlapping shapes become conforming pieces, remembering where each came from
+        out, out_map = occ.fragment(shapes, cracks) if (len(shapes) > 1 or cracks) else (shapes, [[s] for s in shapes])
+        piece_mat = {}
+        for i, pieces in enumerate(out_map[: len(shapes)]):
+            for dt in pieces:
+                if dt[0] == 2:
+                    piece_mat[dt[1]] = shape_mat[i]  # later shapes override earlier ones
+        if holes:
+            occ.synchronize()
+            surfaces = [(2, t) for t in piece_mat]
+            cut_out, cut_map = occ.cut(surfaces, holes, removeObject=True, removeTool=True)
+            new_mat = {}
+            for i, pieces in enumerate(cut_map[: len(surfaces)]):
+                for dt in pieces:
+                    if dt[0] == 2:
+                        new_mat[dt[1]] = piece_mat[surfaces[i][1]]
+            piece_mat = new_mat
+            if cracks:
+                occ.synchronize()
+                # re-embed crack pieces that the cut may have detached
+                surfaces = [(2, t) for t in piece_mat]
+                lines = [dt for dt in gmsh.model.getEntities(1)]
+                out, out_map = occ.fragment(surfaces, lines)
+                new_mat = {}
+                for i, pieces in enumerate(out_map[: len(surfaces)]):
+                    for dt in pieces:
+                        if dt[0] == 2:
+                            new_mat[dt[1]] = piece_mat[surfaces[i][1]]
+                piece_mat = new_mat
+        occ.synchronize()
+        for mi, name in enumerate(mats):
+            tags = [t for t, m in piece_mat.items() if m == mi]
+            if tags:
+                gmsh.model.setPhysicalName(2, gmsh.model.addPhysicalGroup(2, tags), name)
+        # local refinement near holes and cracks that ask for it
+        fields = []
+        for hl_spec in g["holes"]:
+            if hl_spec["mesh_size"]:
+                fields.append(_refine_circle(gmsh, hl_spec, h))
+        for c in g["cracks"]:
+            if c["mesh_size"]:
+                fields.append(_refine_segment(gmsh, c, h))
+        for s in g["rectangles"] + g["polygons"]:
+            if s["mesh_size"]:
+                fields.append(_box_field(gmsh, s, h))
+        if fields:
+            fmin = gmsh.model.mesh.field.add("Min")
+            gmsh.model.mesh.field.setNumbers(fmin, "FieldsList", fields)
+            gmsh.model.mesh.field.setAsBackgroundMesh(fmin)
+            gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+            gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+        gmsh.option.setNumber("Mesh.MeshSizeMax", h)
+        gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] if x["mesh_size"]]))
+        gmsh.option.setNumber("Mesh.Algorithm", 6)
+        gmsh.model.mesh.generate(2)
+        node_tags, coords, _ = gmsh.model.mesh.getNodes()
+        tag_to_idx = {int(t): i for i, t in enumerate(node_tags)}
+        points = coords.reshape(-1, 3)[:, :2].copy()
+        tris, tri_mat = [], []
+        for stag, mi in piece_mat.items():
+            etypes, _, enodes = gmsh.model.mesh.getElements(2, stag)
+            for et, en in zip(etypes, enodes):
+                if et != 2:
+                    raise SceneError(scene.path, "geometry", None, message=f"{scene.path}: gmsh produced non-triangle elements (type {et})")
+                conn = np.array([tag_to_idx[int(t)] for t in en], dtype=np.int64).reshape(-1, 3)
+                tris.append(conn)
+                tri_mat.append(np.full(len(conn), mi, dtype=np.int64))
+    finally:
+        gmsh.finalize()
+    tris = np.vstack(tris)
+    tri_mat = np.concatenate(tri_mat)
+    used = np.unique(tris)
+    remap = -np.ones(len(points), dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    points, tris = points[used], remap[tris]
+    tris = _orient_ccw(points, tris, strict=False, path=scene.path)
+    return Mesh(points, tris, tri_mat, mats)
+
+
+def _refine_circle(gmsh, hole, h):
+    f = gmsh.model.mesh.field.add("MathEval")
+    cx, cy, r, hs = hole["center"][0], hole["center"][1], hole["radius"], hole["mesh_size"]
+    # grows linearly from hs at the wall to h
+    gmsh.model.mesh.field.setString(f, "F", f"Min({h}, {hs} + 0.5*Max(0, Sqrt((x-{cx})^2+(y-{cy})^2) - {r}))")
+    return f
+
+
+def _refine_segment(gmsh, crack, h):
+    (x0, y0), (x1, y1), hs = crack["start"], crack["end"], crack["mesh_size"]
+    L2 = (x1 - x0) ** 2 + (y1 - y0) ** 2
+    t = f"Max(0, Min(1, ((x-{x0})*({x1 - x0}) + (y-{y0})*({y1 - y0}))/{L2}))"
+    d = f"Sqrt((x-({x0}+{t}*{x1 - x0}))^2 + (y-({y0}+{t}*{y1 - y0}))^2)"
+    f = gmsh.model.mesh.field.add("MathEval")
+    gmsh.model.mesh.field.setString(f, "F", f"Min({h}, {hs} + 0.5*{d})")
+    return f
+
+
+def _box_field(gmsh, shape, h):
+    f = gmsh.model.mesh.field.add("Constant")
+    gmsh.model.mesh.field.setNumber(f, "VIn", shape["mesh_size"])
+    gmsh.model.mesh.field.setNumber(f, "VOut", h)
+    return f
+
+
+# --- mesh files ------------------------------------------------------------------------------------------
+def _read_msh(scene, mats):
+    import meshio
+
+    g = scene["geometry"]
+    path = g["mesh_file"] if os.path.isabs(g["mesh_file"]) else os.path.join(scene.base_dir, g["mesh_file"])
+    try:
+        m = meshio.read(path)
+    except Exception as e:  # meshio raises many kinds; all mean "not a mesh we can read"
+        raise SceneError(scene.path, "geometry.mesh_file", g["mesh_file"], f"a readable mesh file ({type(e).__name__}: {e})")
+    points = np.asarray(m.points[:, :2], dtype=np.float64)
+    tag_names = {int(v[0]): k for k, v in (m.field_data or {}).items()}
+    phys = m.cell_data.get("gmsh:physical")
+    tris, tri_mat, lines = [], [], {}
+    for bi, block in enumerate(m.cells):
+        tags = phys[bi] if phys is not None else np.zeros(len(block.data), dtype=int)
+        if block.type == "triangle":
+            tris.append(np.asarray(block.data, dtype=np.int64))
+            mi = np.zeros(len(block.data), dtype=np.int64)
+            for t in np.unique(tags):
+                name = tag_names.get(int(t))
+                if name is not None and name in mats:
+                    mi[tags == t] = mats.index(name)
+                elif name is not None and len(mats) > 1:
+                    raise SceneError(scene.path, "geometry.mesh_file", g["mesh_file"],
+                                     f"surface group '{name}' to be a material name from {mats}")
+            tri_mat.append(mi)
+        elif block.type == "line":
+            for t in np.unique(tags):
+                name = tag_names.get(int(t), f"line{int(t)}")
+                lines.setdefault(name, []).append(np.asarray(block.data[tags == t], dtype=np.int64))
+    if not tris:
+        raise SceneError(scene.path, "geometry.mesh_file", g["mesh_file"], "a mesh with triangle cells")
+    tris = np.vstack(tris)
+    tri_mat = np.concatenate(tri_mat)
+    used = np.unique(tris)
+    remap = -np.ones(len(points), dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    points, tris = points[used], remap[tris]
+    tris = _orient_ccw(points, tris, strict=True, path=path)
+    mesh = Mesh(points, tris, tri_mat, mats)
+    # line groups: on the boundary they name boundaries, inside they are pre-set cracks
+    bset = {tuple(sorted(e)) for e in _boundary_edge_pairs(tris)}
+    for name, blocks in lines.items():
+        e = remap[np.vstack(blocks)]
+        if (e < 0).any():
+            continue
+        on_b = np.array([tuple(sorted(x)) in bset for x in e])
+        if on_b.all():
+            mesh.boundary_edges[name] = e
+        else:
+            mesh.crack_edges[name] = e[~on_b]
+    mesh.boundary_edges["all"] = _boundary_edge_pairs(tris)
+    return mesh
+
+
+# --- quality ------------------------------------------------------------------------------------------------
+def signed_areas(points, tris):
+    """Signed triangle areas (nt,) m^2, positive for counter-clockwise."""
+    p0, p1, p2 = points[tris[:, 0]], points[tris[:, 1]], points[tris[:, 2]]
+    return 0.5 * ((p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p2[:, 0] - p0[:, 0]) * (p1[:, 1] - p0[:, 1]))
+
+
+def _orient_ccw(points, tris, strict, path):
+    a = signed_areas(points, tris)
+    if strict and (a > 0).any() and (a < 0).any():
+        bad = int(np.argmin(a)) if (a < 0).sum() < (a > 0).sum() else int(np.argmax(a))
+        raise SceneError(path, "mesh", None, message=f"{path}: inverted triangle {bad} (orientation differs from the rest of the mesh)")
+    flip = a < 0
+    tris = tris.copy()
+    tris[flip] = tris[flip][:, [0, 2, 1]]
+    return tris
+
+
+def min_angles_deg(points, tris):
+    """Smallest interior angle of each triangle (nt,) degrees."""
+    p = points[tris]
+    ang = []
+    for i in range(3):
+        u = p[:, (i + 1) % 3] - p[:, i]
+        v = p[:, (i + 2) % 3] - p[:, i]
+        c = (u * v).sum(1) / np.maximum(np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1), 1e-300)
+        ang.append(np.degrees(np.arccos(np.clip(c, -1, 1))))
+    return np.min(ang, axis=0)
+
+
+def check_quality(mesh: Mesh, path, min_angle_limit=1.0):
+    """Reject degenerate triangles (zero area or an angle below min_angle_limit degrees); record the minimum angle."""
+    a = signed_areas(mesh.points, mesh.triangles)
+    scale = np.ptp(mesh.points, axis=0).max() ** 2
+    if (a <= 1e-14 * scale).any():
+        bad = int(np.argmin(a))
+        raise SceneError(path, "mesh", None, message=f"{path}: degenerate or inverted triangle {bad} (area {a[bad]:.3e} m^2)")
+    ang = min_angles_deg(mesh.points, mesh.triangles)
+    mesh.min_angle_deg = float(ang.min())
+    if mesh.min_angle_deg < min_angle_limit:
+        bad = int(np.argmin(ang))
+        raise SceneError(path, "mesh", None,
+                         message=f"{path}: degenerate triangle {bad}: minimum angle {mesh.min_angle_deg:.3g} deg < {min_angle_limit} deg")
+
+
+# --- naming edges ------------------------------------------------------------------------------------------
+def _boundary_edge_pairs(tris):
+    e = np.vstack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    key = np.sort(e, axis=1)
+    _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    return e[cnt[inv.ravel()] == 1]
+
+
+def _all_edge_pairs(tris):
+    e = np.sort(np.vstack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    return np.unique(e, axis=0)
+
+
+def _on_segment(p, a, b, tol):
+    a, b = np.asarray(a), np.asarray(b)
+    d = b - a
+    L = math.hypot(*d)
+    t = ((p - a) @ d) / (L * L)
+    dist = np.abs((p[:, 0] - a[0]) * d[1] - (p[:, 1] - a[1]) * d[0]) / L
+    return (dist <= tol) & (t >= -tol / L) & (t <= 1 + tol / L)
+
+
+def _name_edges(mesh: Mesh, scene):
+    g = scene["geometry"]
+    pts = mesh.points
+    hmin = min([g["mesh_size"]] + [x["mesh_size"] for x in g["holes"] + g["cracks"] if x.get("mesh_size")])
+    tol = 1e-6 * hmin
+    bnd = _boundary_edge_pairs(mesh.triangles)
+    allE = _all_edge_pairs(mesh.triangles)
+    mesh.boundary_edges["all"] = bnd
+
+    def sel(edges, a, b):
+        ok = _on_segment(pts[edges[:, 0]], a, b, tol) & _on_segment(pts[edges[:, 1]], a, b, tol)
+        return edges[ok]
+
+    single = len(g["rectangles"]) + len(g["polygons"]) == 1
+    for r in g["rectangles"]:
+        (x0, y0), (w, hh) = r["corner"], r["size"]
+        sides = {"bottom": ((x0, y0), (x0 + w, y0)), "right": ((x0 + w, y0), (x0 + w, y0 + hh)),
+                 "top": ((x0, y0 + hh), (x0 + w, y0 + hh)), "left": ((x0, y0), (x0, y0 + hh))}
+        for side, (a, b) in sides.items():
+            e = sel(bnd, a, b)
+            mesh.boundary_edges[f"{r['name']}.{side}"] = e
+            if single:
+                mesh.boundary_edges[side] = e
+    for p in g["polygons"]:
+        P = p["points"]
+        for i in range(len(P)):
+            mesh.boundary_edges[f"{p['name']}.edge{i}"] = sel(bnd, P[i], P[(i + 1) % len(P)])
+    for hl in g["holes"]:
+        c = np.asarray(hl["center"])
+        r0 = np.linalg.norm(pts[bnd[:, 0]] - c, axis=1)
+        r1 = np.linalg.norm(pts[bnd[:, 1]] - c, axis=1)
+        ok = (np.abs(r0 - hl["radius"]) < 1e-3 * hl["radius"] + tol) & (np.abs(r1 - hl["radius"]) < 1e-3 * hl["radius"] + tol)
+        mesh.boundary_edges[hl["name"]] = bnd[ok]
+    bset = {tuple(sorted(x)) for x in bnd}
+    for c in g["cracks"]:
+        e = sel(allE, c["start"], c["end"])
+        e = np.array([x for x in e if tuple(x) not in bset], dtype=np.int64).reshape(-1, 2)
+        if len(e) == 0:
+            raise SceneError(scene.path, f"geometry.cracks[{c['name']}]", c["start"],
+                             "a crack that follows mesh edges inside the domain (with structured = true it must lie on grid lines)")
+        mesh.crack_edges[c["name"]] = e
+    for b in scene["boundaries"]:
+        x0, y0, x1, y1 = b["box"]
+        inside = lambda q: (q[:, 0] >= x0 - tol) & (q[:, 0] <= x1 + tol) & (q[:, 1] >= y0 - tol) & (q[:, 1] <= y1 + tol)
+        e = bnd[inside(pts[bnd[:, 0]]) & inside(pts[bnd[:, 1]])]
+        if len(e) == 0:
+            # a box around single vertices (a crack mouth, an injection point) names those vertices
+            bv = np.unique(bnd)
+            v = bv[inside(pts[bv])]
+            if len(v) == 0:
+                av = np.unique(mesh.triangles)
+                v = av[inside(pts[av])]
+            e = np.column_stack([v, v])
+        if len(e) == 0:
+            raise SceneError(scene.path, f"boundaries[{b['name']}].box", b["box"], "a box that contains at least one mesh vertex")
+        mesh.boundary_edges[b["name"]] = e
+    for sec in ("mechanical_bc", "hydraulic_bc"):
+        for i, bc in enumerate(scene[sec]):
+            name = bc["boundary"]
+            if name in mesh.crack_edges:
+                continue
+            if name not in mesh.boundary_edges or len(mesh.boundary_edges[name]) == 0:
+                raise SceneError(scene.path, f"{sec}[{i}].boundary", name, "a boundary name that matches at least one mesh edge")

@@ -1,0 +1,164 @@
+"""The FDEM discretisation of a mesh, held as a struct of NumPy arrays.
+
+Every triangle owns 3 nodes (node 3t+k is corner k of triangle t). A 4-node joint sits on every
+internal mesh edge of a deformable scene; joints inside breakable material may break, pre-set cracks
+are joints that start broken. Fluid nodes are mesh vertices on crack-capable edges (shared by all
+the solid nodes of that vertex). CSR indices give race-free per-node gathers.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .mesh import Mesh, signed_areas
+
+
+def csr_from_pairs(owner: np.ndarray, n_owner: int):
+    """CSR (indptr (n_owner+1,), order (k,)) listing, for each owner, the positions i with owner[i] == owner."""
+    order = np.argsort(owner, kind="stable").astype(np.int64)
+    counts = np.bincount(owner, minlength=n_owner)
+    indptr = np.zeros(n_owner + 1, dtype=np.int64)
+    np.cumsum(counts, out=indptr[1:])
+    return indptr, order
+
+
+@dataclass
+class Model:
+    """Arrays of the FDEM model. Shapes: nt triangles, nn = 3 nt nodes, ne mesh edges, nj joints."""
+    mesh: Mesh
+    # nodes and triangles
+    node_x0: np.ndarray        # (nn, 2) m, reference positions
+    node_vertex: np.ndarray    # (nn,) mesh vertex of each node
+    node_mass: np.ndarray      # (nn,) kg per unit thickness
+    tri_nodes: np.ndarray      # (nt, 3)
+    tri_material: np.ndarray   # (nt,)
+    tri_area0: np.ndarray      # (nt,) m^2
+    tri_Dinv0: np.ndarray      # (nt, 2, 2) inverse of the reference edge matrix [x1-x0, x2-x0]
+    tri_h: np.ndarray          # (nt,) m, smallest altitude (sets the stable step)
+    # mesh edges
+    edge_vertices: np.ndarray  # (ne, 2) vertex pairs (sorted)
+    edge_tris: np.ndarray      # (ne, 2) the triangles on each side, -1 for none
+    edge_internal: np.ndarray  # (ne,) bool
+    edge_preset: np.ndarray    # (ne,) bool: on a pre-set crack
+    # joints (None in rigid scenes)
+    joint_edge: np.ndarray = None      # (nj,) mesh edge of each joint
+    joint_nodes: np.ndarray = None     # (nj, 4): n0, n1 on triangle A; m0, m1 on triangle B (m_k coincides with n_k)
+    joint_breakable: np.ndarray = None  # (nj,) bool
+    joint_preset: np.ndarray = None    # (nj,) bool: starts broken
+    joint_material: np.ndarray = None  # (nj,) material index (of triangle A)
+    joint_length0: np.ndarray = None   # (nj,) m
+    node_joint_ptr: np.ndarray = None  # (nn+1,) CSR over joint slots j*4+s touching each node
+    node_joint_slot: np.ndarray = None  # (4 nj,) flat slot indices
+    edge_joint: np.ndarray = None      # (ne,) joint index on each edge, -1 for none
+
+    @property
+    def n_triangles(self):
+        return len(self.tri_nodes)
+
+    @property
+    def n_nodes(self):
+        return len(self.node_x0)
+
+    @property
+    def n_joints(self):
+        return 0 if self.joint_nodes is None else len(self.joint_nodes)
+
+
+def build_model(mesh: Mesh, scene) -> Model:
+    """Duplicate nodes per triangle, find edges, place joints, lump masses and prepare the CSR gathers."""
+    pts, tris = mesh.points, mesh.triangles
+    nt = len(tris)
+    mats = [scene["materials"][n] for n in mesh.material_names]
+    tri_nodes = np.arange(3 * nt, dtype=np.int64).reshape(nt, 3)
+    node_vertex = tris.ravel().copy()
+    node_x0 = pts[node_vertex].copy()
+    area = signed_areas(pts, tris)
+    rho = np.array([m["density"] for m in mats])[mesh.tri_material]
+    node_mass = np.repeat(rho * area / 3.0, 3)
+
+    p = pts[tris]
+    D = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]], axis=2)  # columns are edges
+    Dinv = np.linalg.inv(D)
+    elen = np.stack([np.linalg.norm(p[:, (k + 1) % 3] - p[:, k], axis=1) for k in range(3)], axis=1)
+    tri_h = 2.0 * area / elen.max(axis=1)
+
+    # edges: local edge k of triangle t joins corners k and k+1
+    loc = np.vstack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    loc_tri = np.concatenate([np.arange(nt)] * 3)
+    loc_k = np.repeat(np.arange(3), nt)
+    key = np.sort(loc, axis=1)
+    edge_vertices, inv = np.unique(key, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    ne = len(edge_vertices)
+    edge_tris = -np.ones((ne, 2), dtype=np.int64)
+    edge_k = -np.ones((ne, 2), dtype=np.int64)
+    order = np.argsort(inv, kind="stable")
+    slot = np.zeros(len(inv), dtype=np.int64)
+    _, first = np.unique(inv[order], return_index=True)
+    rank = np.arange(len(order)) - np.repeat(first, np.diff(np.append(first, len(order))))
+    slot[order] = rank
+    if (slot > 1).any():
+        raise ValueError("non-manifold mesh: an edge is shared by more than two triangles")
+    edge_tris[inv, slot] = loc_tri
+    edge_k[inv, slot] = loc_k
+    edge_internal = edge_tris[:, 1] >= 0
+
+    preset_keys = set()
+    for e in mesh.crack_edges.values():
+        preset_keys |= {tuple(sorted(x)) for x in e}
+    edge_preset = np.array([tuple(x) in preset_keys for x in edge_vertices], dtype=bool)
+
+    model = Model(mesh=mesh, node_x0=node_x0, node_vertex=node_vertex, node_mass=node_mass, tri_nodes=tri_nodes,
+                  tri_material=mesh.tri_material.copy(), tri_area0=area, tri_Dinv0=Dinv, tri_h=tri_h,
+                  edge_vertices=edge_vertices, edge_tris=edge_tris, edge_internal=edge_internal, edge_preset=edge_preset)
+    if scene["model"]["rigid"]:
+        return model
+
+    je = np.flatnonzero(edge_internal)
+    A, B = edge_tris[je, 0], edge_tris[je, 1]
+    kA, kB = edge_k[je, 0], edge_k[je, 1]
+    n0, n1 = tri_nodes[A, kA], tri_nodes[A, (kA + 1) % 3]
+    # in B the same edge runs the other way: corner kB is at n1's vertex, kB+1 at n0's
+    m1, m0 = tri_nodes[B, kB], tri_nodes[B, (kB + 1) % 3]
+    joint_nodes = np.column_stack([n0, n1, m0, m1]).astype(np.int64)
+    where = scene["model"]["joints"]
+    breakable_mat = np.array([m["breakable"] for m in mats], dtype=bool)
+    if where == "nowhere":
+        breakable_mat[:] = False
+    elif isinstance(where, list):
+        breakable_mat &= np.array([n in where for n in mesh.material_names], dtype=bool)
+    joint_breakable = breakable_mat[mesh.tri_material[A]] & breakable_mat[mesh.tri_material[B]]
+    edge_joint = -np.ones(ne, dtype=np.int64)
+    edge_joint[je] = np.arange(len(je))
+    slots = np.arange(4 * len(je), dtype=np.int64)
+    ptr, order = csr_from_pairs(joint_nodes.ravel(), 3 * nt)
+    model.joint_edge = je
+    model.joint_nodes = joint_nodes
+    model.joint_breakable = joint_breakable
+    model.joint_preset = edge_preset[je].copy()
+    model.joint_material = mesh.tri_material[A].copy()
+    model.joint_length0 = np.linalg.norm(node_x0[n1] - node_x0[n0], axis=1)
+    model.node_joint_ptr = ptr
+    model.node_joint_slot = slots[order]
+    model.edge_joint = edge_joint
+    return model
+
+
+def boundary_nodes(model: Model, edges: np.ndarray):
+    """Solid nodes (sorted, unique) lying on the given boundary edges (k,2) of vertex pairs."""
+    verts = np.unique(edges)
+    mask = np.isin(model.node_vertex, verts)
+    return np.flatnonzero(mask)
+
+
+def boundary_faces(model: Model, edges: np.ndarray):
+    """For boundary (or crack) edges, the (triangle, local edge k) faces they belong to, as node pairs (k,2) CCW."""
+    want = {tuple(sorted(e)) for e in edges}
+    faces = []
+    for t, tri in enumerate(model.mesh.triangles):
+        for k in range(3):
+            a, b = tri[k], tri[(k + 1) % 3]
+            if (min(a, b), max(a, b)) in want:
+                faces.append((model.tri_nodes[t, k], model.tri_nodes[t, (k + 1) % 3]))
+    return np.array(faces, dtype=np.int64).reshape(-1, 2)

@@ -1,0 +1,496 @@
+"""Scene files (TOML): read, validate and resolve into a plain Scene with every default filled in.
+
+The schema below is the single source of truth: `docs/scene-format.md` is generated from it
+(`python -m fdem.scene --doc`), so the documentation cannot drift from the validator.
+Every error is a SceneError naming the file, the key, the value and what was expected.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+
+from .errors import SceneError
+
+REQUIRED = object()
+
+EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "fluid_flow", "coupling")
+
+
+# --- key specifications -------------------------------------------------------------------------
+# (type, default, check, unit, doc). type: float|int|bool|str|point|floats|strs|number_or_auto|strs_or_str
+def _pos(v):
+    return v > 0
+
+
+def _nonneg(v):
+    return v >= 0
+
+
+MATERIAL_KEYS = {
+    "density": ("float", REQUIRED, (_pos, "a positive number"), "kg/m^3", "mass density rho"),
+    "youngs_modulus": ("float", REQUIRED, (_pos, "a positive number"), "Pa", "Young's modulus E"),
+    "poisson_ratio": ("float", REQUIRED, (lambda v: -1 < v < 0.5, "a number in (-1, 0.5)"), "-", "Poisson's ratio nu"),
+    "damping_ratio": ("float", 0.0, (_nonneg, "a number >= 0"), "-",
+                      "viscous material damping as a fraction of the critical value 2 h sqrt(E rho) of each triangle (Munjiza 2004)"),
+    "tensile_strength": ("float", 1e6, (_pos, "a positive number"), "Pa", "joint tensile strength ft"),
+    "cohesion": ("float", 5e6, (_pos, "a positive number"), "Pa", "joint cohesion c"),
+    "friction_angle": ("float", 30.0, (lambda v: 0 <= v < 90, "degrees in [0, 90)"), "deg", "friction angle of the intact material (joint shear strength c + sigma_n tan phi)"),
+    "fracture_friction_angle": ("float", 30.0, (lambda v: 0 <= v < 90, "degrees in [0, 90)"), "deg", "friction angle of fractures (contact friction)"),
+    "GI": ("float", 10.0, (_pos, "a positive number"), "J/m^2", "mode I fracture energy"),
+    "GII": ("float", 50.0, (_pos, "a positive number"), "J/m^2", "mode II fracture energy"),
+    "pn": ("float", None, (_pos, "a positive number"), "Pa", "normal contact penalty (default 10 E)"),
+    "pt": ("float", None, (_pos, "a positive number"), "Pa/m", "tangential contact penalty (default pn / 10 per metre)"),
+    "pf": ("float", None, (_pos, "a positive number"), "Pa", "joint (fracture) penalty (default 10 E)"),
+    "breakable": ("bool", True, None, "-", "whether joints inside this material may break"),
+}
+
+SECTIONS = {
+    "scene": {
+        "name": ("str", "scene", None, "-", "a name for the run"),
+        "description": ("str", "", None, "-", "free text"),
+    },
+    "geometry": {
+        "mesh_size": ("float", None, (_pos, "a positive length"), "m", "target edge length (required unless mesh_file is given)"),
+        "mesh_file": ("str", "", None, "-", "a gmsh .msh file read through meshio, relative to the scene file (replaces shapes)"),
+        "structured": ("bool", False, None, "-", "structured right-triangle mesh (one rectangle, no holes; cracks on grid lines)"),
+        "rectangles": ("tables", [], None, "-", "rectangles: {name, corner = [x, y], size = [w, h], material}"),
+        "polygons": ("tables", [], None, "-", "polygons: {name, points = [[x, y], ...], material}"),
+        "holes": ("tables", [], None, "-", "circular holes / boreholes: {name, center = [x, y], radius, mesh_size}"),
+        "cracks": ("tables", [], None, "-", "pre-set cracks as line segments: {name, start = [x, y], end = [x, y]}"),
+    },
+    "model": {
+        "plane": ("str", "strain", (lambda v: v in ("strain", "stress"), "'strain' or 'stress'"), "-", "plane condition"),
+        "rigid": ("bool", False, None, "-", "rigid solid: no solid mechanics at all (seepage-only scenes)"),
+        "joints": ("strs_or_str", "everywhere", None, "-",
+                   "where joints may break: 'everywhere', 'nowhere', or a list of material region names"),
+        "gravity": ("point", [0.0, 0.0], None, "m/s^2", "body acceleration of the solid"),
+        "global_damping": ("float", 0.0, (_nonneg, "a number >= 0"), "1/s",
+                           "mass-proportional global damping c: a force -c m v on every node (quasi-static loading); 0 = off"),
+    },
+    "fluid": {
+        "bulk_modulus": ("float", 2.2e9, (_pos, "a positive number"), "Pa", "fluid bulk modulus Kw"),
+        "viscosity": ("float", 1e-3, (_pos, "a positive number"), "Pa s", "dynamic viscosity mu"),
+        "density": ("float", 1000.0, (_pos, "a positive number"), "kg/m^3", "fluid density rho_w"),
+        "gravity": ("float", 0.0, (_nonneg, "a number >= 0"), "m/s^2", "gravity acting on the fluid, along -y"),
+        "a0": ("float", 5e-5, (_pos, "a positive number"), "m", "initial hydraulic aperture a0"),
+        "ares": ("float", 2.5e-5, (_pos, "a positive number"), "m", "minimum (residual) aperture"),
+        "amax": ("float", 1e-2, (_pos, "a positive number"), "m", "maximum aperture"),
+        "aperture": ("str", "mechanical", (lambda v: v in ("mechanical", "fixed"), "'mechanical' or 'fixed'"), "-",
+                     "'fixed' keeps a = a0 (Examples 1 and 2); 'mechanical' uses a = a0 + u_n bounded to [ares, amax]"),
+        "flow_paths": ("str", "cracks", (lambda v: v in ("cracks", "all_edges"), "'cracks' or 'all_edges'"), "-",
+                       "'all_edges' makes every internal mesh edge a crack element (a jointed medium, Example 1)"),
+        "scheme": ("str", "explicit", (lambda v: v in ("explicit", "steady"), "'explicit' or 'steady'"), "-",
+                   "'explicit': the paper's scheme (Eqs. 7, 9); 'steady': a direct steady network solve (rigid scenes)"),
+        "initial_saturation": ("float", 0.0, (lambda v: 0 <= v <= 1, "a number in [0, 1]"), "-",
+                               "saturation of the network's crack elements at the start (1: filled at p = 0, as Example 2 assumes)"),
+        "subcycles": ("int", 0, (_nonneg, "an integer >= 0"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),
+    },
+    "in_situ_stress": {
+        "sxx": ("float", 0.0, None, "Pa", "initial stress xx (tension positive)"),
+        "syy": ("float", 0.0, None, "Pa", "initial stress yy"),
+        "sxy": ("float", 0.0, None, "Pa", "initial stress xy"),
+    },
+    "time": {
+        "dt": ("number_or_auto", "auto", None, "s", "time step, or 'auto' (safety x the stable step)"),
+        "safety": ("float", 0.5, (lambda v: 0 < v <= 1, "a number in (0, 1]"), "-", "safety factor on the stable step"),
+        "steps": ("int", None, (_pos, "a positive integer"), "-", "number of steps (or give end_time)"),
+        "end_time": ("float", None, (_pos, "a positive number"), "s", "end time (or give steps)"),
+        "check_dt": ("bool", True, None, "-", "refuse a dt above the stable step; false runs it and lets the guards catch trouble"),
+        "stop_at_steady": ("float", 0.0, (_nonneg, "a number >= 0"), "-",
+                           "stop early when |inflow - outflow| / inflow falls below this (0 = never)"),
+    },
+    "output": {
+        "interval": ("int", 100, (_pos, "a positive integer"), "steps", "steps between VTU frames and history rows"),
+        "fields": ("strs", ["displacement", "velocity", "stress", "damage", "aperture", "pressure", "saturation"], None, "-",
+                   "fields written to the VTU files"),
+        "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node"),
+        "pictures": ("bool", True, None, "-", "draw PNG pictures at the end"),
+    },
+}
+
+LIST_SECTIONS = {
+    "boundaries": {
+        "name": ("str", REQUIRED, None, "-", "boundary name, used by boundary conditions"),
+        "box": ("floats", REQUIRED, None, "m", "[xmin, ymin, xmax, ymax]: the boundary edges with both ends inside"),
+    },
+    "mechanical_bc": {
+        "boundary": ("str", REQUIRED, None, "-", "a boundary name (geometry, hole, crack or [[boundaries]])"),
+        "type": ("str", REQUIRED, (lambda v: v in ("fixed", "velocity", "traction", "pressure"), "'fixed', 'velocity', 'traction' or 'pressure'"), "-", "kind of condition"),
+        "value": ("floats", [0.0, 0.0], None, "m/s, Pa", "velocity [vx, vy], traction [tx, ty], or pressure [p] (compression positive, along -n)"),
+        "components": ("strs", ["x", "y"], None, "-", "which components a 'fixed' or 'velocity' condition holds"),
+    },
+    "hydraulic_bc": {
+        "boundary": ("str", REQUIRED, None, "-", "a boundary name"),
+        "type": ("str", REQUIRED, (lambda v: v in ("pressure", "ramp", "hydrostatic", "injection", "seepage"),
+                                   "'pressure', 'ramp', 'hydrostatic', 'injection' or 'seepage'"), "-", "kind of condition"),
+        "value": ("float", 0.0, None, "Pa", "pressure (pressure), start pressure (ramp)"),
+        "rate": ("float", 0.0, None, "Pa/step (ramp), m^2/s (injection)", "ramp rate per step, or total injection rate Q0"),
+        "level": ("float", 0.0, None, "m", "water level for 'hydrostatic': p = rho_w g (level - y) below it, a seepage face above"),
+    },
+}
+
+TABLE_KEYS = {
+    ("geometry", "rectangles"): {"name": ("str", REQUIRED), "corner": ("point", REQUIRED), "size": ("point", REQUIRED),
+                                 "material": ("str", REQUIRED), "mesh_size": ("float", None)},
+    ("geometry", "polygons"): {"name": ("str", REQUIRED), "points": ("points", REQUIRED), "material": ("str", REQUIRED),
+                               "mesh_size": ("float", None)},
+    ("geometry", "holes"): {"name": ("str", REQUIRED), "center": ("point", REQUIRED), "radius": ("float", REQUIRED),
+                            "mesh_size": ("float", None)},
+    ("geometry", "cracks"): {"name": ("str", REQUIRED), "start": ("point", REQUIRED), "end": ("point", REQUIRED),
+                             "mesh_size": ("float", None)},
+    ("output", "probes"): {"name": ("str", REQUIRED), "point": ("point", REQUIRED)},
+}
+
+TOP_KEYS = set(SECTIONS) | set(LIST_SECTIONS) | {"materials", "effects"}
+
+
+@dataclass
+class Scene:
+    """A validated scene: `data` is the resolved dict (every default filled), `path` the file it came from."""
+    path: str
+    data: dict
+    effects: list = field(default_factory=list)
+    effects_inferred: bool = True
+
+    @property
+    def base_dir(self):
+        return os.path.dirname(os.path.abspath(self.path))
+
+    def __getitem__(self, key):
+        return self.data[key]
+
+    def to_toml(self) -> str:
+        return dump_toml(self.data)
+
+
+# --- type checking --------------------------------------------------------------------------------
+def _is_num(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _check_type(file, key, v, typ):
+    ok = {
+        "float": _is_num(v),
+        "int": isinstance(v, int) and not isinstance(v, bool),
+        "bool": isinstance(v, bool),
+        "str": isinstance(v, str),
+        "point": isinstance(v, list) and len(v) == 2 and all(_is_num(x) for x in v),
+        "points": isinstance(v, list) and len(v) >= 3 and all(isinstance(p, list) and len(p) == 2 and all(_is_num(x) for x in p) for p in v),
+        "floats": isinstance(v, list) and len(v) >= 1 and all(_is_num(x) for x in v),
+        "strs": isinstance(v, list) and all(isinstance(x, str) for x in v),
+        "strs_or_str": isinstance(v, str) or (isinstance(v, list) and all(isinstance(x, str) for x in v)),
+        "number_or_auto": v == "auto" or (_is_num(v) and v > 0),
+        "tables": isinstance(v, list) and all(isinstance(x, dict) for x in v),
+    }[typ]
+    if not ok:
+        expected = {
+            "float": "a finite number", "int": "an integer", "bool": "true or false", "str": "a string",
+            "point": "a pair of numbers [x, y]", "points": "a list of at least 3 points [[x, y], ...]",
+            "floats": "a list of numbers", "strs": "a list of strings", "strs_or_str": "a string or a list of strings",
+            "number_or_auto": "a positive number or \"auto\"", "tables": "an array of tables",
+        }[typ]
+        raise SceneError(file, key, v, expected)
+    return float(v) if typ == "float" else ([float(x) for x in v] if typ in ("point", "floats") else v)
+
+
+def _resolve_table(file, prefix, given, spec):
+    if not isinstance(given, dict):
+        raise SceneError(file, prefix, given, "a table")
+    out = {}
+    for k in given:
+        if k not in spec:
+            raise SceneError(file, f"{prefix}.{k}", given[k], f"one of the known keys {sorted(spec)}")
+    for k, s in spec.items():
+        typ, default = s[0], s[1]
+        if k in given:
+            v = _check_type(file, f"{prefix}.{k}", given[k], typ)
+            if len(s) > 2 and s[2] is not None and v is not None:
+                check, expected = s[2]
+                if not check(v):
+                    raise SceneError(file, f"{prefix}.{k}", given[k], expected)
+            out[k] = v
+        elif default is REQUIRED:
+            raise SceneError(file, f"{prefix}.{k}", None, "this key (it is required)")
+        else:
+            out[k] = copy.deepcopy(default)
+    return out
+
+
+# --- the validator ----------------------------------------------------------------------------------
+def load_scene(path) -> Scene:
+    """Read and validate a TOML scene file; raise SceneError on any problem."""
+    path = str(path)
+    if not os.path.isfile(path):
+        raise SceneError(path, "<file>", path, "an existing scene file")
+    try:
+        with open(path, "rb") as f:
+            raw = tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(path, "<toml>", None, message=f"{path}: not valid TOML: {e}")
+    return parse_scene(raw, path)
+
+
+def parse_scene(raw: dict, path="<scene>") -> Scene:
+    """Validate a scene given as a dict (as tomllib returns it); `path` is used in messages and for relative files."""
+    file = path
+    for k in raw:
+        if k not in TOP_KEYS:
+            raise SceneError(file, k, raw[k], f"one of the known sections {sorted(TOP_KEYS)}")
+    data = {}
+    for sec, spec in SECTIONS.items():
+        data[sec] = _resolve_table(file, sec, raw.get(sec, {}), spec)
+    for sec, spec in LIST_SECTIONS.items():
+        items = raw.get(sec, [])
+        if not isinstance(items, list):
+            raise SceneError(file, sec, items, f"an array of tables [[{sec}]]")
+        data[sec] = [_resolve_table(file, f"{sec}[{i}]", it, spec) for i, it in enumerate(items)]
+    for (sec, key), spec in TABLE_KEYS.items():
+        data[sec][key] = [_resolve_table(file, f"{sec}.{key}[{i}]", it, {k: (t, d) for k, (t, d) in spec.items()})
+                          for i, it in enumerate(data[sec][key])]
+
+    # materials
+    mats_raw = raw.get("materials", {})
+    if not isinstance(mats_raw, dict):
+        raise SceneError(file, "materials", mats_raw, "a table of material tables [materials.NAME]")
+    data["materials"] = {}
+    for name, m in mats_raw.items():
+        mat = _resolve_table(file, f"materials.{name}", m, MATERIAL_KEYS)
+        E = mat["youngs_modulus"]
+        for k, factor in (("pn", 10.0), ("pf", 10.0)):
+            if mat[k] is None:
+                mat[k] = factor * E
+        if mat["pt"] is None:
+            mat["pt"] = mat["pn"] / 10.0
+        data["materials"][name] = mat
+
+    _check_semantics(file, raw, data)
+    effects, inferred = _effects(file, raw, data)
+    data["effects"] = effects
+    return Scene(path=path, data=data, effects=effects, effects_inferred=inferred)
+
+
+def _check_semantics(file, raw, data):
+    g, t, fl = data["geometry"], data["time"], data["fluid"]
+    shapes = g["rectangles"] + g["polygons"]
+    if g["mesh_file"]:
+        mf = g["mesh_file"] if os.path.isabs(g["mesh_file"]) else os.path.join(os.path.dirname(os.path.abspath(file)), g["mesh_file"])
+        if not os.path.isfile(mf):
+            raise SceneError(file, "geometry.mesh_file", g["mesh_file"], f"an existing mesh file (looked for {mf})")
+        if not data["materials"]:
+            raise SceneError(file, "materials", {}, "at least one [materials.NAME] table")
+    else:
+        if not shapes:
+            raise SceneError(file, "geometry.rectangles", [], "at least one rectangle or polygon (or geometry.mesh_file)")
+        if g["mesh_size"] is None:
+            raise SceneError(file, "geometry.mesh_size", None, "a positive length in m (required when shapes are meshed)")
+    for i, s in enumerate(shapes):
+        kind = "rectangles" if i < len(g["rectangles"]) else "polygons"
+        j = i if kind == "rectangles" else i - len(g["rectangles"])
+        if s["material"] not in data["materials"]:
+            raise SceneError(file, f"geometry.{kind}[{j}].material", s["material"],
+                             f"a material defined under [materials] (have {sorted(data['materials'])})")
+        if kind == "rectangles" and (s["size"][0] <= 0 or s["size"][1] <= 0):
+            raise SceneError(file, f"geometry.rectangles[{j}].size", s["size"], "positive width and height")
+    bbox = _shapes_bbox(shapes)
+    for i, h in enumerate(g["holes"]):
+        if h["radius"] <= 0:
+            raise SceneError(file, f"geometry.holes[{i}].radius", h["radius"], "a positive radius")
+        if bbox and not _inside_bbox(h["center"], bbox):
+            raise SceneError(file, f"geometry.holes[{i}].center", h["center"], f"a point inside the domain {bbox}")
+    for i, c in enumerate(g["cracks"]):
+        if c["start"] == c["end"]:
+            raise SceneError(file, f"geometry.cracks[{i}]", c["start"], "a segment of non-zero length")
+        for end in ("start", "end"):
+            if bbox and not _inside_bbox(c[end], bbox, tol=1e-9):
+                raise SceneError(file, f"geometry.cracks[{i}].{end}", c[end], f"a point inside the domain {bbox}")
+    if g["structured"]:
+        if len(g["rectangles"]) != 1 or g["polygons"] or g["holes"]:
+            raise SceneError(file, "geometry.structured", True, "exactly one rectangle and no holes or polygons")
+
+    # materials named in model.joints
+    j = data["model"]["joints"]
+    if isinstance(j, str):
+        if j not in ("everywhere", "nowhere"):
+            raise SceneError(file, "model.joints", j, "'everywhere', 'nowhere' or a list of material names")
+    else:
+        for name in j:
+            if name not in data["materials"]:
+                raise SceneError(file, "model.joints", name, f"material names from [materials] (have {sorted(data['materials'])})")
+
+    if "fluid" in raw:
+        if fl["ares"] > fl["a0"]:
+            raise SceneError(file, "fluid.ares", fl["ares"], f"a value <= a0 = {fl['a0']}")
+        if fl["amax"] < fl["a0"]:
+            raise SceneError(file, "fluid.amax", fl["amax"], f"a value >= a0 = {fl['a0']}")
+        if fl["scheme"] == "steady" and not data["model"]["rigid"]:
+            raise SceneError(file, "fluid.scheme", "steady", "'explicit' unless model.rigid = true (the steady solve has no solid)")
+    if t["steps"] is None and t["end_time"] is None:
+        raise SceneError(file, "time.steps", None, "time.steps or time.end_time")
+    if t["steps"] is not None and t["end_time"] is not None:
+        raise SceneError(file, "time.end_time", t["end_time"], "only one of time.steps and time.end_time")
+
+    names = {b["name"] for b in data["boundaries"]} | _geometry_boundary_names(data)
+    for sec in ("mechanical_bc", "hydraulic_bc"):
+        for i, bc in enumerate(data[sec]):
+            if names is not None and bc["boundary"] not in names and not g["mesh_file"]:
+                raise SceneError(file, f"{sec}[{i}].boundary", bc["boundary"], f"a known boundary name (have {sorted(names)})")
+            if sec == "mechanical_bc":
+                need = {"fixed": None, "velocity": 2, "traction": 2, "pressure": 1}[bc["type"]]
+                if need and len(bc["value"]) != need:
+                    raise SceneError(file, f"{sec}[{i}].value", bc["value"], f"{need} number(s) for type '{bc['type']}'")
+                for c in bc["components"]:
+                    if c not in ("x", "y"):
+                        raise SceneError(file, f"{sec}[{i}].components", bc["components"], "a list of 'x' and/or 'y'")
+            if sec == "hydraulic_bc" and "fluid" not in raw:
+                raise SceneError(file, f"{sec}[{i}]", bc["boundary"], "a [fluid] section (hydraulic boundaries need a fluid)")
+    for i, b in enumerate(data["boundaries"]):
+        if len(b["box"]) != 4 or b["box"][0] > b["box"][2] or b["box"][1] > b["box"][3]:
+            raise SceneError(file, f"boundaries[{i}].box", b["box"], "[xmin, ymin, xmax, ymax] with xmin <= xmax, ymin <= ymax")
+    if data["time"]["dt"] == "auto" and data["model"]["rigid"] and "fluid" not in raw:
+        raise SceneError(file, "model.rigid", True, "a [fluid] section (a rigid scene without fluid has nothing to simulate)")
+
+
+def _geometry_boundary_names(data):
+    g = data["geometry"]
+    names = set()
+    for r in g["rectangles"]:
+        names |= {f"{r['name']}.{side}" for side in ("left", "right", "bottom", "top")}
+        if len(g["rectangles"]) + len(g["polygons"]) == 1:
+            names |= {"left", "right", "bottom", "top"}
+    for p in g["polygons"]:
+        names |= {f"{p['name']}.edge{i}" for i in range(len(p["points"]))}
+    names |= {h["name"] for h in g["holes"]} | {c["name"] for c in g["cracks"]}
+    names.add("all")
+    return names
+
+
+def _shapes_bbox(shapes):
+    xs, ys = [], []
+    for s in shapes:
+        if "corner" in s:
+            xs += [s["corner"][0], s["corner"][0] + s["size"][0]]
+            ys += [s["corner"][1], s["corner"][1] + s["size"][1]]
+        else:
+            xs += [p[0] for p in s["points"]]
+            ys += [p[1] for p in s["points"]]
+    return [min(xs), min(ys), max(xs), max(ys)] if xs else None
+
+
+def _inside_bbox(p, b, tol=0.0):
+    return b[0] - tol <= p[0] <= b[2] + tol and b[1] - tol <= p[1] <= b[3] + tol
+
+
+def _effects(file, raw, data):
+    """The physics the scene calls for: given by `effects = [...]`, or inferred from its content."""
+    has_fluid = "fluid" in raw
+    rigid = data["model"]["rigid"]
+    inferred = []
+    if not rigid:
+        inferred.append("elasticity")
+        inferred.append("cohesion")
+        if data["geometry"]["cracks"] or data["model"]["joints"] != "nowhere":
+            inferred.append("contact")
+        if any(v != 0 for v in data["model"]["gravity"]):
+            inferred.append("gravity")
+        if data["model"]["global_damping"] > 0 or any(m["damping_ratio"] > 0 for m in data["materials"].values()):
+            inferred.append("damping")
+        if data["mechanical_bc"] or any(data["in_situ_stress"][k] != 0 for k in ("sxx", "syy", "sxy")):
+            inferred.append("loads")
+    if has_fluid:
+        inferred.append("fluid_flow")
+        if not rigid:
+            inferred.append("coupling")
+    if "effects" not in raw:
+        return inferred, True
+    given = raw["effects"]
+    if not isinstance(given, list) or not all(isinstance(e, str) for e in given):
+        raise SceneError(file, "effects", given, f"a list of effect names from {list(EFFECTS)}")
+    for e in given:
+        if e not in EFFECTS:
+            raise SceneError(file, "effects", e, f"effect names from {list(EFFECTS)}")
+    if rigid and any(e in given for e in ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "coupling")):
+        raise SceneError(file, "effects", given, "no solid effects when model.rigid = true")
+    if ("fluid_flow" in given or "coupling" in given) and not has_fluid:
+        raise SceneError(file, "effects", given, "a [fluid] section for fluid effects")
+    if "coupling" in given and "elasticity" not in given:
+        raise SceneError(file, "effects", given, "'elasticity' with 'coupling'")
+    if not rigid and "elasticity" not in given:
+        raise SceneError(file, "effects", given, "'elasticity' in every non-rigid scene (or set model.rigid = true)")
+    return [e for e in EFFECTS if e in given], False
+
+
+# --- a small TOML writer for the resolved scene -------------------------------------------------------
+def _toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items() if x is not None) + "}"
+    raise TypeError(v)
+
+
+def dump_toml(data: dict) -> str:
+    """Serialise the resolved scene dict (sections of scalars, arrays and arrays of tables) to TOML."""
+    out = []
+    top = {k: v for k, v in data.items() if not isinstance(v, (dict, list)) or (isinstance(v, list) and not any(isinstance(x, dict) for x in v))}
+    for k, v in top.items():
+        out.append(f"{k} = {_toml_value(v)}")
+    for k, v in data.items():
+        if k in top:
+            continue
+        if isinstance(v, dict):
+            if k == "materials":
+                for name, m in v.items():
+                    out.append(f"\n[materials.{name}]")
+                    out += [f"{kk} = {_toml_value(vv)}" for kk, vv in m.items() if vv is not None]
+                continue
+            out.append(f"\n[{k}]")
+            for kk, vv in v.items():
+                if vv is None:
+                    continue
+                out.append(f"{kk} = {_toml_value(vv)}")
+        elif isinstance(v, list):
+            for item in v:
+                out.append(f"\n[[{k}]]")
+                out += [f"{kk} = {_toml_value(vv)}" for kk, vv in item.items() if vv is not None]
+    return "\n".join(out) + "\n"
+
+
+# --- documentation generated from the schema -----------------------------------------------------------
+def schema_markdown() -> str:
+    def rows(spec):
+        lines = ["| key | type | default | unit | meaning |", "|---|---|---|---|---|"]
+        for k, s in spec.items():
+            typ, default = s[0], s[1]
+            d = "required" if default is REQUIRED else ("—" if default is None else f"`{_toml_value(default)}`")
+            unit = s[3] if len(s) > 3 else ""
+            doc = s[4] if len(s) > 4 else ""
+            if len(s) > 2 and s[2] is not None:
+                doc += f" (must be {s[2][1]})"
+            lines.append(f"| `{k}` | {typ} | {d} | {unit} | {doc} |")
+        return "\n".join(lines)
+
+    parts = []
+    for sec, spec in SECTIONS.items():
+        parts.append(f"### `[{sec}]`\n\n{rows(spec)}\n")
+        for (s2, key), tspec in TABLE_KEYS.items():
+            if s2 == sec:
+                parts.append(f"#### `{sec}.{key}` entries\n\n" + rows({k: (t, d) for k, (t, d) in tspec.items()}) + "\n")
+    parts.append(f"### `[materials.NAME]`\n\n{rows(MATERIAL_KEYS)}\n")
+    for sec, spec in LIST_SECTIONS.items():
+        parts.append(f"### `[[{sec}]]`\n\n{rows(spec)}\n")
+    parts.append("### `effects`\n\nA top-level list drawn from " + ", ".join(f"`{e}`" for e in EFFECTS)
+                 + ". When omitted the effects are inferred (see above).\n")
+    return "\n".join(parts)
+
+
+if __name__ == "__main__":
+    print(schema_markdown())

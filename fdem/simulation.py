@@ -1,0 +1,291 @@
+"""The time loop: effects in the order of the paper's Fig. 8, stable-step control, fluid sub-cycling,
+monitors (energies, fluid mass balance) and guards (NaN/Inf, runaway velocity or pressure).
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from . import effects as fx
+from .errors import NumericalError, SceneError
+from .kernels import integrate
+from .mesh import build_mesh
+from .model import boundary_nodes, build_model
+from .scene import Scene
+
+SOLID_EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "coupling")
+
+
+class Simulation:
+    """Builds mesh, model and the enabled effects of a Scene; `run()` steps it; `fields()` gives arrays."""
+
+    def __init__(self, scene: Scene, check_dt=None):
+        self.scene = scene
+        t0 = time.perf_counter()
+        self.mesh = build_mesh(scene)
+        self.model = build_model(self.mesh, scene)
+        self.setup_s = 0.0
+        self.enabled = list(scene.effects)
+        self.solid = "elasticity" in self.enabled
+        self.step_count = 0
+        self.time = 0.0
+        self.damping_c = 0.0
+        self.work_external = 0.0
+        self.fluid_subcycles_fixed = scene["fluid"]["subcycles"] if "fluid_flow" in self.enabled else 0
+        self.pressure_limit = scene["fluid"]["bulk_modulus"]
+        self._effects = {}
+        m = self.model
+        if self.solid:
+            self.node_x = m.node_x0.copy()
+            self.node_v = np.zeros_like(self.node_x)
+            self.node_f = np.zeros_like(self.node_x)
+            self.node_fext = np.zeros_like(self.node_x)
+            self.node_fixed = np.zeros(self.node_x.shape, dtype=np.bool_)
+            self.node_vfix = np.zeros_like(self.node_x)
+            for bc in scene["mechanical_bc"]:
+                if bc["type"] in ("fixed", "velocity"):
+                    nodes = boundary_nodes(m, self.edges_named(bc["boundary"]))
+                    for c in bc["components"]:
+                        d = 0 if c == "x" else 1
+                        self.node_fixed[nodes, d] = True
+                        self.node_vfix[nodes, d] = 0.0 if bc["type"] == "fixed" else bc["value"][d]
+        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "fluid_flow", "coupling", "contact"]
+        for name in order:
+            if name in self.enabled:
+                cls = fx.EFFECT_CLASSES.get(name)
+                if cls is None:
+                    from .contact import Contact  # contact lives in its own module
+                    cls = Contact
+                self._effects[name] = cls(self)
+        self.vmax = float(self._effects["elasticity"].p_wave.max()) if self.solid else math.inf
+        self.dt_stable, self.dt_reason, self.dt_candidates = self._stable_dt()
+        tcfg = scene["time"]
+        check = tcfg.get("check_dt", True) if check_dt is None else check_dt
+        if tcfg["dt"] == "auto":
+            if not math.isfinite(self.dt_stable):
+                raise SceneError(scene.path, "time.dt", "auto", "a number: this scene has no stable-step estimate (no flow path and no solid)")
+            self.dt = tcfg["safety"] * self.dt_stable
+        else:
+            self.dt = float(tcfg["dt"])
+            if check and self.dt > self.dt_stable:
+                raise SceneError(scene.path, "time.dt", self.dt,
+                                 f"a step <= the stable step {self.dt_stable:.4g} s ({self.dt_reason}); use dt = \"auto\" "
+                                 f"or a value below it")
+        self.n_steps = tcfg["steps"] if tcfg["steps"] is not None else int(math.ceil(tcfg["end_time"] / self.dt))
+        self.fluid_scheme = scene["fluid"]["scheme"] if self.has("fluid_flow") else None
+        self.setup_s = time.perf_counter() - t0
+        self.stepping_s = 0.0
+        self.first_step_s = None
+        self.stop_reason = None
+        self.probes = self._probes()
+
+    # -- helpers ------------------------------------------------------------------------------------------
+    def has(self, name):
+        return name in self._effects
+
+    def effect(self, name):
+        return self._effects[name]
+
+    @property
+    def effects(self):
+        return list(self._effects.values())
+
+    def edges_named(self, name):
+        mesh = self.mesh
+        if name in mesh.boundary_edges:
+            return mesh.boundary_edges[name]
+        if name in mesh.crack_edges:
+            return mesh.crack_edges[name]
+        raise SceneError(self.scene.path, "boundary", name, f"a known boundary (have {sorted(mesh.boundary_edges) + sorted(mesh.crack_edges)})")
+
+    def _stable_dt(self):
+        cands = {}
+        for e in self.effects:
+            f = getattr(e, "stable_dt", None)
+            if f is None:
+                continue
+            r = f(self)
+            if r is not None:
+                cands[e.name] = r
+        solid = {k: v for k, v in cands.items() if k != "fluid_flow"}
+        use = solid if self.solid else cands   # a deforming scene sub-cycles the fluid instead
+        if not use:
+            return math.inf, "none", cands
+        k = min(use, key=lambda k: use[k][0])
+        return use[k][0], use[k][1], cands
+
+    def _probes(self):
+        out = []
+        for pr in self.scene["output"]["probes"]:
+            if self.has("fluid_flow"):
+                fl = self.effect("fluid_flow")
+                pts = self.mesh.points[fl.vertex]
+                n = int(np.argmin(np.linalg.norm(pts - np.asarray(pr["point"]), axis=1)))
+                out.append((pr["name"], n))
+        return out
+
+    def joints_broken(self, js):
+        if self.has("fluid_flow"):
+            fl = self.effect("fluid_flow")
+            edges = self.model.joint_edge[js]
+            pos = np.searchsorted(fl.crack_edge, edges)
+            ok = (pos < len(fl.crack_edge)) & (fl.crack_edge[np.minimum(pos, len(fl.crack_edge) - 1)] == edges)
+            if ok.any():
+                fl.on_cracks(self, pos[ok])
+
+    # -- one step (Fig. 8) ---------------------------------------------------------------------------------
+    def step(self):
+        dt = self.dt
+        if self.solid:
+            self.node_f[:] = 0.0
+            self.node_fext[:] = 0.0
+            for name in ("elasticity", "cohesion", "gravity", "loads"):
+                if name in self._effects:
+                    self._effects[name].solid_forces(self)
+            if "fluid_flow" in self._effects:
+                self._effects["fluid_flow"].fluid_advance(self, dt)
+            if "coupling" in self._effects:
+                self._effects["coupling"].coupling_forces(self)
+            if "contact" in self._effects:
+                self._effects["contact"].solid_forces(self)
+            self.node_f += self.node_fext
+            self.work_external += integrate.central_difference(self.node_x, self.node_v, self.node_f, self.node_fext,
+                                                               self.model.node_mass, self.node_fixed, self.node_vfix,
+                                                               dt, self.damping_c)
+            bad = integrate.find_bad_node(self.node_x, self.node_v, self.vmax)
+            if bad >= 0:
+                self._solid_diagnostic(bad)
+        else:
+            self._effects["fluid_flow"].fluid_advance(self, dt)
+        self.step_count += 1
+        self.time += dt
+
+    def _solid_diagnostic(self, n):
+        x, v = self.node_x[n], self.node_v[n]
+        tri = n // 3
+        what = "non-finite position or velocity" if not (np.isfinite(x).all() and np.isfinite(v).all()) else \
+            f"speed {np.hypot(*v):.4g} m/s above the P-wave speed {self.vmax:.4g} m/s"
+        causes = []
+        if self.dt > self.dt_stable:
+            causes.append(f"dt = {self.dt:.3e} s above the stable step {self.dt_stable:.3e} s ({self.dt_reason})")
+        if "cohesion" in self.dt_candidates:
+            causes.append(f"dt above the stable step of joint penalty pf ({self.dt_candidates['cohesion'][0]:.3e} s)")
+        causes.append("loads or fluid pressure too large for the mesh")
+        raise NumericalError(f"step {self.step_count}: node {n} (triangle {tri}, vertex {int(self.model.node_vertex[n])}) has {what}; "
+                             f"likely cause: {causes[0]}", step=self.step_count, entity=f"node {n}", cause=causes[0])
+
+    # -- monitors ---------------------------------------------------------------------------------------------
+    def monitors(self):
+        row = {"step": self.step_count, "time": self.time}
+        if self.solid:
+            row["kinetic_energy"] = integrate.kinetic_energy(self.node_v, self.model.node_mass)
+        for e in self.effects:
+            f = getattr(e, "energies", None)
+            if f is not None:
+                row.update(f(self))
+        if self.solid:
+            row["external_work"] = self.work_external
+            stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0)
+            row["energy_balance_error"] = (self.work_external - stored) / max(abs(self.work_external), abs(stored), 1e-300)
+        if self.probes:
+            p = self.effect("fluid_flow").p
+            for name, n in self.probes:
+                row[f"p_{name}"] = float(p[n])
+        return row
+
+    def fields(self):
+        """Arrays of the current state: node_x, node_v, displacement, and every effect's fields."""
+        out = {}
+        if self.solid:
+            out.update(node_x=self.node_x, node_v=self.node_v, displacement=self.node_x - self.model.node_x0)
+        for e in self.effects:
+            f = getattr(e, "fields", None)
+            if f is not None:
+                out.update(f(self))
+        return out
+
+    # -- the loop ------------------------------------------------------------------------------------------------
+    def run(self, steps=None, writer=None, progress=False):
+        """Advance `steps` steps (default: the scene's), writing frames and history every output interval."""
+        n = self.n_steps if steps is None else int(steps)
+        interval = self.scene["output"]["interval"]
+        steady_tol = self.scene["time"]["stop_at_steady"]
+        if self.fluid_scheme == "steady":
+            from .steady import solve_steady
+            t0 = time.perf_counter()
+            self.steady_result = solve_steady(self)
+            self.stepping_s = time.perf_counter() - t0
+            if writer:
+                writer.history(self.monitors())
+                writer.frame(self)
+            self.stop_reason = "steady solve converged"
+            return self
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=n, unit="step", mininterval=0.5)
+        if writer and self.step_count == 0:
+            writer.history(self.monitors())
+            writer.frame(self)
+        try:
+            for i in range(n):
+                t0 = time.perf_counter()
+                self.step()
+                dt_wall = time.perf_counter() - t0
+                if self.first_step_s is None:
+                    self.first_step_s = dt_wall   # holds the JIT compile (or cache load)
+                else:
+                    self.stepping_s += dt_wall
+                if bar is not None:
+                    bar.update(1)
+                last = i == n - 1
+                if self.step_count % interval == 0 or last:
+                    row = self.monitors()
+                    if writer:
+                        writer.history(row)
+                        writer.frame(self)
+                    if self.has("fluid_flow"):
+                        err = row.get("fluid_mass_error", 0.0)
+                        if abs(err) > 1e-9:
+                            raise NumericalError(f"step {self.step_count}: fluid mass balance error {err:.3e} > 1e-9; "
+                                                 f"likely cause: a saturation clamp or a flux into a node outside the network",
+                                                 step=self.step_count, entity="fluid network", cause="mass imbalance")
+                    if steady_tol > 0 and self.has("fluid_flow"):
+                        fl = self.effect("fluid_flow")
+                        q_in, q_out = self.flux_rates()
+                        if q_in > 0 and abs(q_in - q_out) / q_in < steady_tol:
+                            self.stop_reason = f"steady state: |inflow - outflow| / inflow < {steady_tol}"
+                            break
+            else:
+                self.stop_reason = self.stop_reason or "completed"
+        finally:
+            if bar is not None:
+                bar.close()
+        return self
+
+    def flux_rates(self):
+        """Current boundary inflow and outflow rates (m^2/s) of the fluid network."""
+        fl = self.effect("fluid_flow")
+        held = fl.in_network & (fl.bc_kind > 0)
+        q = -fl.Q[held]   # what the boundary nodes pass on (positive: into the network)
+        return float(q[q > 0].sum() + fl.inject.sum()), float(-q[q < 0].sum())
+
+    def counts(self):
+        m = self.model
+        c = {"vertices": len(self.mesh.points), "triangles": m.n_triangles, "nodes": m.n_nodes if self.solid else 0,
+             "edges": len(m.edge_vertices), "internal_edges": int(m.edge_internal.sum()), "joints": m.n_joints,
+             "breakable_joints": int(m.joint_breakable.sum()) if m.joint_breakable is not None else 0,
+             "preset_crack_edges": int(m.edge_preset.sum()), "min_angle_deg": self.mesh.min_angle_deg}
+        if self.has("fluid_flow"):
+            fl = self.effect("fluid_flow")
+            c.update(fluid_nodes=len(fl.p), crack_elements=len(fl.crack_edge))
+        return c
+
+    def elements(self):
+        """Elements per step for cost figures: triangles + joints (solid) + crack elements (fluid)."""
+        n = (self.model.n_triangles + self.model.n_joints) if self.solid else 0
+        if self.has("fluid_flow"):
+            n += len(self.effect("fluid_flow").crack_edge)
+        return n
