@@ -58,7 +58,7 @@ def scene_info(path):
     from .simulation import Simulation
 
     scene = load_scene(path)
-    sim = Simulation(scene, check_dt=False)
+    sim = Simulation(scene)
     return {"scene": os.path.abspath(path), "name": scene["scene"]["name"], "counts": sim.counts(),
             "effects": list(sim._effects), "effects_inferred": scene.effects_inferred,
             "dt_stable": sim.dt_stable, "dt_limited_by": sim.dt_reason, "dt": sim.dt, "steps": sim.n_steps,

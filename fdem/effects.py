@@ -99,21 +99,16 @@ class Cohesion(Effect):
         zint = SOFTENING_INTEGRAL
         op = 2 * self.ft * self.h / self.pf
         sp = 2 * self.c * self.h / self.pf
-        # the whole curve is counted: (2/3) f p_peak (pre-peak) + f (r - peak) * int z = G
-        self.dopen = (GI - 2.0 / 3.0 * self.ft * op) / (zint * self.ft)
-        self.dslip = (GII - 2.0 / 3.0 * self.c * sp) / (zint * self.c)
-        bad = np.flatnonzero(m.joint_breakable & ((self.dopen <= 0) | (self.dslip <= 0)))
-        if len(bad):
-            j = int(bad[0])
-            raise NumericalError(
-                f"joint {j}: fracture energy too small for its pre-peak curve (GI = {GI[j]:.3g} J/m^2 needs > "
-                f"{2 / 3 * self.ft[j] * op[j]:.3g}); raise pf or GI, or refine", entity=f"joint {j}",
-                cause="GI below the pre-peak elastic energy")
+        # GI and GII are the energies of the softening branch only (Y-Geo's convention, DESIGN 7):
+        # f (r - peak) int z = G; the pre-peak penalty energy (2/3) f peak is elastic and not counted
+        self.dopen = GI / (zint * self.ft)
+        self.dslip = GII / (zint * self.c)
         self.broken = m.joint_preset.copy()
         self.damage = np.zeros((nj, 2))
         self.damage[self.broken] = 1.0
         self.state = np.zeros((nj, 2, 4))
         self.work = np.zeros(nj)
+        self.soft_work = np.zeros(nj)
         self.newly = np.zeros(nj, dtype=np.bool_)
         self.force = np.zeros((nj, 4, 2))
         self.events = []   # (step, joint, mode, x, y)
@@ -122,7 +117,7 @@ class Cohesion(Effect):
         m = sim.model
         nb = joints.joint_forces(sim.node_x, m.joint_nodes, self.h, self.ft, self.c, self.tanphi, self.pf, self.dopen,
                                  self.dslip, m.joint_breakable, self.broken, self.damage, self.state, self.work,
-                                 self.newly, self.force)
+                                 self.soft_work, self.newly, self.force)
         joints.gather_slots(m.node_joint_ptr, m.node_joint_slot, self.force.reshape(-1, 2), sim.node_f)
         if nb:
             js = np.flatnonzero(self.newly)
@@ -146,7 +141,7 @@ class Cohesion(Effect):
         return float(2.0 / np.sqrt(w2[n])), f"joint penalty pf = {self.pf.max():.3g} Pa with triangle stiffness at node {n}"
 
     def energies(self, sim):
-        return {"joint_work": float(self.work.sum()), "fracture_dissipated": float(self.work[self.broken & ~sim.model.joint_preset].sum()),
+        return {"joint_work": float(self.work.sum()), "fracture_dissipated": float(self.soft_work.sum()),
                 "broken_joints": int((self.broken & ~sim.model.joint_preset).sum())}
 
     def fields(self, sim):

@@ -135,6 +135,7 @@ def _gmsh(scene, mats):
         for s in g["rectangles"] + g["polygons"]:
             if s["mesh_size"]:
                 fields.append(_box_field(gmsh, s, h))
+        fields = [f for f in fields if f is not None]
         if fields:
             fmin = gmsh.model.mesh.field.add("Min")
             gmsh.model.mesh.field.setNumbers(fmin, "FieldsList", fields)
@@ -169,22 +170,46 @@ def _gmsh(scene, mats):
     return Mesh(points, tris, tri_mat, mats)
 
 
-def _refine_circle(gmsh, hole, h):
-    f = gmsh.model.mesh.field.add("MathEval")
-    cx, cy, r, hs = hole["center"][0], hole["center"][1], hole["radius"], hole["mesh_size"]
-    # grows linearly from hs at the wall to h
-    gmsh.model.mesh.field.setString(f, "F", f"Min({h}, {hs} + 0.5*Max(0, Sqrt((x-{cx})^2+(y-{cy})^2) - {r}))")
+def _curves_where(gmsh, test):
+    """Tags of model curves whose parametric midpoint satisfies test(x, y)."""
+    tags = []
+    for dim, tag in gmsh.model.getEntities(1):
+        lo, hi = gmsh.model.getParametrizationBounds(1, tag)
+        x, y, _ = gmsh.model.getValue(1, tag, [0.5 * (lo[0] + hi[0])])
+        if test(x, y):
+            tags.append(tag)
+    return tags
+
+
+def _threshold(gmsh, curves, hs, h):
+    """Size hs on the curves growing linearly (slope 1/2) to h: Distance + Threshold fields."""
+    d = gmsh.model.mesh.field.add("Distance")
+    gmsh.model.mesh.field.setNumbers(d, "CurvesList", curves)
+    gmsh.model.mesh.field.setNumber(d, "Sampling", 200)
+    f = gmsh.model.mesh.field.add("Threshold")
+    gmsh.model.mesh.field.setNumber(f, "InField", d)
+    gmsh.model.mesh.field.setNumber(f, "SizeMin", hs)
+    gmsh.model.mesh.field.setNumber(f, "SizeMax", h)
+    gmsh.model.mesh.field.setNumber(f, "DistMin", 0.0)
+    gmsh.model.mesh.field.setNumber(f, "DistMax", 2.0 * (h - hs))
     return f
+
+
+def _refine_circle(gmsh, hole, h):
+    cx, cy, r = hole["center"][0], hole["center"][1], hole["radius"]
+    curves = _curves_where(gmsh, lambda x, y: abs(math.hypot(x - cx, y - cy) - r) < 1e-6 * max(r, 1.0))
+    return _threshold(gmsh, curves, hole["mesh_size"], h) if curves else None
 
 
 def _refine_segment(gmsh, crack, h):
-    (x0, y0), (x1, y1), hs = crack["start"], crack["end"], crack["mesh_size"]
-    L2 = (x1 - x0) ** 2 + (y1 - y0) ** 2
-    t = f"Max(0, Min(1, ((x-{x0})*({x1 - x0}) + (y-{y0})*({y1 - y0}))/{L2}))"
-    d = f"Sqrt((x-({x0}+{t}*{x1 - x0}))^2 + (y-({y0}+{t}*{y1 - y0}))^2)"
-    f = gmsh.model.mesh.field.add("MathEval")
-    gmsh.model.mesh.field.setString(f, "F", f"Min({h}, {hs} + 0.5*{d})")
-    return f
+    a, b = np.asarray(crack["start"]), np.asarray(crack["end"])
+    L = float(np.linalg.norm(b - a))
+    tol = 1e-6 * L
+
+    def on(x, y):
+        return bool(_on_segment(np.array([[x, y]]), a, b, tol)[0])
+    curves = _curves_where(gmsh, on)
+    return _threshold(gmsh, curves, crack["mesh_size"], h) if curves else None
 
 
 def _box_field(gmsh, shape, h):

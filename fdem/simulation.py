@@ -127,6 +127,8 @@ class Simulation:
         return out
 
     def joints_broken(self, js):
+        if self.has("contact"):
+            self.effect("contact").activate_joints(self, js)
         if self.has("fluid_flow"):
             fl = self.effect("fluid_flow")
             edges = self.model.joint_edge[js]

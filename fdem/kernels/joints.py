@@ -37,8 +37,10 @@ def softening_integral(n=200001):
 
 @njit(parallel=True, cache=True)
 def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, joint_pf, joint_dopen, joint_dslip,
-                 joint_breakable, joint_broken, joint_damage, joint_state, joint_work, joint_newly_broken, joint_force):
-    """Per-joint slot forces (nj,4,2) N/m; updates damage (nj,2), state (nj,2,4)=[o,s,sig,tau], work (nj,) J/m.
+                 joint_breakable, joint_broken, joint_damage, joint_state, joint_work, joint_soft_work,
+                 joint_newly_broken, joint_force):
+    """Per-joint slot forces (nj,4,2) N/m; updates damage (nj,2), state (nj,2,4)=[o,s,sig,tau], work (nj,) J/m
+    and the work done on the softening branch (nj,) J/m (the energy dissipated in fracture).
 
     Returns the number of joints that broke in this call; those are flagged in joint_newly_broken.
     """
@@ -111,7 +113,10 @@ def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, 
             # work done on the joint (trapezoidal in the increments): J/m
             o_old, s_old = joint_state[j, k, 0], joint_state[j, k, 1]
             sig_old, tau_old = joint_state[j, k, 2], joint_state[j, k, 3]
-            joint_work[j] += 0.5 * L * 0.5 * ((sig + sig_old) * (o - o_old) + (tau + tau_old) * (sl - s_old))
+            dw = 0.5 * L * 0.5 * ((sig + sig_old) * (o - o_old) + (tau + tau_old) * (sl - s_old))
+            joint_work[j] += dw
+            if joint_damage[j, k] > 0.0:
+                joint_soft_work[j] += dw
             joint_state[j, k, 0] = o
             joint_state[j, k, 1] = sl
             joint_state[j, k, 2] = sig

@@ -1,0 +1,89 @@
+"""The contact effect: which triangles can touch, the broad phase each step, pair forces and the gather.
+
+Contact is active only where it can occur: triangles with a vertex on a pre-set crack or a broken
+joint, and the outer boundary triangles when the scene holds more than one body. Pairs bonded by an
+intact joint never enter it.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from .effects import Effect, _material_array
+from .kernels import contact as ck
+from .kernels.joints import gather_slots
+
+
+class Contact(Effect):
+    name = "contact"
+
+    def __init__(self, sim):
+        m = sim.model
+        nt = m.n_triangles
+        self.pn_tri = _material_array(sim, "pn")
+        # neighbours across each local edge, and whether an intact joint bonds them
+        tris = sim.mesh.triangles
+        self.neighbors = -np.ones((nt, 3), dtype=np.int64)
+        self.neighbor_joint = -np.ones((nt, 3), dtype=np.int64)
+        edge_index = {tuple(e): i for i, e in enumerate(m.edge_vertices)}
+        for t in range(nt):
+            for k in range(3):
+                a, b = tris[t, k], tris[t, (k + 1) % 3]
+                e = edge_index[(min(a, b), max(a, b))]
+                other = m.edge_tris[e, 1] if m.edge_tris[e, 0] == t else m.edge_tris[e, 0]
+                self.neighbors[t, k] = other
+                self.neighbor_joint[t, k] = m.edge_joint[e] if m.edge_joint is not None else -1
+        self.cell = 1.01 * float(np.max(np.ptp(m.node_x0[m.tri_nodes], axis=1)))
+        # bodies: triangles connected through internal edges
+        A, B = m.edge_tris[m.edge_internal, 0], m.edge_tris[m.edge_internal, 1]
+        g = coo_matrix((np.ones(len(A)), (A, B)), shape=(nt, nt))
+        self.n_bodies = int(connected_components(g, directed=False)[0])
+        self.active = np.zeros(nt, dtype=np.bool_)
+        if self.n_bodies > 1:
+            self.active |= (self.neighbors < 0).any(axis=1)
+        self.vertex_tris = [[] for _ in range(len(sim.mesh.points))]
+        for t in range(nt):
+            for v in tris[t]:
+                self.vertex_tris[v].append(t)
+        coh = sim.effect("cohesion") if sim.has("cohesion") else None
+        broken = coh.broken if coh is not None else m.joint_preset
+        self.activate_joints(sim, np.flatnonzero(broken))
+        self.pairs = np.zeros((0, 2), dtype=np.int64)
+        self.max_pairs = 0
+
+    def activate_joints(self, sim, js):
+        m = sim.model
+        for j in js:
+            for v in m.edge_vertices[m.joint_edge[j]]:
+                self.active[self.vertex_tris[v]] = True
+
+    def bonded(self, sim):
+        coh = sim.effect("cohesion") if sim.has("cohesion") else None
+        broken = coh.broken if coh is not None else sim.model.joint_preset
+        nj = self.neighbor_joint
+        return (nj >= 0) & ~broken[np.maximum(nj, 0)]
+
+    def solid_forces(self, sim):
+        m = sim.model
+        self.pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell)
+        self.max_pairs = max(self.max_pairs, len(self.pairs))
+        if len(self.pairs) == 0:
+            return
+        pn = 0.5 * (self.pn_tri[self.pairs[:, 0]] + self.pn_tri[self.pairs[:, 1]])
+        force = np.zeros((len(self.pairs), 6, 2))
+        ck.pair_forces(sim.node_x, m.tri_nodes, self.pairs, pn, force)
+        ptr, slots = ck.slot_csr(self.pairs, m.tri_nodes, m.n_nodes)
+        gather_slots(ptr, slots, force.reshape(-1, 2), sim.node_f)
+
+    def stable_dt(self, sim):
+        m = sim.model
+        # a penetrating edge sees a stiffness of about pn L / h on a node of mass m
+        k = self.pn_tri * np.max(np.ptp(m.node_x0[m.tri_nodes], axis=1), axis=1) / m.tri_h
+        mass = m.node_mass[m.tri_nodes[:, 0]]
+        w2 = 2.0 * k / mass
+        t = int(np.argmax(w2))
+        return float(2.0 / np.sqrt(w2[t])), f"contact penalty pn = {self.pn_tri[t]:.3g} Pa on triangle {t}"
+
+    def energies(self, sim):
+        return {"contact_pairs": len(self.pairs), "active_contact_triangles": int(self.active.sum())}

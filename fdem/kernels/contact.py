@@ -1,0 +1,206 @@
+"""Contact between triangles: a cell-grid broad phase (linear in the number of triangles) and the
+potential contact force of Munjiza & Andrews (2000), frictionless normal part.
+
+Potential of a triangle: phi = 1 at its centroid, 0 on its edges, linear on each of the three
+sub-triangles (edge + centroid). For a pair (c, t) the force on c is pn * integral over the edges of c
+inside t of phi_t along -n_c (n_c the outward normal of c's edge), and the same with c and t swapped;
+reactions go to the other triangle's nodes by barycentric weights, so momentum is conserved exactly.
+"""
+import math
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonded, cell):
+    """Candidate pairs (k,2) of active triangles whose bounding boxes overlap, excluding pairs bonded by intact joints."""
+    nt = tri_nodes.shape[0]
+    xmin, ymin = np.inf, np.inf
+    xmax, ymax = -np.inf, -np.inf
+    bb = np.empty((nt, 4))
+    for t in range(nt):
+        if not tri_active[t]:
+            continue
+        a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+        bb[t, 0] = min(node_x[a, 0], node_x[b, 0], node_x[c, 0])
+        bb[t, 1] = min(node_x[a, 1], node_x[b, 1], node_x[c, 1])
+        bb[t, 2] = max(node_x[a, 0], node_x[b, 0], node_x[c, 0])
+        bb[t, 3] = max(node_x[a, 1], node_x[b, 1], node_x[c, 1])
+        xmin = min(xmin, bb[t, 0])
+        ymin = min(ymin, bb[t, 1])
+        xmax = max(xmax, bb[t, 2])
+        ymax = max(ymax, bb[t, 3])
+    if not np.isfinite(xmin):
+        return np.zeros((0, 2), dtype=np.int64)
+    nx = int((xmax - xmin) / cell) + 1
+    ny = int((ymax - ymin) / cell) + 1
+    # counting sort of active triangles into cells by their bounding-box lower corner
+    head = np.zeros(nx * ny + 1, dtype=np.int64)
+    cid = -np.ones(nt, dtype=np.int64)
+    for t in range(nt):
+        if tri_active[t]:
+            i = int((bb[t, 0] - xmin) / cell)
+            j = int((bb[t, 1] - ymin) / cell)
+            cid[t] = j * nx + i
+            head[cid[t] + 1] += 1
+    for k in range(nx * ny):
+        head[k + 1] += head[k]
+    fill = head[:-1].copy()
+    items = np.empty(head[-1], dtype=np.int64)
+    for t in range(nt):
+        if cid[t] >= 0:
+            items[fill[cid[t]]] = t
+            fill[cid[t]] += 1
+    cap = 16 * max(1, head[-1])
+    pairs = np.empty((cap, 2), dtype=np.int64)
+    npairs = 0
+    for t in range(nt):
+        if cid[t] < 0:
+            continue
+        i0 = cid[t] % nx
+        j0 = cid[t] // nx
+        for dj in range(-1, 2):
+            j = j0 + dj
+            if j < 0 or j >= ny:
+                continue
+            for di in range(-1, 2):
+                i = i0 + di
+                if i < 0 or i >= nx:
+                    continue
+                c = j * nx + i
+                for k in range(head[c], head[c + 1]):
+                    u = items[k]
+                    if u <= t:
+                        continue
+                    if bb[u, 0] > bb[t, 2] or bb[t, 0] > bb[u, 2] or bb[u, 1] > bb[t, 3] or bb[t, 1] > bb[u, 3]:
+                        continue
+                    bonded = False
+                    for e in range(3):
+                        if tri_neighbors[t, e] == u and tri_neighbor_bonded[t, e]:
+                            bonded = True
+                    if bonded:
+                        continue
+                    if npairs == cap:
+                        new = np.empty((2 * cap, 2), dtype=np.int64)
+                        new[:cap] = pairs
+                        pairs = new
+                        cap *= 2
+                    pairs[npairs, 0] = t
+                    pairs[npairs, 1] = u
+                    npairs += 1
+    return pairs[:npairs].copy()
+
+
+@njit(cache=True)
+def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot):
+    """Force of target t's potential on the edges of contactor c; adds to out[oc+k] (c's nodes) and out[ot+k] (t's)."""
+    P = np.empty((3, 2))
+    for k in range(3):
+        P[k, 0] = node_x[tri_nodes[t, k], 0]
+        P[k, 1] = node_x[tri_nodes[t, k], 1]
+    cx = (P[0, 0] + P[1, 0] + P[2, 0]) / 3.0
+    cy = (P[0, 1] + P[1, 1] + P[2, 1]) / 3.0
+    area2 = (P[1, 0] - P[0, 0]) * (P[2, 1] - P[0, 1]) - (P[2, 0] - P[0, 0]) * (P[1, 1] - P[0, 1])
+    for e in range(3):
+        a = tri_nodes[c, e]
+        b = tri_nodes[c, (e + 1) % 3]
+        ax, ay = node_x[a, 0], node_x[a, 1]
+        bx, by = node_x[b, 0], node_x[b, 1]
+        ex, ey = bx - ax, by - ay
+        L = math.sqrt(ex * ex + ey * ey)
+        if L == 0.0:
+            continue
+        nx, ny = ey / L, -ex / L   # outward normal of the contactor's CCW edge
+        for k in range(3):
+            # sub-triangle k: target edge P_k -> P_k+1 and the centroid; clip the segment a->b to it
+            p0x, p0y = P[k, 0], P[k, 1]
+            p1x, p1y = P[(k + 1) % 3, 0], P[(k + 1) % 3, 1]
+            s0, s1 = 0.0, 1.0
+            ok = True
+            vx = np.array([p0x, p1x, cx])
+            vy = np.array([p0y, p1y, cy])
+            for m in range(3):
+                qx, qy = vx[m], vy[m]
+                rx, ry = vx[(m + 1) % 3], vy[(m + 1) % 3]
+                # inside when cross(r - q, x - q) >= 0 (CCW sub-triangle)
+                fa = (rx - qx) * (ay - qy) - (ry - qy) * (ax - qx)
+                fb = (rx - qx) * (by - qy) - (ry - qy) * (bx - qx)
+                if fa < 0.0 and fb < 0.0:
+                    ok = False
+                    break
+                if fa < 0.0 or fb < 0.0:
+                    s = fa / (fa - fb)
+                    if fa < 0.0:
+                        s0 = max(s0, s)
+                    else:
+                        s1 = min(s1, s)
+            if not ok or s1 <= s0:
+                continue
+            # phi is linear in the sub-triangle: distance to the target edge over the centroid's distance
+            hden = (p1x - p0x) * (cy - p0y) - (p1y - p0y) * (cx - p0x)
+            if hden <= 0.0:
+                continue
+            xa, ya = ax + s0 * ex, ay + s0 * ey
+            xb, yb = ax + s1 * ex, ay + s1 * ey
+            phia = ((p1x - p0x) * (ya - p0y) - (p1y - p0y) * (xa - p0x)) / hden
+            phib = ((p1x - p0x) * (yb - p0y) - (p1y - p0y) * (xb - p0x)) / hden
+            if phia < 0.0:
+                phia = 0.0
+            if phib < 0.0:
+                phib = 0.0
+            seg = (s1 - s0) * L
+            I = 0.5 * (phia + phib) * seg
+            if I <= 0.0:
+                continue
+            # centroid of the trapezoid phi(s) along the clipped part
+            w = (phia + 2.0 * phib) / (3.0 * (phia + phib))
+            sc = s0 + (s1 - s0) * w
+            fx, fy = -pn * I * nx, -pn * I * ny
+            out[oc + e, 0] += (1.0 - sc) * fx
+            out[oc + e, 1] += (1.0 - sc) * fy
+            out[oc + (e + 1) % 3, 0] += sc * fx
+            out[oc + (e + 1) % 3, 1] += sc * fy
+            # reaction on the target by barycentric coordinates of the application point
+            qx, qy = ax + sc * ex, ay + sc * ey
+            l1 = ((P[2, 0] - P[1, 0]) * (qy - P[1, 1]) - (P[2, 1] - P[1, 1]) * (qx - P[1, 0])) / area2
+            l2 = ((P[0, 0] - P[2, 0]) * (qy - P[2, 1]) - (P[0, 1] - P[2, 1]) * (qx - P[2, 0])) / area2
+            l3 = 1.0 - l1 - l2
+            out[ot + 0, 0] -= l1 * fx
+            out[ot + 0, 1] -= l1 * fy
+            out[ot + 1, 0] -= l2 * fx
+            out[ot + 1, 1] -= l2 * fy
+            out[ot + 2, 0] -= l3 * fx
+            out[ot + 2, 1] -= l3 * fy
+
+
+@njit(parallel=True, cache=True)
+def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force):
+    """Slot forces (npairs, 6, 2) N/m: slots 0-2 the nodes of pairs[:,0], 3-5 those of pairs[:,1]."""
+    for p in prange(pairs.shape[0]):
+        for s in range(6):
+            pair_force[p, s, 0] = 0.0
+            pair_force[p, s, 1] = 0.0
+        c, t = pairs[p, 0], pairs[p, 1]
+        _one_way(node_x, tri_nodes, c, t, pair_pn[p], pair_force[p], 0, 3)
+        _one_way(node_x, tri_nodes, t, c, pair_pn[p], pair_force[p], 3, 0)
+
+
+@njit(cache=True)
+def slot_csr(pairs, tri_nodes, n_nodes):
+    """CSR (ptr (nn+1,), slots) of contact force slots p*6+s per node, for a race-free gather."""
+    ptr = np.zeros(n_nodes + 1, dtype=np.int64)
+    for p in range(pairs.shape[0]):
+        for s in range(6):
+            n = tri_nodes[pairs[p, s // 3], s % 3]
+            ptr[n + 1] += 1
+    for n in range(n_nodes):
+        ptr[n + 1] += ptr[n]
+    fill = ptr[:-1].copy()
+    slots = np.empty(ptr[-1], dtype=np.int64)
+    for p in range(pairs.shape[0]):
+        for s in range(6):
+            n = tri_nodes[pairs[p, s // 3], s % 3]
+            slots[fill[n]] = p * 6 + s
+            fill[n] += 1
+    return ptr, slots

@@ -1,0 +1,26 @@
+"""Every scene in tests/bad_scenes/ must be refused with exit code 2, a message naming the key, no traceback."""
+import glob
+import os
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+BAD = sorted(glob.glob(os.path.join(HERE, "..", "bad_scenes", "*.toml")))
+
+
+def test_there_are_at_least_20_bad_scenes():
+    assert len(BAD) >= 20
+
+
+@pytest.mark.parametrize("path", BAD, ids=[os.path.basename(p) for p in BAD])
+def test_bad_scene_is_refused_clearly(path):
+    expect = open(path).readline().split("expect:", 1)[1].strip()
+    for cmd in (["info", path], ["run", path, "--out", os.path.join(os.path.dirname(path), "..", "..", "runs", "bad")]):
+        r = subprocess.run([sys.executable, "-m", "fdem.cli", *cmd], capture_output=True, text=True, timeout=120)
+        out = r.stdout + r.stderr
+        assert r.returncode == 2, out
+        assert expect in out, out
+        assert "Traceback" not in out
+        assert os.path.basename(path) in out   # the message names the file

@@ -1,0 +1,110 @@
+"""Invariants of the FDEM model built from a mesh."""
+import numpy as np
+import pytest
+
+from fdem.kernels.joints import gather_slots
+from fdem.mesh import build_mesh, signed_areas
+from fdem.model import build_model
+from tests.conftest import scene_from_text
+
+SCENE = """
+[geometry]
+mesh_size = 0.1
+rectangles = [{ name = "a", corner = [0.0, 0.0], size = [1.0, 0.5], material = "soft" },
+              { name = "b", corner = [1.0, 0.0], size = [0.5, 0.5], material = "hard" }]
+holes = [{ name = "hole", center = [0.5, 0.25], radius = 0.08, mesh_size = 0.03 }]
+cracks = [{ name = "c", start = [1.1, 0.1], end = [1.4, 0.4] }]
+[materials.soft]
+density = 2000.0
+youngs_modulus = 1e9
+poisson_ratio = 0.2
+[materials.hard]
+density = 3000.0
+youngs_modulus = 1e11
+poisson_ratio = 0.3
+breakable = false
+[time]
+steps = 1
+"""
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    scene = scene_from_text(tmp_path_factory.mktemp("m"), SCENE)
+    mesh = build_mesh(scene)
+    return scene, mesh, build_model(mesh, scene)
+
+
+def test_triangles_have_positive_area(built):
+    _, mesh, model = built
+    assert (signed_areas(mesh.points, mesh.triangles) > 0).all()
+    assert (model.tri_area0 > 0).all()
+
+
+def test_every_triangle_owns_three_nodes(built):
+    _, _, model = built
+    assert model.n_nodes == 3 * model.n_triangles
+    assert len(np.unique(model.tri_nodes)) == model.n_nodes
+
+
+def test_joint_nodes_coincide_pairwise(built):
+    _, _, model = built
+    jn = model.joint_nodes
+    x = model.node_x0
+    assert np.array_equal(x[jn[:, 0]], x[jn[:, 2]])
+    assert np.array_equal(x[jn[:, 1]], x[jn[:, 3]])
+    assert (model.node_vertex[jn[:, 0]] == model.node_vertex[jn[:, 2]]).all()
+
+
+def test_joints_on_every_internal_edge_breakable_only_in_breakable_regions(built):
+    _, mesh, model = built
+    assert model.n_joints == int(model.edge_internal.sum())
+    mat_a = mesh.tri_material[model.edge_tris[model.joint_edge, 0]]
+    mat_b = mesh.tri_material[model.edge_tris[model.joint_edge, 1]]
+    soft = mesh.material_names.index("soft")
+    assert np.array_equal(model.joint_breakable, (mat_a == soft) & (mat_b == soft))
+
+
+def test_preset_crack_joints_start_broken(built):
+    _, mesh, model = built
+    assert model.joint_preset.sum() == len(mesh.crack_edges["c"])
+
+
+def test_total_mass_is_density_times_area(built):
+    _, mesh, model = built
+    rho = np.array([2000.0, 3000.0])[mesh.tri_material]
+    expected = (rho * signed_areas(mesh.points, mesh.triangles)).sum()
+    assert model.node_mass.sum() == pytest.approx(expected, rel=1e-12)
+
+
+def test_joint_orientation_outward_normal_points_into_B(built):
+    _, mesh, model = built
+    x = model.node_x0
+    jn = model.joint_nodes
+    t = x[jn[:, 1]] - x[jn[:, 0]]
+    n = np.column_stack([t[:, 1], -t[:, 0]])
+    cB = x[model.tri_nodes[model.edge_tris[model.joint_edge, 1]]].mean(axis=1)
+    assert ((cB - x[jn[:, 0]]) * n).sum(axis=1).min() > 0
+
+
+def test_csr_gather_reproduces_scatter_exactly(built):
+    _, _, model = built
+    rng = np.random.default_rng(1)
+    slot_force = rng.standard_normal((4 * model.n_joints, 2))
+    scatter = np.zeros((model.n_nodes, 2))
+    np.add.at(scatter, model.joint_nodes.ravel(), slot_force)
+    gathered = np.zeros((model.n_nodes, 2))
+    gather_slots(model.node_joint_ptr, model.node_joint_slot, slot_force, gathered)
+    # same terms, summed in the same (slot) order: equal to the last bit
+    assert np.allclose(gathered, scatter, rtol=0, atol=1e-13)
+    order_scatter = np.zeros((model.n_nodes, 2))
+    for s in model.node_joint_slot:
+        order_scatter[model.joint_nodes.ravel()[s]] += slot_force[s]
+    assert np.array_equal(gathered, order_scatter)
+
+
+def test_named_edges_found(built):
+    _, mesh, _ = built
+    for name in ("a.left", "b.right", "hole", "all"):
+        assert len(mesh.boundary_edges[name]) > 0
+    assert len(mesh.crack_edges["c"]) >= 3

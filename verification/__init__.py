@@ -1,0 +1,1 @@
+"""The verification catalogue: analytical solutions (verification.analytical), cases and the report."""
