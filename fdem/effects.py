@@ -235,8 +235,9 @@ class FluidFlow(Effect):
         self.y = pts[verts, 1].copy()
         self.p = np.zeros(nf)
         self.s = np.zeros(nf)
-        self.m = np.zeros(nf)
+        self.e = np.zeros(nf)       # excess of fluid volume over pore volume: stored fluid = V + e
         self.V = np.zeros(nf)
+        self.Vprev = np.zeros(nf)
         self.Q = np.zeros(nf)
         self.ksum = np.zeros(nf)
         self.inject = np.zeros(nf)
@@ -261,10 +262,10 @@ class FluidFlow(Effect):
                              self.crack_in_network, self.in_network, self.ptr, self.fcrack)
         self.refresh(sim)
         s0 = sim.scene["fluid"]["initial_saturation"]
-        if s0 > 0:
-            free = self.in_network & (self.bc_kind != 1)
-            self.s[free] = s0
-            self.m[free] = s0 * self.V[free]
+        self.Vprev[:] = self.V
+        free = self.in_network & (self.bc_kind != 1)
+        self.s[free] = s0
+        self.e[free] = (s0 - 1.0) * self.V[free]
         self.fill_boundary_nodes()
 
     # -- boundaries ---------------------------------------------------------------------------------------
@@ -290,10 +291,14 @@ class FluidFlow(Effect):
 
     def fill_boundary_nodes(self):
         held = (self.bc_kind == 1) & self.in_network
-        self.m[held] = self.V[held] * (1.0 + self.bc_p[held] / self.Kw)
+        self.e[held] = self.V[held] * self.bc_p[held] / self.Kw
         self.p[held] = self.bc_p[held]
         self.s[held] = np.where(self.V[held] > 0, 1.0, 0.0)
-        self.mass0 = float(self.m.sum())
+        self.mass0 = self.stored()
+
+    def stored(self):
+        """Fluid volume held by the network (m^2 per m of thickness)."""
+        return float((self.V + self.e)[self.in_network].sum())
 
     # -- network --------------------------------------------------------------------------------------------
     def on_cracks(self, sim, cracks):
@@ -336,8 +341,8 @@ class FluidFlow(Effect):
         for _ in range(nsub):
             self.apply_boundaries(sim, sim.step_count)
             self.refresh(sim)
-            fluid.update_nodes(self.m, self.V, self.Q, self.inject, self.in_network, self.bc_kind, self.bc_p, self.Kw, h,
-                               self.p, self.s, self.supply)
+            fluid.update_nodes(self.e, self.V, self.Vprev, self.Q, self.inject, self.in_network, self.bc_kind, self.bc_p,
+                               self.Kw, h, self.p, self.s, self.supply)
             sup = self.supply
             self.boundary_in += float(sup[sup > 0].sum())
             self.boundary_out -= float(sup[sup < 0].sum())
@@ -345,14 +350,28 @@ class FluidFlow(Effect):
         self.check(sim)
 
     def check(self, sim):
-        bad = np.flatnonzero(~np.isfinite(self.p) | (self.m < -1e-12 * max(self.V.max(initial=0.0), 1e-30)))
+        stored = self.V + self.e
+        bad = np.flatnonzero(~np.isfinite(self.p) | (self.in_network & (stored < -1e-12 * max(self.V.max(initial=0.0), 1e-30))))
         if len(bad):
             n = int(bad[0])
             raise NumericalError(
                 f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}, y = {self.y[n]:.4g} m) has "
-                f"{'non-finite pressure' if not np.isfinite(self.p[n]) else 'negative stored volume %.3e m^2' % self.m[n]}; "
+                f"{'non-finite pressure' if not np.isfinite(self.p[n]) else 'negative stored volume %.3e m^2' % stored[n]}; "
                 f"likely cause: time step {sim.dt:.3e} s above the fluid stable step (Eq. 10)",
                 step=sim.step_count, entity=f"fluid node {n}", cause="dt above the fluid stable step")
+        if not sim.solid and not any(bc["type"] == "injection" for bc, _ in self.bc):
+            # rigid network, no sources: the true solution obeys a maximum principle; a scheme above its
+            # stable step overshoots it first
+            bound = self.bc_p.max(initial=0.0) + self.rho_g * float(np.ptp(self.y)) if len(self.y) else 0.0
+            over = np.flatnonzero(self.p > bound * (1.0 + 1e-9) + 1e-9)
+            if len(over):
+                n = int(over[np.argmax(self.p[over])])
+                dtf = fluid.stable_step(self.V, self.ksum, self.in_network & (self.bc_kind != 1), self.Kw)
+                raise NumericalError(
+                    f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}) pressure {self.p[n]:.6g} Pa exceeds "
+                    f"the largest boundary pressure plus head {bound:.6g} Pa (maximum principle); likely cause: "
+                    f"dt = {sim.dt:.4e} s above the fluid stable step {dtf:.4e} s (Eq. 10)",
+                    step=sim.step_count, entity=f"fluid node {n}", cause="dt above the fluid stable step")
         pmax = float(np.abs(self.p).max(initial=0.0))
         if pmax > sim.pressure_limit:
             n = int(np.argmax(np.abs(self.p)))
@@ -362,7 +381,7 @@ class FluidFlow(Effect):
                 step=sim.step_count, entity=f"fluid node {n}", cause="runaway pressure")
 
     def mass_balance(self):
-        stored = float(self.m.sum())
+        stored = self.stored()
         net = self.mass0 + self.injected + self.boundary_in - self.boundary_out
         scale = max(abs(stored), abs(net), self.injected + self.boundary_in, 1e-300)
         return stored, (stored - net) / scale

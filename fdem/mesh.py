@@ -49,8 +49,11 @@ def _structured(scene, mats):
     g = scene["geometry"]
     r = g["rectangles"][0]
     (x0, y0), (w, hgt) = r["corner"], r["size"]
-    nx = max(1, int(round(w / g["mesh_size"])))
-    ny = max(1, int(round(hgt / g["mesh_size"])))
+    if g["grid"]:
+        nx, ny = int(g["grid"][0]), int(g["grid"][1])
+    else:
+        nx = max(1, int(round(w / g["mesh_size"])))
+        ny = max(1, int(round(hgt / g["mesh_size"])))
     xs, ys = np.linspace(x0, x0 + w, nx + 1), np.linspace(y0, y0 + hgt, ny + 1)
     X, Y = np.meshgrid(xs, ys)  # (ny+1, nx+1)
     points = np.column_stack([X.ravel(), Y.ravel()])

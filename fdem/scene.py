@@ -56,6 +56,8 @@ SECTIONS = {
         "mesh_size": ("float", None, (_pos, "a positive length"), "m", "target edge length (required unless mesh_file is given)"),
         "mesh_file": ("str", "", None, "-", "a gmsh .msh file read through meshio, relative to the scene file (replaces shapes)"),
         "structured": ("bool", False, None, "-", "structured right-triangle mesh (one rectangle, no holes; cracks on grid lines)"),
+        "grid": ("floats", None, (lambda v: len(v) == 2 and all(x >= 1 and x == int(x) for x in v), "two positive integers [nx, ny]"), "-",
+                 "cells along x and y of a structured mesh (default: from mesh_size)"),
         "rectangles": ("tables", [], None, "-", "rectangles: {name, corner = [x, y], size = [w, h], material}"),
         "polygons": ("tables", [], None, "-", "polygons: {name, points = [[x, y], ...], material}"),
         "holes": ("tables", [], None, "-", "circular holes / boreholes: {name, center = [x, y], radius, mesh_size}"),

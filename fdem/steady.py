@@ -115,8 +115,9 @@ def solve_steady(sim, max_iter=1000):
     fl.p[:] = p
     fl.s[:] = np.where(wet, 1.0, 0.0)
     fl.refresh(sim)
-    fl.m[:] = fl.V * (fl.s + fl.p / fl.Kw)
-    fl.mass0 = float(fl.m.sum())
+    fl.e[:] = fl.V * (fl.s - 1.0 + fl.p / fl.Kw)
+    fl.Vprev[:] = fl.V
+    fl.mass0 = fl.stored()
     # boundary fluxes of the converged solve (edges between wet nodes only: dry nodes pass nothing)
     use = wet[f0] & wet[f1]
     pp = np.nan_to_num(p)

@@ -1,10 +1,11 @@
 """Fracture flow (Yan et al. 2016, Sect. 3): cubic law with gravity, upstream saturation weight, the
 pressure/saturation update written in conservative (mass) form, and the explicit stable step.
 
-Fluid node n stores the fluid volume m_n = V_n (s_n + p_n / Kw) (m^3 per m of thickness). An update
-adds Q_n dt exactly and then recovers (p, s): m >= V gives s = 1, p = Kw (m / V - 1) (Eq. 7 to first
-order, including the -Kw dV/V term); m < V gives p = 0, s = m / V (Eq. 9). Mass is conserved to
-rounding, which the mass-balance monitor checks.
+Fluid node n stores the excess e_n of its fluid volume over its pore volume V_n (m^2 per m of
+thickness), so the stored fluid is m_n = V_n + e_n. An update adds Q_n dt - (V_n - V_n,prev) exactly
+and recovers (p, s): e >= 0 gives s = 1, p = Kw e / V (Eq. 7, including the -Kw dV/V term, to first
+order); e < 0 gives p = 0, s = 1 + e / V (Eq. 9). Mass is conserved to rounding, which the
+mass-balance monitor checks; keeping e rather than m avoids cancellation in p.
 """
 import math
 
@@ -75,43 +76,41 @@ def stable_step(fluid_V, fluid_ksum, fluid_in_network, bulk_modulus):
 
 
 @njit(parallel=True, cache=True)
-def update_nodes(fluid_m, fluid_V, fluid_Q, fluid_inject, fluid_in_network, fluid_bc_kind, fluid_bc_p, bulk_modulus,
-                 dt, fluid_p, fluid_s, fluid_supply):
-    """Advance stored volume m (nf,) by (Q + injection) dt, recover p and s; hold boundary nodes.
+def update_nodes(fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_in_network, fluid_bc_kind, fluid_bc_p,
+                 bulk_modulus, dt, fluid_p, fluid_s, fluid_supply):
+    """Advance the excess volume e (nf,) by (Q + injection) dt - dV; recover p and s; hold boundary nodes.
 
     bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains: p <= 0). fluid_supply (nf,) receives the
-    volume the boundary added (positive) or removed (negative) this step (m^2).
+    volume the boundary added (positive) or removed (negative) in this update (m^2).
     """
-    for n in prange(fluid_m.shape[0]):
+    for n in prange(fluid_e.shape[0]):
         fluid_supply[n] = 0.0
         if not fluid_in_network[n]:
             continue
         V = fluid_V[n]
-        m_new = fluid_m[n] + (fluid_Q[n] + fluid_inject[n]) * dt
+        e = fluid_e[n] + (fluid_Q[n] + fluid_inject[n]) * dt - (V - fluid_Vprev[n])
+        fluid_Vprev[n] = V
         kind = fluid_bc_kind[n]
         if kind == 1:
-            p = fluid_bc_p[n]
-            target = V * (1.0 + p / bulk_modulus)
-            fluid_supply[n] = target - m_new
-            m_new = target
-        elif kind == 2 and m_new > V:
-            fluid_supply[n] = V - m_new
-            m_new = V
-        if m_new < 0.0:
+            target = V * fluid_bc_p[n] / bulk_modulus
+            fluid_supply[n] = target - e
+            e = target
+        elif kind == 2 and e > 0.0:
+            fluid_supply[n] = -e
+            e = 0.0
+        fluid_e[n] = e
+        if V + e < 0.0:
             # more left than was there: a time step above the stable one (the guard reports it)
-            fluid_m[n] = m_new
             fluid_p[n] = 0.0
             fluid_s[n] = 0.0
-            continue
-        fluid_m[n] = m_new
-        if V <= 0.0:
+        elif V <= 0.0:
             fluid_p[n] = 0.0
-            fluid_s[n] = 0.0 if m_new <= 0.0 else 1.0
-        elif m_new >= V:
+            fluid_s[n] = 1.0 if e > 0.0 else 0.0
+        elif e >= 0.0:
             fluid_s[n] = 1.0
-            fluid_p[n] = bulk_modulus * (m_new / V - 1.0)
+            fluid_p[n] = bulk_modulus * e / V
         else:
-            fluid_s[n] = m_new / V
+            fluid_s[n] = 1.0 + e / V
             fluid_p[n] = 0.0
 
 

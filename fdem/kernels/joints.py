@@ -30,8 +30,10 @@ def softening_z(D):
 
 def softening_integral(n=200001):
     """Integral of z(D) over [0, 1] (about 0.3863), by the trapezoidal rule on n points."""
+    a, b, c = SOFT_A, SOFT_B, SOFT_C
     D = np.linspace(0.0, 1.0, n)
-    z = np.array([softening_z(d) for d in D])
+    z = (1.0 - (a + b - 1.0) / (a + b) * np.exp(D * (a + c * b) / ((a + b) * (1.0 - a - b)))) * (
+        a * (1.0 - D) + b * (1.0 - D) ** c)
     return float(np.trapz(z, D))
 
 
