@@ -66,6 +66,9 @@ class Contact(Effect):
 
     def solid_forces(self, sim):
         m = sim.model
+        if not self.active.any():
+            self.pairs = self.pairs[:0]
+            return
         self.pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell)
         self.max_pairs = max(self.max_pairs, len(self.pairs))
         if len(self.pairs) == 0:

@@ -179,13 +179,13 @@ class Loads(Effect):
                 f = boundary_faces(m, edges)
                 faces.append(f)
                 p.append(np.full(len(f), bc["value"][0]))
-        self.faces = np.vstack(faces) if faces else np.zeros((0, 2), dtype=np.int64)
-        self.p = np.concatenate(p) if p else np.zeros(0)
+        self.face_nodes = np.vstack(faces) if faces else np.zeros((0, 2), dtype=np.int64)
+        self.face_pressure = np.concatenate(p) if p else np.zeros(0)
 
     def solid_forces(self, sim):
         sim.node_fext += self.traction
-        if len(self.faces):
-            integrate.face_pressure_forces(sim.node_x, self.faces, self.p, self.p, sim.node_fext)
+        if len(self.face_nodes):
+            integrate.face_pressure_forces(sim.node_x, self.face_nodes, self.face_pressure, self.face_pressure, sim.node_fext)
 
 
 class FluidFlow(Effect):

@@ -92,16 +92,30 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
     return pairs[:npairs].copy()
 
 
+@njit(cache=True, inline="always")
+def _clip(ax, ay, bx, by, qx, qy, rx, ry, s0, s1):
+    """Clip the parameter range [s0, s1] of segment a->b to the left half-plane of q->r; s0 > s1 means empty."""
+    fa = (rx - qx) * (ay - qy) - (ry - qy) * (ax - qx)
+    fb = (rx - qx) * (by - qy) - (ry - qy) * (bx - qx)
+    if fa < 0.0 and fb < 0.0:
+        return 1.0, 0.0
+    if fa < 0.0:
+        s0 = max(s0, fa / (fa - fb))
+    elif fb < 0.0:
+        s1 = min(s1, fa / (fa - fb))
+    return s0, s1
+
+
 @njit(cache=True)
 def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot):
     """Force of target t's potential on the edges of contactor c; adds to out[oc+k] (c's nodes) and out[ot+k] (t's)."""
-    P = np.empty((3, 2))
-    for k in range(3):
-        P[k, 0] = node_x[tri_nodes[t, k], 0]
-        P[k, 1] = node_x[tri_nodes[t, k], 1]
-    cx = (P[0, 0] + P[1, 0] + P[2, 0]) / 3.0
-    cy = (P[0, 1] + P[1, 1] + P[2, 1]) / 3.0
-    area2 = (P[1, 0] - P[0, 0]) * (P[2, 1] - P[0, 1]) - (P[2, 0] - P[0, 0]) * (P[1, 1] - P[0, 1])
+    t0, t1, t2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+    X0, Y0 = node_x[t0, 0], node_x[t0, 1]
+    X1, Y1 = node_x[t1, 0], node_x[t1, 1]
+    X2, Y2 = node_x[t2, 0], node_x[t2, 1]
+    cx = (X0 + X1 + X2) / 3.0
+    cy = (Y0 + Y1 + Y2) / 3.0
+    area2 = (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0)
     for e in range(3):
         a = tri_nodes[c, e]
         b = tri_nodes[c, (e + 1) % 3]
@@ -113,29 +127,21 @@ def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot):
             continue
         nx, ny = ey / L, -ex / L   # outward normal of the contactor's CCW edge
         for k in range(3):
-            # sub-triangle k: target edge P_k -> P_k+1 and the centroid; clip the segment a->b to it
-            p0x, p0y = P[k, 0], P[k, 1]
-            p1x, p1y = P[(k + 1) % 3, 0], P[(k + 1) % 3, 1]
-            s0, s1 = 0.0, 1.0
-            ok = True
-            vx = np.array([p0x, p1x, cx])
-            vy = np.array([p0y, p1y, cy])
-            for m in range(3):
-                qx, qy = vx[m], vy[m]
-                rx, ry = vx[(m + 1) % 3], vy[(m + 1) % 3]
-                # inside when cross(r - q, x - q) >= 0 (CCW sub-triangle)
-                fa = (rx - qx) * (ay - qy) - (ry - qy) * (ax - qx)
-                fb = (rx - qx) * (by - qy) - (ry - qy) * (bx - qx)
-                if fa < 0.0 and fb < 0.0:
-                    ok = False
-                    break
-                if fa < 0.0 or fb < 0.0:
-                    s = fa / (fa - fb)
-                    if fa < 0.0:
-                        s0 = max(s0, s)
-                    else:
-                        s1 = min(s1, s)
-            if not ok or s1 <= s0:
+            # sub-triangle k: target edge P_k -> P_k+1 and the centroid
+            if k == 0:
+                p0x, p0y, p1x, p1y = X0, Y0, X1, Y1
+            elif k == 1:
+                p0x, p0y, p1x, p1y = X1, Y1, X2, Y2
+            else:
+                p0x, p0y, p1x, p1y = X2, Y2, X0, Y0
+            s0, s1 = _clip(ax, ay, bx, by, p0x, p0y, p1x, p1y, 0.0, 1.0)
+            if s1 <= s0:
+                continue
+            s0, s1 = _clip(ax, ay, bx, by, p1x, p1y, cx, cy, s0, s1)
+            if s1 <= s0:
+                continue
+            s0, s1 = _clip(ax, ay, bx, by, cx, cy, p0x, p0y, s0, s1)
+            if s1 <= s0:
                 continue
             # phi is linear in the sub-triangle: distance to the target edge over the centroid's distance
             hden = (p1x - p0x) * (cy - p0y) - (p1y - p0y) * (cx - p0x)
@@ -143,28 +149,22 @@ def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot):
                 continue
             xa, ya = ax + s0 * ex, ay + s0 * ey
             xb, yb = ax + s1 * ex, ay + s1 * ey
-            phia = ((p1x - p0x) * (ya - p0y) - (p1y - p0y) * (xa - p0x)) / hden
-            phib = ((p1x - p0x) * (yb - p0y) - (p1y - p0y) * (xb - p0x)) / hden
-            if phia < 0.0:
-                phia = 0.0
-            if phib < 0.0:
-                phib = 0.0
-            seg = (s1 - s0) * L
-            I = 0.5 * (phia + phib) * seg
+            phia = max(0.0, ((p1x - p0x) * (ya - p0y) - (p1y - p0y) * (xa - p0x)) / hden)
+            phib = max(0.0, ((p1x - p0x) * (yb - p0y) - (p1y - p0y) * (xb - p0x)) / hden)
+            I = 0.5 * (phia + phib) * (s1 - s0) * L
             if I <= 0.0:
                 continue
-            # centroid of the trapezoid phi(s) along the clipped part
-            w = (phia + 2.0 * phib) / (3.0 * (phia + phib))
-            sc = s0 + (s1 - s0) * w
+            # the force acts at the centroid of the trapezoid phi(s) on the clipped part
+            sc = s0 + (s1 - s0) * (phia + 2.0 * phib) / (3.0 * (phia + phib))
             fx, fy = -pn * I * nx, -pn * I * ny
             out[oc + e, 0] += (1.0 - sc) * fx
             out[oc + e, 1] += (1.0 - sc) * fy
             out[oc + (e + 1) % 3, 0] += sc * fx
             out[oc + (e + 1) % 3, 1] += sc * fy
-            # reaction on the target by barycentric coordinates of the application point
+            # reaction on the target by the barycentric coordinates of the application point
             qx, qy = ax + sc * ex, ay + sc * ey
-            l1 = ((P[2, 0] - P[1, 0]) * (qy - P[1, 1]) - (P[2, 1] - P[1, 1]) * (qx - P[1, 0])) / area2
-            l2 = ((P[0, 0] - P[2, 0]) * (qy - P[2, 1]) - (P[0, 1] - P[2, 1]) * (qx - P[2, 0])) / area2
+            l1 = ((X2 - X1) * (qy - Y1) - (Y2 - Y1) * (qx - X1)) / area2
+            l2 = ((X0 - X2) * (qy - Y2) - (Y0 - Y2) * (qx - X2)) / area2
             l3 = 1.0 - l1 - l2
             out[ot + 0, 0] -= l1 * fx
             out[ot + 0, 1] -= l1 * fy

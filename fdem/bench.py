@@ -1,0 +1,113 @@
+"""`fdem bench`: cost of the solid kernels per element-step on a named family of scenes.
+
+Scenes: a 1.0 m x 0.5 m jointed block (E = 30 GPa, nu = 0.25, rho = 2700), left edge fixed, right edge
+pulled slowly, at about 2k, 10k and 40k triangles, plus a fragmenting case (half the joints broken, so
+contact is busy). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step.
+"""
+from __future__ import annotations
+
+import json
+import resource
+import sys
+import time
+
+import numba
+import numpy as np
+
+from .scene import parse_scene
+from .simulation import Simulation
+
+FAMILY = [("block_2k", 0.024, False), ("block_10k", 0.0107, False), ("block_40k", 0.0054, False),
+          ("block_10k_fragmenting", 0.0107, True)]
+
+
+def block_scene(h):
+    return parse_scene({
+        "scene": {"name": f"bench_block_h{h}"},
+        "geometry": {"mesh_size": h, "rectangles": [{"name": "block", "corner": [0.0, 0.0], "size": [1.0, 0.5], "material": "rock"}]},
+        "materials": {"rock": {"density": 2700.0, "youngs_modulus": 30e9, "poisson_ratio": 0.25, "tensile_strength": 5e6,
+                               "cohesion": 20e6, "GI": 50.0, "GII": 200.0}},
+        "mechanical_bc": [{"boundary": "left", "type": "fixed", "components": ["x"]},
+                          {"boundary": "right", "type": "velocity", "value": [0.01, 0.0], "components": ["x"]}],
+        "time": {"dt": "auto", "steps": 10},
+        "output": {"pictures": False},
+    }, "<bench>")
+
+
+def time_scene(name, h, fragmenting, threads, steps):
+    numba.set_num_threads(threads)
+    sim = Simulation(block_scene(h))
+    coh = sim.effect("cohesion")
+    if fragmenting:
+        rng = np.random.default_rng(0)
+        js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
+        coh.broken[js] = True
+        coh.damage[js] = 1.0
+        sim.joints_broken(js)
+        # shake the pieces so that contact is busy
+        sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
+    parts = {"triangles": 0.0, "joints": 0.0, "contact": 0.0, "node_update": 0.0}
+    t0 = time.perf_counter()
+    sim.step()
+    jit_s = time.perf_counter() - t0
+    el, co = sim.effect("elasticity"), sim.effect("contact") if sim.has("contact") else None
+    from .kernels import integrate
+    for _ in range(steps):
+        a = time.perf_counter()
+        sim.node_f[:] = 0.0
+        sim.node_fext[:] = 0.0
+        el.solid_forces(sim)
+        b = time.perf_counter()
+        coh.solid_forces(sim)
+        c = time.perf_counter()
+        if co is not None:
+            co.solid_forces(sim)
+        d = time.perf_counter()
+        sim.node_f += sim.node_fext
+        integrate.central_difference(sim.node_x, sim.node_v, sim.node_f, sim.node_fext, sim.model.node_mass,
+                                     sim.node_fixed, sim.node_vfix, sim.dt, sim.damping_c)
+        integrate.find_bad_node(sim.node_x, sim.node_v, sim.vmax)
+        e = time.perf_counter()
+        parts["triangles"] += b - a
+        parts["joints"] += c - b
+        parts["contact"] += d - c
+        parts["node_update"] += e - d
+    wall = sum(parts.values())
+    nt, nj = sim.model.n_triangles, sim.model.n_joints
+    ne = nt + nj
+    return {"scene": name, "triangles": nt, "joints": nj, "threads": threads, "steps": steps, "wall_s": wall,
+            "ns_per_element_step": 1e9 * wall / (steps * ne), "ns_per_triangle_step": 1e9 * wall / (steps * nt),
+            "kernels": {k: 1e9 * v / (steps * ne) for k, v in parts.items()}, "jit_s": jit_s,
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+            "fragmenting": fragmenting, "contact_pairs": len(co.pairs) if co is not None else 0,
+            "broken_joints": int(coh.broken.sum())}
+
+
+def main(args):
+    family = FAMILY[:1] + FAMILY[3:] if args.quick else FAMILY
+    steps = 50 if args.quick else 400
+    records = []
+    max_threads = numba.config.NUMBA_NUM_THREADS
+    print(f"{'scene':<24s}{'tri':>8s}{'joints':>8s}{'thr':>4s}{'ns/elem-step':>14s}{'ns/tri-step':>13s}"
+          f"{'tri':>7s}{'joint':>7s}{'contact':>8s}{'update':>8s}{'jit s':>7s}{'RSS MB':>8s}")
+    for name, h, frag in family:
+        for threads in sorted({1, min(2, max_threads)}):
+            r = time_scene(name, h, frag, threads, steps)
+            records.append(r)
+            k = r["kernels"]
+            print(f"{name:<24s}{r['triangles']:>8d}{r['joints']:>8d}{threads:>4d}{r['ns_per_element_step']:>14.1f}"
+                  f"{r['ns_per_triangle_step']:>13.1f}{k['triangles']:>7.1f}{k['joints']:>7.1f}{k['contact']:>8.1f}"
+                  f"{k['node_update']:>8.1f}{r['jit_s']:>7.2f}{r['peak_rss_mb']:>8.0f}", flush=True)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(records, f, indent=1)
+        print(f"wrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    import argparse
+    p = argparse.ArgumentParser()
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--json")
+    sys.exit(main(p.parse_args()))

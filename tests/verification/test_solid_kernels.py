@@ -1,0 +1,149 @@
+"""Solid kernels against exact results: patch test, rigid rotation, joint fracture energy."""
+import math
+
+import numpy as np
+import pytest
+
+from fdem.effects import SOFTENING_INTEGRAL
+from fdem.kernels import elastic, joints
+
+
+def small_mesh():
+    # a 3x3-vertex patch of 8 triangles, every triangle with its own nodes
+    xs = np.array([0.0, 0.45, 1.0])
+    ys = np.array([0.0, 0.55, 1.0])
+    X, Y = np.meshgrid(xs, ys)
+    P = np.column_stack([X.ravel(), Y.ravel()])
+    P[4] += [0.03, -0.02]   # an irregular interior vertex
+    tris = []
+    for j in range(2):
+        for i in range(2):
+            a, b, c, d = j * 3 + i, j * 3 + i + 1, (j + 1) * 3 + i + 1, (j + 1) * 3 + i
+            tris += [(a, b, c), (a, c, d)]
+    tris = np.array(tris)
+    node_vertex = tris.ravel()
+    X0 = P[node_vertex]
+    tri_nodes = np.arange(3 * len(tris)).reshape(-1, 3)
+    p = X0[tri_nodes]
+    D = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]], axis=2)
+    area = 0.5 * np.abs(np.linalg.det(D))
+    return X0, node_vertex, tri_nodes, np.linalg.inv(D), area
+
+
+def forces_and_stress(x, X0, tri_nodes, Dinv, area, E=30e9, nu=0.25, plane_stress=False):
+    lam, mu = elastic.lame_parameters(E, nu, plane_stress)
+    nt = len(tri_nodes)
+    f = np.zeros_like(x)
+    s = np.zeros((nt, 3))
+    elastic.triangle_forces(x, np.zeros_like(x), tri_nodes, Dinv, area, np.full(nt, lam), np.full(nt, mu),
+                            np.zeros(nt), np.zeros((nt, 3)), f, s)
+    return f, s, lam, mu
+
+
+@pytest.mark.parametrize("plane_stress", [False, True])
+def test_patch_uniform_strain_gives_exact_uniform_stress(plane_stress):
+    """Uniform F: every triangle returns sigma = F S F^T / J exactly (1e-10 relative), interior nodes balance."""
+    X0, vert, tn, Dinv, area = small_mesh()
+    F = np.array([[1.0 + 2e-4, 0.7e-4], [-0.3e-4, 1.0 - 1e-4]])
+    x = X0 @ F.T
+    f, s, lam, mu = forces_and_stress(x, X0, tn, Dinv, area, plane_stress=plane_stress)
+    Eg = 0.5 * (F.T @ F - np.eye(2))
+    S = lam * np.trace(Eg) * np.eye(2) + 2 * mu * Eg
+    sig = F @ S @ F.T / np.linalg.det(F)
+    expect = np.array([sig[0, 0], sig[1, 1], sig[0, 1]])
+    scale = np.abs(expect).max()
+    assert np.abs(s - expect).max() / scale < 1e-10
+    # small strain: Hooke's law to first order in the strain (2e-4 relative)
+    eps = 0.5 * (F + F.T) - np.eye(2)
+    hooke = lam * np.trace(eps) * np.eye(2) + 2 * mu * eps
+    assert np.abs(np.array([hooke[0, 0], hooke[1, 1], hooke[0, 1]]) - expect).max() / scale < 1e-3
+    # the interior vertex 4 is in equilibrium under a uniform stress
+    fi = f[vert == 4].sum(axis=0)
+    assert np.abs(fi).max() / (scale * 0.5) < 1e-10
+
+
+def test_rigid_rotation_by_90_degrees_gives_no_stress():
+    """Objectivity: x = R X + c with R a 90 degree rotation gives zero stress (1e-9 relative to E)."""
+    X0, vert, tn, Dinv, area = small_mesh()
+    th = math.pi / 2
+    R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+    x = X0 @ R.T + np.array([3.0, -1.0])
+    f, s, lam, mu = forces_and_stress(x, X0, tn, Dinv, area)
+    assert np.abs(s).max() / 30e9 < 1e-9
+    assert np.abs(f).max() / 30e9 < 1e-9
+
+
+def _one_joint(L=0.1):
+    x = np.array([[0.0, 0.0], [L, 0.0], [0.0, 0.0], [L, 0.0]])
+    return x, np.array([[0, 1, 2, 3]], dtype=np.int64)
+
+
+def _drive_joint(direction, total, steps, ft=1e6, c=2e6, pf=1e10, GI=10.0, GII=40.0, L=0.1):
+    """Move B's nodes along `direction` (opening along n = -y, slip along t = +x); return (work, soft work, broken)."""
+    x, jn = _one_joint(L)
+    h = np.array([L])
+    args = dict(ft=np.array([ft]), c=np.array([c]), tanphi=np.array([0.0]), pf=np.array([pf]),
+                dopen=np.array([GI / (SOFTENING_INTEGRAL * ft)]), dslip=np.array([GII / (SOFTENING_INTEGRAL * c)]))
+    damage = np.zeros((1, 2))
+    state = np.zeros((1, 2, 4))
+    work = np.zeros(1)
+    soft = np.zeros(1)
+    broken = np.zeros(1, dtype=np.bool_)
+    newly = np.zeros(1, dtype=np.bool_)
+    force = np.zeros((1, 4, 2))
+    W = 0.0
+    d = np.asarray(direction, float)
+    for k in range(steps):
+        x_old = x.copy()
+        x[2:] += d * total / steps
+        f_prev = force.copy()
+        joints.joint_forces(x, jn, h, args["ft"], args["c"], args["tanphi"], args["pf"], args["dopen"], args["dslip"],
+                            np.array([True]), broken, damage, state, work, soft, newly, force)
+        # work done by the driver against the joint force on B (trapezoid in the force)
+        W -= 0.5 * ((force[0, 2:] + f_prev[0, 2:]) * (x[2:] - x_old[2:])).sum()
+        if broken[0]:
+            break
+    return W, soft[0], bool(broken[0]), state
+
+
+def test_single_joint_pulled_apart_dissipates_GI_L():
+    """Pure mode I: the softening work equals GI L within 2% (the issue's bound; here ~0.1% from the step)."""
+    W, soft, broken, _ = _drive_joint([0.0, -1.0], 1e-4, 20000)
+    assert broken
+    assert soft == pytest.approx(10.0 * 0.1, rel=0.02)
+    # the driver also paid the pre-peak penalty energy (2/3) ft o_p L, which is elastic and released at breakage
+    op = 2 * 1e6 * 0.1 / 1e10
+    assert W == pytest.approx(10.0 * 0.1 + 2 / 3 * 1e6 * op * 0.1, rel=0.02)
+
+
+def test_single_joint_sheared_dissipates_GII_L():
+    """Pure mode II (no normal stress): the softening work equals GII L within 2%."""
+    W, soft, broken, _ = _drive_joint([1.0, 0.0], 2e-4, 40000)
+    assert broken
+    assert soft == pytest.approx(40.0 * 0.1, rel=0.02)
+
+
+def test_joint_damage_is_irreversible():
+    """Unloading after partial softening keeps the damage: reloading follows the weakened curve."""
+    x, jn = _one_joint()
+    h = np.array([0.1])
+    ft, pf = 1e6, 1e10
+    kw = dict()
+    damage = np.zeros((1, 2))
+    state = np.zeros((1, 2, 4))
+    work, soft = np.zeros(1), np.zeros(1)
+    broken, newly = np.zeros(1, dtype=np.bool_), np.zeros(1, dtype=np.bool_)
+    force = np.zeros((1, 4, 2))
+    op = 2 * ft * 0.1 / pf
+    dopen = 10.0 / (SOFTENING_INTEGRAL * ft)
+    args = (h, np.array([ft]), np.array([2e6]), np.array([0.0]), np.array([pf]), np.array([dopen]), np.array([1.0]),
+            np.array([True]), broken, damage, state, work, soft, newly, force)
+    x[2:, 1] = -(op + 0.3 * dopen)
+    joints.joint_forces(x, jn, *args)
+    d1 = damage.copy()
+    assert 0.25 < d1[0, 0] < 0.35
+    x[2:, 1] = -0.5 * op
+    joints.joint_forces(x, jn, *args)
+    assert np.array_equal(damage, d1)
+    sig = -force[0, 2, 1] / 0.05
+    assert sig < ft * (2 * 0.5 - 0.25) * 0.999   # below the undamaged curve at the same opening
