@@ -64,7 +64,7 @@ def time_scene(name, h, fragmenting, threads, steps):
             co.solid_forces(sim)
         d = time.perf_counter()
         sim.node_f += sim.node_fext
-        integrate.central_difference(sim.node_x, sim.node_v, sim.node_f, sim.node_fext, sim.model.node_mass,
+        _ = integrate.central_difference(sim.node_x, sim.node_v, sim.node_f, sim.node_fext, sim.model.node_mass,
                                      sim.node_fixed, sim.node_vfix, sim.dt, sim.damping_c)
         integrate.find_bad_node(sim.node_x, sim.node_v, sim.vmax)
         e = time.perf_counter()

@@ -49,8 +49,16 @@ class Contact(Effect):
         coh = sim.effect("cohesion") if sim.has("cohesion") else None
         broken = coh.broken if coh is not None else m.joint_preset
         self.activate_joints(sim, np.flatnonzero(broken))
+        self.pt_tri = _material_array(sim, "pt")
+        self.mu_tri = np.tan(np.radians(_material_array(sim, "fracture_friction_angle")))
         self.pairs = np.zeros((0, 2), dtype=np.int64)
+        self.keys = np.zeros(0, dtype=np.int64)
+        self.slip = np.zeros((0, 2))
+        self.node_force = np.zeros((m.n_nodes, 2))
         self.max_pairs = 0
+        self.friction_dissipated = 0.0
+        self.work = 0.0          # work done on the solid by contact forces (J/m)
+        self._v_old = None
 
     def activate_joints(self, sim, js):
         m = sim.model
@@ -66,18 +74,40 @@ class Contact(Effect):
 
     def solid_forces(self, sim):
         m = sim.model
+        self._v_old = None
         if not self.active.any():
             self.pairs = self.pairs[:0]
             return
-        self.pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell)
-        self.max_pairs = max(self.max_pairs, len(self.pairs))
-        if len(self.pairs) == 0:
+        pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell)
+        keys = pairs[:, 0] * m.n_triangles + pairs[:, 1]
+        order = np.argsort(keys, kind="stable")
+        pairs, keys = pairs[order], keys[order]
+        slip = np.zeros((len(pairs), 2))
+        ck.carry_slip(self.keys, self.slip, keys, slip)
+        self.pairs, self.keys, self.slip = pairs, keys, slip
+        self.max_pairs = max(self.max_pairs, len(pairs))
+        if len(pairs) == 0:
             return
-        pn = 0.5 * (self.pn_tri[self.pairs[:, 0]] + self.pn_tri[self.pairs[:, 1]])
-        force = np.zeros((len(self.pairs), 6, 2))
-        ck.pair_forces(sim.node_x, m.tri_nodes, self.pairs, pn, force)
-        ptr, slots = ck.slot_csr(self.pairs, m.tri_nodes, m.n_nodes)
-        gather_slots(ptr, slots, force.reshape(-1, 2), sim.node_f)
+        a, b = pairs[:, 0], pairs[:, 1]
+        pn = 0.5 * (self.pn_tri[a] + self.pn_tri[b])
+        pt = 0.5 * (self.pt_tri[a] + self.pt_tri[b])
+        mu = np.minimum(self.mu_tri[a], self.mu_tri[b])
+        force = np.zeros((len(pairs), 6, 2))
+        summary = np.zeros((len(pairs), 6))
+        ck.pair_forces(sim.node_x, m.tri_nodes, pairs, pn, force, summary)
+        lost = np.zeros(len(pairs))
+        ck.pair_friction(sim.node_x, sim.node_v, m.tri_nodes, pairs, summary, pt, mu, self.slip, sim.dt, force, lost)
+        self.friction_dissipated += float(lost.sum())
+        ptr, slots = ck.slot_csr(pairs, m.tri_nodes, m.n_nodes)
+        self.node_force[:] = 0.0
+        gather_slots(ptr, slots, force.reshape(-1, 2), self.node_force)
+        sim.node_f += self.node_force
+        self._v_old = sim.node_v.copy()
+
+    def after_step(self, sim):
+        """Accumulate the work of this step's contact forces, f . (v_old + v_new) dt / 2."""
+        if self._v_old is not None:
+            self.work += 0.5 * sim.dt * float((self.node_force * (self._v_old + sim.node_v)).sum())
 
     def stable_dt(self, sim):
         m = sim.model
@@ -89,4 +119,6 @@ class Contact(Effect):
         return float(2.0 / np.sqrt(w2[t])), f"contact penalty pn = {self.pn_tri[t]:.3g} Pa on triangle {t}"
 
     def energies(self, sim):
-        return {"contact_pairs": len(self.pairs), "active_contact_triangles": int(self.active.sum())}
+        # energy held by or lost in contact = -(work of contact forces on the solid)
+        return {"contact_energy": -self.work - self.friction_dissipated, "friction_dissipated": self.friction_dissipated,
+                "contact_pairs": len(self.pairs), "active_contact_triangles": int(self.active.sum())}

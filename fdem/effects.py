@@ -50,12 +50,13 @@ class Elasticity(Effect):
         s0 = sim.scene["in_situ_stress"]
         self.sigma0 = np.tile(np.array([s0["sxx"], s0["syy"], s0["sxy"]]), (m.n_triangles, 1))
         self.stress = np.zeros((m.n_triangles, 3))
+        self.visc_power = np.zeros(m.n_triangles)
         self.p_wave = np.sqrt((self.lam + 2 * self.mu) / self.rho)
 
     def solid_forces(self, sim):
         m = sim.model
         elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu,
-                                self.visc, self.sigma0, sim.node_f, self.stress)
+                                self.visc, self.sigma0, sim.node_f, self.stress, self.visc_power)
 
     def stable_dt(self, sim):
         dt = sim.model.tri_h / self.p_wave
@@ -80,6 +81,17 @@ class Damping(Effect):
         E = _material_array(sim, "youngs_modulus")
         el.visc[:] = ratio * 2.0 * sim.model.tri_h * np.sqrt(E * el.rho)
         sim.damping_c = sim.scene["model"]["global_damping"]
+        self.elasticity = el
+        self.viscous = bool((el.visc > 0).any())
+        self.dissipated = 0.0
+
+    def after_step(self, sim, mass_damped):
+        if self.viscous:
+            self.dissipated += sim.dt * float(self.elasticity.visc_power.sum())
+        self.dissipated += mass_damped
+
+    def energies(self, sim):
+        return {"damping_dissipated": self.dissipated}
 
 
 class Cohesion(Effect):

@@ -124,6 +124,10 @@ LIST_SECTIONS = {
         "value": ("floats", [0.0, 0.0], None, "m/s, Pa", "velocity [vx, vy], traction [tx, ty], or pressure [p] (compression positive, along -n)"),
         "components": ("strs", ["x", "y"], None, "-", "which components a 'fixed' or 'velocity' condition holds"),
     },
+    "initial_velocity": {
+        "material": ("str", REQUIRED, None, "-", "the material whose triangles start moving"),
+        "value": ("point", REQUIRED, None, "m/s", "[vx, vy]"),
+    },
     "hydraulic_bc": {
         "boundary": ("str", REQUIRED, None, "-", "a boundary name"),
         "type": ("str", REQUIRED, (lambda v: v in ("pressure", "ramp", "hydrostatic", "injection", "seepage"),
@@ -348,6 +352,11 @@ def _check_semantics(file, raw, data):
                         raise SceneError(file, f"{sec}[{i}].components", bc["components"], "a list of 'x' and/or 'y'")
             if sec == "hydraulic_bc" and "fluid" not in raw:
                 raise SceneError(file, f"{sec}[{i}]", bc["boundary"], "a [fluid] section (hydraulic boundaries need a fluid)")
+    for i, iv in enumerate(data["initial_velocity"]):
+        if iv["material"] not in data["materials"]:
+            raise SceneError(file, f"initial_velocity[{i}].material", iv["material"], f"a material from [materials] (have {sorted(data['materials'])})")
+        if data["model"]["rigid"]:
+            raise SceneError(file, f"initial_velocity[{i}]", iv["material"], "a deformable scene (model.rigid = false)")
     for i, b in enumerate(data["boundaries"]):
         if len(b["box"]) != 4 or b["box"][0] > b["box"][2] or b["box"][1] > b["box"][3]:
             raise SceneError(file, f"boundaries[{i}].box", b["box"], "[xmin, ymin, xmax, ymax] with xmin <= xmax, ymin <= ymax")
@@ -393,7 +402,8 @@ def _effects(file, raw, data):
     if not rigid:
         inferred.append("elasticity")
         inferred.append("cohesion")
-        if data["geometry"]["cracks"] or data["model"]["joints"] != "nowhere":
+        g = data["geometry"]
+        if g["cracks"] or data["model"]["joints"] != "nowhere" or len(g["rectangles"]) + len(g["polygons"]) > 1 or g["mesh_file"]:
             inferred.append("contact")
         if any(v != 0 for v in data["model"]["gravity"]):
             inferred.append("gravity")

@@ -44,6 +44,9 @@ class Simulation:
             self.node_fext = np.zeros_like(self.node_x)
             self.node_fixed = np.zeros(self.node_x.shape, dtype=np.bool_)
             self.node_vfix = np.zeros_like(self.node_x)
+            for iv in scene["initial_velocity"]:
+                tris = np.flatnonzero(m.tri_material == self.mesh.material_names.index(iv["material"]))
+                self.node_v[m.tri_nodes[tris].ravel()] = iv["value"]
             for bc in scene["mechanical_bc"]:
                 if bc["type"] in ("fixed", "velocity"):
                     nodes = boundary_nodes(m, self.edges_named(bc["boundary"]))
@@ -153,9 +156,14 @@ class Simulation:
             if "contact" in self._effects:
                 self._effects["contact"].solid_forces(self)
             self.node_f += self.node_fext
-            self.work_external += integrate.central_difference(self.node_x, self.node_v, self.node_f, self.node_fext,
-                                                               self.model.node_mass, self.node_fixed, self.node_vfix,
-                                                               dt, self.damping_c)
+            work, damped = integrate.central_difference(self.node_x, self.node_v, self.node_f, self.node_fext,
+                                                        self.model.node_mass, self.node_fixed, self.node_vfix, dt,
+                                                        self.damping_c)
+            self.work_external += work
+            if "damping" in self._effects:
+                self._effects["damping"].after_step(self, damped)
+            if "contact" in self._effects:
+                self._effects["contact"].after_step(self)
             bad = integrate.find_bad_node(self.node_x, self.node_v, self.vmax)
             if bad >= 0:
                 self._solid_diagnostic(bad)
@@ -189,7 +197,7 @@ class Simulation:
                 row.update(f(self))
         if self.solid:
             row["external_work"] = self.work_external
-            stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0)
+            stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + row.get("damping_dissipated", 0.0)
             row["energy_balance_error"] = (self.work_external - stored) / max(abs(self.work_external), abs(stored), 1e-300)
         if self.probes:
             p = self.effect("fluid_flow").p

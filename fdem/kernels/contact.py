@@ -1,5 +1,5 @@
 """Contact between triangles: a cell-grid broad phase (linear in the number of triangles) and the
-potential contact force of Munjiza & Andrews (2000), frictionless normal part.
+potential contact force of Munjiza & Andrews (2000), and Coulomb friction with a tangential penalty.
 
 Potential of a triangle: phi = 1 at its centroid, 0 on its edges, linear on each of the three
 sub-triangles (edge + centroid). For a pair (c, t) the force on c is pn * integral over the edges of c
@@ -107,8 +107,13 @@ def _clip(ax, ay, bx, by, qx, qy, rx, ry, s0, s1):
 
 
 @njit(cache=True)
-def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot):
-    """Force of target t's potential on the edges of contactor c; adds to out[oc+k] (c's nodes) and out[ot+k] (t's)."""
+def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot, summ, sign):
+    """Force of target t's potential on the edges of contactor c; adds to out[oc+k] (c's nodes) and out[ot+k] (t's).
+
+    summ (6,) accumulates, for the pair, the normal force on its first triangle (fx, fy), its magnitude,
+    the magnitude-weighted application point (x, y) and the contact length; sign = +1 when c is that
+    first triangle, -1 otherwise.
+    """
     t0, t1, t2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
     X0, Y0 = node_x[t0, 0], node_x[t0, 1]
     X1, Y1 = node_x[t1, 0], node_x[t1, 1]
@@ -172,18 +177,118 @@ def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot):
             out[ot + 1, 1] -= l2 * fy
             out[ot + 2, 0] -= l3 * fx
             out[ot + 2, 1] -= l3 * fy
+            fm = pn * I
+            summ[0] += sign * fx
+            summ[1] += sign * fy
+            summ[2] += fm
+            summ[3] += fm * qx
+            summ[4] += fm * qy
+            summ[5] += (s1 - s0) * L
 
 
 @njit(parallel=True, cache=True)
-def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force):
-    """Slot forces (npairs, 6, 2) N/m: slots 0-2 the nodes of pairs[:,0], 3-5 those of pairs[:,1]."""
+def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force, pair_summary):
+    """Normal slot forces (npairs, 6, 2) N/m: slots 0-2 the nodes of pairs[:,0], 3-5 those of pairs[:,1].
+
+    pair_summary (npairs, 6): [Fx, Fy on the first triangle, |F| sum, point x, point y, contact length].
+    """
     for p in prange(pairs.shape[0]):
         for s in range(6):
             pair_force[p, s, 0] = 0.0
             pair_force[p, s, 1] = 0.0
+            pair_summary[p, s] = 0.0
         c, t = pairs[p, 0], pairs[p, 1]
-        _one_way(node_x, tri_nodes, c, t, pair_pn[p], pair_force[p], 0, 3)
-        _one_way(node_x, tri_nodes, t, c, pair_pn[p], pair_force[p], 3, 0)
+        _one_way(node_x, tri_nodes, c, t, pair_pn[p], pair_force[p], 0, 3, pair_summary[p], 1.0)
+        _one_way(node_x, tri_nodes, t, c, pair_pn[p], pair_force[p], 3, 0, pair_summary[p], -1.0)
+        if pair_summary[p, 2] > 0.0:
+            pair_summary[p, 3] /= pair_summary[p, 2]
+            pair_summary[p, 4] /= pair_summary[p, 2]
+
+
+@njit(cache=True, inline="always")
+def _barycentric(node_x, tri_nodes, t, qx, qy):
+    a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+    X0, Y0 = node_x[a, 0], node_x[a, 1]
+    X1, Y1 = node_x[b, 0], node_x[b, 1]
+    X2, Y2 = node_x[c, 0], node_x[c, 1]
+    area2 = (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0)
+    l1 = ((X2 - X1) * (qy - Y1) - (Y2 - Y1) * (qx - X1)) / area2
+    l2 = ((X0 - X2) * (qy - Y2) - (Y0 - Y2) * (qx - X2)) / area2
+    return l1, l2, 1.0 - l1 - l2
+
+
+@njit(parallel=True, cache=True)
+def pair_friction(node_x, node_v, tri_nodes, pairs, pair_summary, pair_pt, pair_mu, pair_slip, dt, pair_force,
+                  pair_dissipated):
+    """Coulomb friction per contact pair with a tangential penalty (elastic stick, then slip at mu |Fn|).
+
+    pair_slip (npairs, 2) is the elastic tangential displacement carried from step to step (m);
+    the friction force pt * length * slip, capped at mu |Fn|, acts at the pair's contact point on its
+    first triangle and, opposite, on its second. pair_dissipated (npairs,) gets the work lost in sliding (J/m).
+    """
+    for p in prange(pairs.shape[0]):
+        pair_dissipated[p] = 0.0
+        Fx, Fy, Fm = pair_summary[p, 0], pair_summary[p, 1], pair_summary[p, 2]
+        Fn = math.sqrt(Fx * Fx + Fy * Fy)
+        if Fn <= 0.0 or pair_mu[p] <= 0.0:
+            pair_slip[p, 0] = 0.0
+            pair_slip[p, 1] = 0.0
+            continue
+        nx, ny = Fx / Fn, Fy / Fn          # normal pushing the first triangle away from the second
+        qx, qy = pair_summary[p, 3], pair_summary[p, 4]
+        c, t = pairs[p, 0], pairs[p, 1]
+        a1, a2, a3 = _barycentric(node_x, tri_nodes, c, qx, qy)
+        b1, b2, b3 = _barycentric(node_x, tri_nodes, t, qx, qy)
+        vx = (a1 * node_v[tri_nodes[c, 0], 0] + a2 * node_v[tri_nodes[c, 1], 0] + a3 * node_v[tri_nodes[c, 2], 0]
+              - b1 * node_v[tri_nodes[t, 0], 0] - b2 * node_v[tri_nodes[t, 1], 0] - b3 * node_v[tri_nodes[t, 2], 0])
+        vy = (a1 * node_v[tri_nodes[c, 0], 1] + a2 * node_v[tri_nodes[c, 1], 1] + a3 * node_v[tri_nodes[c, 2], 1]
+              - b1 * node_v[tri_nodes[t, 0], 1] - b2 * node_v[tri_nodes[t, 1], 1] - b3 * node_v[tri_nodes[t, 2], 1])
+        # tangential part of the carried slip and of the sliding increment
+        sx = pair_slip[p, 0] + vx * dt
+        sy = pair_slip[p, 1] + vy * dt
+        sn = sx * nx + sy * ny
+        sx -= sn * nx
+        sy -= sn * ny
+        k = pair_pt[p] * pair_summary[p, 5]
+        ftx, fty = -k * sx, -k * sy
+        ft = math.sqrt(ftx * ftx + fty * fty)
+        cap = pair_mu[p] * Fn
+        if ft > cap:
+            scale = cap / ft
+            # the part of the slip beyond the elastic limit is sliding: its work is dissipated
+            slide = (1.0 - scale) * math.sqrt(sx * sx + sy * sy)
+            pair_dissipated[p] = cap * slide
+            ftx *= scale
+            fty *= scale
+            sx *= scale
+            sy *= scale
+        pair_slip[p, 0] = sx
+        pair_slip[p, 1] = sy
+        pair_force[p, 0, 0] += a1 * ftx
+        pair_force[p, 0, 1] += a1 * fty
+        pair_force[p, 1, 0] += a2 * ftx
+        pair_force[p, 1, 1] += a2 * fty
+        pair_force[p, 2, 0] += a3 * ftx
+        pair_force[p, 2, 1] += a3 * fty
+        pair_force[p, 3, 0] -= b1 * ftx
+        pair_force[p, 3, 1] -= b1 * fty
+        pair_force[p, 4, 0] -= b2 * ftx
+        pair_force[p, 4, 1] -= b2 * fty
+        pair_force[p, 5, 0] -= b3 * ftx
+        pair_force[p, 5, 1] -= b3 * fty
+
+
+@njit(cache=True)
+def carry_slip(old_keys, old_slip, new_keys, new_slip):
+    """Copy the carried slip of pairs that persist (keys sorted ascending in old_keys); new pairs start at 0."""
+    for i in range(new_keys.shape[0]):
+        j = np.searchsorted(old_keys, new_keys[i])
+        if j < old_keys.shape[0] and old_keys[j] == new_keys[i]:
+            new_slip[i, 0] = old_slip[j, 0]
+            new_slip[i, 1] = old_slip[j, 1]
+        else:
+            new_slip[i, 0] = 0.0
+            new_slip[i, 1] = 0.0
 
 
 @njit(cache=True)

@@ -19,8 +19,9 @@ def lame_parameters(E, nu, plane_stress):
 
 @njit(parallel=True, cache=True)
 def triangle_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_area0, tri_lam, tri_mu, tri_visc, tri_sigma0,
-                    node_f, tri_stress):
-    """Add elastic + viscous nodal forces (nn,2) N/m; write Cauchy stress (nt,3) [sxx, syy, sxy] Pa."""
+                    node_f, tri_stress, tri_visc_power):
+    """Add elastic + viscous nodal forces (nn,2) N/m; write Cauchy stress (nt,3) [sxx, syy, sxy] Pa and the
+    power dissipated by the viscous stress (nt,) W/m (written only where tri_visc > 0)."""
     for t in prange(tri_nodes.shape[0]):
         i0, i1, i2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
         a00 = node_x[i1, 0] - node_x[i0, 0]
@@ -64,9 +65,11 @@ def triangle_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_area0, tri_lam, tr
             L01 = c00 * d01 + c01 * d11
             L10 = c10 * d00 + c11 * d10
             L11 = c10 * d01 + c11 * d11
+            D01 = 0.5 * (L01 + L10)
             s00 += visc * L00
             s11 += visc * L11
-            s01 += visc * 0.5 * (L01 + L10)
+            s01 += visc * D01
+            tri_visc_power[t] = 0.5 * (a00 * a11 - a01 * a10) * visc * (L00 * L00 + L11 * L11 + 2.0 * D01 * D01)
         s00 += tri_sigma0[t, 0]
         s11 += tri_sigma0[t, 1]
         s01 += tri_sigma0[t, 2]

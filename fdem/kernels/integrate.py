@@ -8,10 +8,12 @@ def central_difference(node_x, node_v, node_f, node_fext, node_mass, node_fixed,
     """Advance v (to t+dt/2) and x (to t+dt), (nn,2); node_fixed (nn,2) holds v = node_vfix there; force -c m v.
 
     node_f is the total force, node_fext its external part. Returns the work (J/m) done in this step by the
-    external forces and by the reactions at held components, f . (x_{n+1} - x_{n-1}) / 2.
+    external forces and by the reactions at held components, f . (x_{n+1} - x_{n-1}) / 2, and the work
+    dissipated by the mass damping, c m v_mid^2 dt.
     """
     a = 0.5 * damping_c * dt
     work = 0.0
+    damped = 0.0
     for i in prange(node_x.shape[0]):
         m = node_mass[i]
         inv_m = 1.0 / m
@@ -25,10 +27,11 @@ def central_difference(node_x, node_v, node_f, node_fext, node_mass, node_fixed,
             else:
                 v_new = ((1.0 - a) * v_old + dt * node_f[i, d] * inv_m) / (1.0 + a)
                 w += 0.5 * dt * node_fext[i, d] * (v_old + v_new)
+                damped += damping_c * m * dt * (0.5 * (v_old + v_new)) ** 2
             node_v[i, d] = v_new
             node_x[i, d] += dt * v_new
         work += w
-    return work
+    return work, damped
 
 
 @njit(cache=True)

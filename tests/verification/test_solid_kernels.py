@@ -36,7 +36,7 @@ def forces_and_stress(x, X0, tri_nodes, Dinv, area, E=30e9, nu=0.25, plane_stres
     f = np.zeros_like(x)
     s = np.zeros((nt, 3))
     elastic.triangle_forces(x, np.zeros_like(x), tri_nodes, Dinv, area, np.full(nt, lam), np.full(nt, mu),
-                            np.zeros(nt), np.zeros((nt, 3)), f, s)
+                            np.zeros(nt), np.zeros((nt, 3)), f, s, np.zeros(nt))
     return f, s, lam, mu
 
 
