@@ -29,6 +29,8 @@ class RunWriter:
         self._hist_writer = None
         self._hist_keys = None
         self.frame_index = 0
+        self._events_written = 0
+        self._events_file = None
 
     # -- history -------------------------------------------------------------------------------------------
     def history(self, row):
@@ -40,9 +42,24 @@ class RunWriter:
         self._hist_writer.writerow({k: row.get(k, "") for k in self._hist_keys})
         self._hist_file.flush()
 
+    def events(self, sim):
+        """Append the breakage events since the last call to events.csv (step, joint, mode, x, y)."""
+        if not sim.has("cohesion"):
+            return
+        ev = sim.effect("cohesion").events
+        if self._events_file is None:
+            self._events_file = open(os.path.join(self.out, "events.csv"), "w")
+            self._events_file.write("step,joint,mode,x,y\n")
+        for e in ev[self._events_written:]:
+            self._events_file.write(f"{e[0]},{e[1]},{e[2]},{e[3]:.9g},{e[4]:.9g}\n")
+        self._events_written = len(ev)
+        self._events_file.flush()
+
     # -- frames ----------------------------------------------------------------------------------------------
     def frame(self, sim):
         import meshio
+
+        self.events(sim)
 
         k = self.frame_index
         self.frame_index += 1
@@ -107,6 +124,10 @@ class RunWriter:
     def finish(self, sim, status, reason, extra=None):
         if self._hist_file:
             self._hist_file.close()
+        if sim is not None:
+            self.events(sim)
+        if self._events_file:
+            self._events_file.close()
         summary = run_summary(sim, status, reason)
         if extra:
             summary.update(extra)

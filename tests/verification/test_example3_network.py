@@ -1,0 +1,72 @@
+"""Example 3: pressure reaches a far crack only after the growing network connects it (the paper's two features)."""
+import csv
+import os
+
+import numpy as np
+import pytest
+
+import fdem
+from fdem.output import RunWriter
+from fdem.scene import load_scene
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory, examples_dir=os.path.join(os.path.dirname(__file__), "..", "..", "examples")):
+    scene = load_scene(os.path.join(examples_dir, "example3_network.toml"))
+    out = tmp_path_factory.mktemp("ex3")
+    writer = RunWriter(str(out), scene)
+    sim = fdem.Simulation(scene)
+    # step in chunks and record, for each far crack, whether it is in the network and its largest pressure
+    track = {n: [] for n in ("J1", "J2", "J3", "J4", "J5", "J6", "J7")}
+    fl = sim.effect("fluid_flow")
+    nodes = {n: fl.vertex_to_fluid[np.unique(sim.mesh.crack_edges[n])] for n in track}
+    chunk = 100
+    while sim.step_count < sim.n_steps:
+        sim.run(steps=min(chunk, sim.n_steps - sim.step_count), writer=writer)
+        for n in track:
+            track[n].append((crack_in_network(sim, n)[1], float(fl.p[nodes[n]].max()), float((fl.V + fl.e)[nodes[n]].sum())))
+    writer.finish(sim, "completed", sim.stop_reason)
+    rows = list(csv.DictReader(open(out / "history.csv")))
+    sim.track = track
+    return sim, rows
+
+
+def crack_in_network(sim, name):
+    fl = sim.effect("fluid_flow")
+    edges = {tuple(sorted(e)) for e in sim.mesh.crack_edges[name]}
+    sel = np.array([tuple(e) in edges for e in sim.model.edge_vertices[fl.crack_edge]])
+    return bool(fl.crack_in_network[sel].all()), bool(fl.crack_in_network[sel].any())
+
+
+def test_unconnected_cracks_stay_at_exactly_zero(run):
+    sim, rows = run
+    fl = sim.effect("fluid_flow")
+    for name in ("J1", "J2", "J3", "J4", "J5", "J6", "J7"):
+        _, any_in = crack_in_network(sim, name)
+        series = np.array([float(r[f"p_{name}"]) for r in rows])
+        if not any_in:
+            assert (series == 0.0).all(), name
+            # and the crack holds no fluid at all, bit for bit
+            verts = np.unique(sim.mesh.crack_edges[name])
+            nodes = fl.vertex_to_fluid[verts]
+            assert (fl.p[nodes] == 0).all() and (fl.e[nodes] == 0).all() and (fl.s[nodes] == 0).all()
+
+
+def test_a_far_crack_is_reached_and_pressurised_only_after_it_joins(run):
+    sim, rows = run
+    reached = [n for n, tr in sim.track.items() if tr[-1][0]]
+    assert reached, "no far crack was reached within 3 ms"
+    for name, tr in sim.track.items():
+        joined = [j for j, _, _ in tr]
+        pmax = np.array([p for _, p, _ in tr])
+        held = np.array([v for _, _, v in tr])
+        first = joined.index(True) if True in joined else len(tr)
+        assert (pmax[:first] == 0).all() and (held[:first] == 0).all(), name   # dry, exactly, until reached
+    # (a reached crack fills node by node: an unsaturated node passes fluid on only once it saturates)
+
+
+def test_initial_network_is_the_preset_cracks_and_mass_balances(run):
+    sim, rows = run
+    assert int(rows[0]["network_cracks"]) == sum(len(sim.mesh.crack_edges[f"P{i}"]) for i in range(1, 7))
+    assert max(abs(float(r["fluid_mass_error"])) for r in rows) < 1e-9
+    assert int(rows[-1]["broken_joints"]) > 0
