@@ -185,7 +185,7 @@ def _curves_where(gmsh, test):
 
 
 def _threshold(gmsh, curves, hs, h):
-    """Size hs on the curves growing linearly (slope 1/2) to h: Distance + Threshold fields."""
+    """Size hs on the curves growing linearly (slope 1/4) to h: Distance + Threshold fields."""
     d = gmsh.model.mesh.field.add("Distance")
     gmsh.model.mesh.field.setNumbers(d, "CurvesList", curves)
     gmsh.model.mesh.field.setNumber(d, "Sampling", 200)
@@ -194,7 +194,7 @@ def _threshold(gmsh, curves, hs, h):
     gmsh.model.mesh.field.setNumber(f, "SizeMin", hs)
     gmsh.model.mesh.field.setNumber(f, "SizeMax", h)
     gmsh.model.mesh.field.setNumber(f, "DistMin", 0.0)
-    gmsh.model.mesh.field.setNumber(f, "DistMax", 2.0 * (h - hs))
+    gmsh.model.mesh.field.setNumber(f, "DistMax", 4.0 * (h - hs))
     return f
 
 

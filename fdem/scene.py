@@ -100,6 +100,10 @@ SECTIONS = {
         "safety": ("float", 0.5, (lambda v: 0 < v <= 1, "a number in (0, 1]"), "-", "safety factor on the stable step"),
         "steps": ("int", None, (_pos, "a positive integer"), "-", "number of steps (or give end_time)"),
         "end_time": ("float", None, (_pos, "a positive number"), "s", "end time (or give steps)"),
+        "mode": ("str", "dynamic", (lambda v: v in ("dynamic", "quasi_static"), "'dynamic' or 'quasi_static'"), "-",
+                 "'quasi_static': dynamic relaxation to equilibrium (scaled masses, kinetic damping); time is then a pseudo-time"),
+        "equilibrium_tol": ("float", 1e-6, (_pos, "a positive number"), "-",
+                            "quasi_static: stop when the largest free nodal force is below this fraction of the largest load"),
         "check_dt": ("bool", True, None, "-", "refuse a dt above the stable step; false runs it and lets the guards catch trouble"),
         "stop_at_steady": ("float", 0.0, (_nonneg, "a number >= 0"), "-",
                            "stop early when |inflow - outflow| / inflow falls below this (0 = never)"),
@@ -360,6 +364,14 @@ def _check_semantics(file, raw, data):
     for i, b in enumerate(data["boundaries"]):
         if len(b["box"]) != 4 or b["box"][0] > b["box"][2] or b["box"][1] > b["box"][3]:
             raise SceneError(file, f"boundaries[{i}].box", b["box"], "[xmin, ymin, xmax, ymax] with xmin <= xmax, ymin <= ymax")
+    if t["mode"] == "quasi_static":
+        if data["model"]["rigid"]:
+            raise SceneError(file, "time.mode", "quasi_static", "a deformable scene (model.rigid = false)")
+        if t["dt"] != "auto":
+            raise SceneError(file, "time.dt", t["dt"], "\"auto\" with time.mode = \"quasi_static\" (the pseudo-time step is 1)")
+        for i, bc in enumerate(data["hydraulic_bc"]):
+            if bc["type"] not in ("pressure", "ramp"):
+                raise SceneError(file, f"hydraulic_bc[{i}].type", bc["type"], "'pressure' or 'ramp' in a quasi-static scene (no flow in pseudo-time)")
     if data["time"]["dt"] == "auto" and data["model"]["rigid"] and "fluid" not in raw:
         raise SceneError(file, "model.rigid", True, "a [fluid] section (a rigid scene without fluid has nothing to simulate)")
 

@@ -63,6 +63,9 @@ class Simulation:
                     cls = Contact
                 self._effects[name] = cls(self)
         self.vmax = float(self._effects["elasticity"].p_wave.max()) if self.solid else math.inf
+        self.quasi_static = scene["time"]["mode"] == "quasi_static"
+        if self.quasi_static:
+            self._scale_masses()
         self.dt_stable, self.dt_reason, self.dt_candidates = self._stable_dt()
         tcfg = scene["time"]
         check = tcfg.get("check_dt", True) if check_dt is None else check_dt
@@ -112,12 +115,56 @@ class Simulation:
             r = f(self)
             if r is not None:
                 cands[e.name] = r
+        if self.quasi_static:
+            return 2.0, "dynamic relaxation: masses scaled to a unit frequency per node", {"quasi_static": (2.0, "scaled masses")}
         solid = {k: v for k, v in cands.items() if k != "fluid_flow"}
         use = solid if self.solid else cands   # a deforming scene sub-cycles the fluid instead
         if not use:
             return math.inf, "none", cands
         k = min(use, key=lambda k: use[k][0])
         return use[k][0], use[k][1], cands
+
+    def _scale_masses(self):
+        """Dynamic relaxation: give each node the mass that makes its own stable step 2 (pseudo-time), so that
+        dt = safety x 2 is stable everywhere; inertia is then fictitious and only the equilibrium is meaningful."""
+        m = self.model
+        el = self._effects["elasticity"]
+        # Gershgorin bound of each triangle's small-strain stiffness K_e = A B^T C B, per node (max of its 2 rows)
+        g = np.empty((m.n_triangles, 3, 2))
+        g[:, 1, :] = m.tri_Dinv0[:, 0, :]
+        g[:, 2, :] = m.tri_Dinv0[:, 1, :]
+        g[:, 0, :] = -g[:, 1, :] - g[:, 2, :]
+        B = np.zeros((m.n_triangles, 3, 6))
+        B[:, 0, 0::2] = g[:, :, 0]
+        B[:, 1, 1::2] = g[:, :, 1]
+        B[:, 2, 0::2] = g[:, :, 1]
+        B[:, 2, 1::2] = g[:, :, 0]
+        C = np.zeros((m.n_triangles, 3, 3))
+        C[:, 0, 0] = C[:, 1, 1] = el.lam + 2 * el.mu
+        C[:, 0, 1] = C[:, 1, 0] = el.lam
+        C[:, 2, 2] = el.mu
+        Ke = m.tri_area0[:, None, None] * np.einsum("tki,tkl,tlj->tij", B, C, B)
+        rows = np.abs(Ke).sum(axis=2).reshape(m.n_triangles, 3, 2).max(axis=2)
+        k = rows.ravel().copy()
+        if "cohesion" in self._effects:
+            np.add.at(k, m.joint_nodes.ravel(), np.repeat(self._effects["cohesion"].pf, 4))
+        if "contact" in self._effects:
+            c = self._effects["contact"]
+            kc = c.pn_tri * np.max(np.ptp(m.node_x0[m.tri_nodes], axis=1), axis=1) / m.tri_h
+            k += np.repeat(2.0 * kc, 3)
+        m.node_mass = k.copy()          # omega_max^2 <= max k_i / m_i = 1: stable for dt < 2
+        self.vmax = math.inf
+
+    def _adapt_damping(self):
+        """Adaptive dynamic relaxation (Underwood 1983): critical mass damping for the lowest active mode, its
+        frequency from the Rayleigh quotient of the current displacement, omega^2 = u.K u / u.M u."""
+        u = self.node_x - self.model.node_x0
+        f_int = self.node_f - self.node_fext          # internal force of the last step, about -K u
+        num = -float((u * f_int).sum())
+        den = float((self.model.node_mass[:, None] * u * u).sum())
+        if num > 0 and den > 0:
+            w = math.sqrt(num / den)
+            self.damping_c = min(2.0 * w, 1.0 / self.dt)
 
     def _probes(self):
         out = []
@@ -164,6 +211,8 @@ class Simulation:
                 self._effects["damping"].after_step(self, damped)
             if "contact" in self._effects:
                 self._effects["contact"].after_step(self)
+            if self.quasi_static and self.step_count % 10 == 0:
+                self._adapt_damping()
             bad = integrate.find_bad_node(self.node_x, self.node_v, self.vmax)
             if bad >= 0:
                 self._solid_diagnostic(bad)
@@ -262,6 +311,9 @@ class Simulation:
                             raise NumericalError(f"step {self.step_count}: fluid mass balance error {err:.3e} > 1e-9; "
                                                  f"likely cause: a saturation clamp or a flux into a node outside the network",
                                                  step=self.step_count, entity="fluid network", cause="mass imbalance")
+                    if self.quasi_static and self.at_equilibrium():
+                        self.stop_reason = f"equilibrium: largest free nodal force below {self.scene['time']['equilibrium_tol']} x the largest load"
+                        break
                     if steady_tol > 0 and self.has("fluid_flow"):
                         fl = self.effect("fluid_flow")
                         q_in, q_out = self.flux_rates()
@@ -274,6 +326,16 @@ class Simulation:
             if bar is not None:
                 bar.close()
         return self
+
+    def residual(self):
+        """Largest free nodal force over the largest external nodal force (quasi-static convergence measure)."""
+        free = ~self.node_fixed
+        r = np.abs(np.where(free, self.node_f, 0.0)).max(initial=0.0)
+        load = np.abs(self.node_fext).max(initial=0.0)
+        return r / load if load > 0 else r
+
+    def at_equilibrium(self):
+        return self.step_count > 10 and self.residual() < self.scene["time"]["equilibrium_tol"]
 
     def flux_rates(self):
         """Current boundary inflow and outflow rates (m^2/s) of the fluid network."""
