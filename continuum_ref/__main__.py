@@ -1,0 +1,47 @@
+"""python -m continuum_ref CASE --out DIR [--h H]: run one reference solver and write result.json + fields."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+from . import ContinuumError, SolverError
+
+CASES = ("dam", "crack-diffusion")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m continuum_ref")
+    p.add_argument("case", choices=CASES)
+    p.add_argument("--out", required=True)
+    p.add_argument("--h", type=float, default=None, help="mesh size (m)")
+    a = p.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    try:
+        if a.case == "dam":
+            from .seepage import dam
+            n = 64 if a.h is None else max(2, int(round(4.0 / a.h)))
+            r = dam(n=n)
+            out = {k: r[k] for k in ("discharge", "discharge_exact", "exit_height", "free_surface", "snes_iterations", "wall_s")}
+            out["cells"] = list(r["cells"])
+            np.savetxt(os.path.join(a.out, "w.csv"), np.column_stack([r["coordinates"], r["w"]]), delimiter=",",
+                       header="x,y,w", comments="")
+        else:
+            from .seepage import crack_diffusion
+            n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))
+            r = crack_diffusion(n=n)
+            out = {"x": r["x"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]], "wall_s": r["wall_s"]}
+    except (ContinuumError, SolverError) as e:
+        print(f"continuum_ref: error: {e}", file=sys.stderr)
+        return 2
+    with open(os.path.join(a.out, "result.json"), "w") as f:
+        json.dump(out, f, indent=1)
+    print(f"continuum_ref: {a.case}: wrote {os.path.join(a.out, 'result.json')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

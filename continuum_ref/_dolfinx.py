@@ -1,0 +1,134 @@
+"""Every dolfinx-version-specific call, in one place (written to dolfinx 0.5.2).
+
+Moving to dolfinx >= 0.9 changes: fem.FunctionSpace -> fem.functionspace (element tuple form),
+dolfinx.io.gmshio -> dolfinx.io.gmsh, LinearProblem's petsc_options_prefix, and the
+create_vector/create_matrix helpers of dolfinx.fem.petsc.
+"""
+from __future__ import annotations
+
+import numpy as np
+import ufl
+from mpi4py import MPI
+from petsc4py import PETSc
+
+import dolfinx
+import dolfinx.fem.petsc  # noqa: F401  (registers the petsc submodule)
+from dolfinx import fem, mesh
+
+COMM = MPI.COMM_WORLD
+
+
+def interval(n, length, comm=COMM):
+    return mesh.create_interval(comm, n, [0.0, length])
+
+
+def rectangle(x0, y0, x1, y1, nx, ny, comm=COMM, diagonal="crossed"):
+    diag = {"crossed": mesh.DiagonalType.crossed, "right": mesh.DiagonalType.right}[diagonal]
+    return mesh.create_rectangle(comm, [np.array([x0, y0]), np.array([x1, y1])], [nx, ny],
+                                 cell_type=mesh.CellType.triangle, diagonal=diag)
+
+
+def scalar_space(msh, degree=1):
+    return fem.FunctionSpace(msh, ("CG", degree))
+
+
+def vector_space(msh, degree=1):
+    return fem.VectorFunctionSpace(msh, ("CG", degree))
+
+
+def dirichlet(V, marker, value):
+    """A Dirichlet condition on the dofs whose coordinates satisfy marker(x) (x of shape (3, n)); value: Function or float."""
+    dofs = fem.locate_dofs_geometrical(V, marker)
+    if isinstance(value, fem.Function):
+        return fem.dirichletbc(value, dofs)
+    return fem.dirichletbc(PETSc.ScalarType(value), dofs, V)
+
+
+def dirichlet_component(V, comp, marker, value):
+    Vi, _ = V.sub(comp).collapse()
+    dofs = fem.locate_dofs_geometrical((V.sub(comp), Vi), marker)
+    zero = fem.Function(Vi)
+    zero.x.array[:] = value
+    return fem.dirichletbc(zero, dofs, V.sub(comp))
+
+
+def solve_linear(a, L, bcs, options=None):
+    opts = {"ksp_type": "preonly", "pc_type": "lu"}
+    opts.update(options or {})
+    problem = dolfinx.fem.petsc.LinearProblem(a, L, bcs=bcs, petsc_options=opts)
+    uh = problem.solve()
+    reason = problem.solver.getConvergedReason()
+    return uh, reason
+
+
+def solve_vi(F, u, bcs, lower, upper=None, options=None):
+    """Solve the variational inequality F(u; v) = 0 subject to lower <= u (<= upper) with PETSc SNES VI.
+
+    Returns (iterations, converged reason); a negative reason means no convergence.
+    """
+    V = u.function_space
+    J = ufl.derivative(F, u, ufl.TrialFunction(V))
+    F_form, J_form = fem.form(F), fem.form(J)
+    b = dolfinx.fem.petsc.create_vector(F_form)
+    A = dolfinx.fem.petsc.create_matrix(J_form)
+
+    def residual(snes, x, b):
+        x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+        x.copy(u.vector)
+        u.vector.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+        with b.localForm() as bl:
+            bl.set(0.0)
+        dolfinx.fem.petsc.assemble_vector(b, F_form)
+        dolfinx.fem.petsc.apply_lifting(b, [J_form], [bcs], x0=[x], scale=-1.0)
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        dolfinx.fem.petsc.set_bc(b, bcs, x, -1.0)
+
+    def jacobian(snes, x, A, P):
+        A.zeroEntries()
+        dolfinx.fem.petsc.assemble_matrix(A, J_form, bcs=bcs)
+        A.assemble()
+
+    snes = PETSc.SNES().create(V.mesh.comm)
+    snes.setFunction(residual, b)
+    snes.setJacobian(jacobian, A)
+    snes.setType("vinewtonrsls")
+    opts = PETSc.Options()
+    prefix = f"vi_{id(snes)}_"
+    snes.setOptionsPrefix(prefix)
+    base = {"snes_rtol": 1e-12, "snes_atol": 1e-12, "snes_max_it": 200, "ksp_type": "preonly", "pc_type": "lu"}
+    base.update(options or {})
+    for k, v in base.items():
+        opts[prefix + k] = v
+    snes.setFromOptions()
+    xl = u.vector.copy()
+    xl.array[:] = lower
+    xu = u.vector.copy()
+    xu.array[:] = PETSc.INFINITY if upper is None else upper
+    snes.setVariableBounds(xl, xu)
+    x = u.vector.copy()
+    dolfinx.fem.petsc.set_bc(x, bcs)
+    snes.solve(None, x)
+    x.copy(u.vector)
+    u.x.scatter_forward()
+    return snes.getIterationNumber(), snes.getConvergedReason()
+
+
+def dof_coordinates(V):
+    return V.tabulate_dof_coordinates()[:, :2]
+
+
+def gather(array):
+    """Concatenate an array from every MPI rank (owned entries only are passed in)."""
+    parts = COMM.allgather(np.asarray(array))
+    return np.concatenate(parts)
+
+
+def owned(V):
+    return V.dofmap.index_map.size_local * V.dofmap.index_map_bs
+
+
+def write_xdmf(path, msh, functions):
+    with dolfinx.io.XDMFFile(msh.comm, path, "w") as f:
+        f.write_mesh(msh)
+        for fn in functions:
+            f.write_function(fn)
