@@ -131,10 +131,10 @@ def _gmsh(scene, mats):
         fields = []
         for hl_spec in g["holes"]:
             if hl_spec["mesh_size"]:
-                fields.append(_refine_circle(gmsh, hl_spec, h))
+                fields.append(_refine_circle(gmsh, hl_spec, h, g["grading"]))
         for c in g["cracks"]:
             if c["mesh_size"]:
-                fields.append(_refine_segment(gmsh, c, h))
+                fields.append(_refine_segment(gmsh, c, h, g["grading"]))
         for s in g["rectangles"] + g["polygons"]:
             if s["mesh_size"]:
                 fields.append(_box_field(gmsh, s, h))
@@ -146,7 +146,7 @@ def _gmsh(scene, mats):
             gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
             gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
-        gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] if x["mesh_size"]]))
+        gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] + g["rectangles"] + g["polygons"] if x["mesh_size"]]))
         gmsh.option.setNumber("Mesh.Algorithm", 6)
         gmsh.model.mesh.generate(2)
         node_tags, coords, _ = gmsh.model.mesh.getNodes()
@@ -184,8 +184,8 @@ def _curves_where(gmsh, test):
     return tags
 
 
-def _threshold(gmsh, curves, hs, h):
-    """Size hs on the curves growing linearly (slope 1/4) to h: Distance + Threshold fields."""
+def _threshold(gmsh, curves, hs, h, grading):
+    """Size hs on the curves growing linearly (slope `grading`) to h: Distance + Threshold fields."""
     d = gmsh.model.mesh.field.add("Distance")
     gmsh.model.mesh.field.setNumbers(d, "CurvesList", curves)
     gmsh.model.mesh.field.setNumber(d, "Sampling", 200)
@@ -194,17 +194,17 @@ def _threshold(gmsh, curves, hs, h):
     gmsh.model.mesh.field.setNumber(f, "SizeMin", hs)
     gmsh.model.mesh.field.setNumber(f, "SizeMax", h)
     gmsh.model.mesh.field.setNumber(f, "DistMin", 0.0)
-    gmsh.model.mesh.field.setNumber(f, "DistMax", 4.0 * (h - hs))
+    gmsh.model.mesh.field.setNumber(f, "DistMax", (h - hs) / grading)
     return f
 
 
-def _refine_circle(gmsh, hole, h):
+def _refine_circle(gmsh, hole, h, grading):
     cx, cy, r = hole["center"][0], hole["center"][1], hole["radius"]
     curves = _curves_where(gmsh, lambda x, y: abs(math.hypot(x - cx, y - cy) - r) < 1e-6 * max(r, 1.0))
-    return _threshold(gmsh, curves, hole["mesh_size"], h) if curves else None
+    return _threshold(gmsh, curves, hole["mesh_size"], h, grading) if curves else None
 
 
-def _refine_segment(gmsh, crack, h):
+def _refine_segment(gmsh, crack, h, grading):
     a, b = np.asarray(crack["start"]), np.asarray(crack["end"])
     L = float(np.linalg.norm(b - a))
     tol = 1e-6 * L
@@ -212,13 +212,21 @@ def _refine_segment(gmsh, crack, h):
     def on(x, y):
         return bool(_on_segment(np.array([[x, y]]), a, b, tol)[0])
     curves = _curves_where(gmsh, on)
-    return _threshold(gmsh, curves, crack["mesh_size"], h) if curves else None
+    return _threshold(gmsh, curves, crack["mesh_size"], h, grading) if curves else None
 
 
 def _box_field(gmsh, shape, h):
-    f = gmsh.model.mesh.field.add("Constant")
-    gmsh.model.mesh.field.setNumber(f, "VIn", shape["mesh_size"])
-    gmsh.model.mesh.field.setNumber(f, "VOut", h)
+    """Size shape["mesh_size"] inside the shape's bounding box (a gmsh Box field), h outside."""
+    if "corner" in shape:
+        (x0, y0), (w, hh) = shape["corner"], shape["size"]
+        x1, y1 = x0 + w, y0 + hh
+    else:
+        P = np.asarray(shape["points"])
+        (x0, y0), (x1, y1) = P.min(axis=0), P.max(axis=0)
+    f = gmsh.model.mesh.field.add("Box")
+    for k, v in (("VIn", shape["mesh_size"]), ("VOut", h), ("XMin", x0), ("XMax", x1), ("YMin", y0), ("YMax", y1),
+                 ("ZMin", -1.0), ("ZMax", 1.0)):
+        gmsh.model.mesh.field.setNumber(f, k, v)
     return f
 
 

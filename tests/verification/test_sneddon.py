@@ -20,7 +20,7 @@ E, NU, P, C = 10e9, 0.25, 1e6, 0.1
 
 def sneddon_scene(h, fluid):
     W = 20 * C
-    d = {"geometry": {"mesh_size": W / 20,
+    d = {"geometry": {"mesh_size": W / 20, "grading": 0.25,
                       "rectangles": [{"name": "plate", "corner": [-W / 2, -W / 2], "size": [W, W], "material": "rock"}],
                       "cracks": [{"name": "crack", "start": [-C, 0.0], "end": [C, 0.0], "mesh_size": h}]},
          "materials": {"rock": {"density": 2500.0, "youngs_modulus": E, "poisson_ratio": NU, "pf": 1000 * E, "breakable": False}},
