@@ -10,7 +10,7 @@ import numpy as np
 
 from . import ContinuumError, SolverError
 
-CASES = ("dam", "crack-diffusion")
+CASES = ("dam", "crack-diffusion", "kirsch")
 
 
 def main(argv=None):
@@ -29,6 +29,11 @@ def main(argv=None):
             out["cells"] = list(r["cells"])
             np.savetxt(os.path.join(a.out, "w.csv"), np.column_stack([r["coordinates"], r["w"]]), delimiter=",",
                        header="x,y,w", comments="")
+        elif a.case == "kirsch":
+            from .elasticity import kirsch
+            r = kirsch(pressure=1e6, sxx=-2e6, syy=-1e6, h_wall=a.h)
+            out = {ax: {k: np.asarray(v).tolist() for k, v in r[ax].items()} for ax in ("x_axis", "y_axis")}
+            out.update(hoop_at_wall=r["hoop_at_wall"], wall_s=r["wall_s"], dofs=r["dofs"])
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))

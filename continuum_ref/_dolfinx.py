@@ -132,3 +132,36 @@ def write_xdmf(path, msh, functions):
         f.write_mesh(msh)
         for fn in functions:
             f.write_function(fn)
+
+
+def mesh_from_gmsh(model, gdim=2, comm=COMM):
+    """(mesh, cell_tags, facet_tags) from a gmsh model built on rank 0 (dolfinx.io.gmshio in 0.5.2)."""
+    from dolfinx.io import gmshio
+    return gmshio.model_to_mesh(model, comm, 0, gdim=gdim)
+
+
+def facet_measure(msh, facet_tags):
+    return ufl.Measure("ds", domain=msh, subdomain_data=facet_tags)
+
+
+def project(expr, V):
+    """L2 projection of a UFL expression onto V."""
+    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
+    f, _ = solve_linear(ufl.inner(u, v) * ufl.dx, ufl.inner(expr, v) * ufl.dx, [])
+    return f
+
+
+def evaluate(f, points):
+    """Values of Function f at points (k, 2) on this rank (NaN where a point is not local)."""
+    from dolfinx import geometry
+    msh = f.function_space.mesh
+    pts = np.column_stack([points, np.zeros(len(points))])
+    tree = geometry.BoundingBoxTree(msh, msh.topology.dim)
+    cands = geometry.compute_collisions(tree, pts)
+    cells = geometry.compute_colliding_cells(msh, cands, pts)
+    out = np.full((len(points),) + (f.function_space.num_sub_spaces and (f.function_space.num_sub_spaces,) or ()), np.nan)
+    for i in range(len(points)):
+        c = cells.links(i)
+        if len(c):
+            out[i] = f.eval(pts[i], c[:1])
+    return out

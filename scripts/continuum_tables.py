@@ -20,3 +20,16 @@ for n in (16, 32, 64, 128):
     d = s.dam(n=n)
     print(f"| {n} | {d['discharge'] / d['discharge_exact'] - 1:.1e} | {d['exit_height']:.4f} | "
           f"{np.interp(6.0, d['free_surface']['x'], d['free_surface']['h']):.4f} | {d['snes_iterations']} | {d['wall_s']:.2f} |")
+
+print()
+from continuum_ref.elasticity import kirsch
+from verification.analytical import kirsch_stresses
+print("| h at the wall | dofs | hoop error at the wall (uniaxial, y axis) | max ray error r >= 2a | wall s |")
+print("|---|---|---|---|---|")
+for f in (4, 8, 16, 32):
+    r = kirsch(radius=0.1, pressure=0.0, sxx=-1e6, syy=0.0, h_wall=0.1 / f)
+    d = r["y_axis"]
+    srr, stt = kirsch_stresses(d["r"], np.pi / 2, 0.1, 0.0, -1e6, 0.0)
+    far = d["r"] >= 0.2
+    ray = max(np.abs(d["srr"][far] - srr[far]).max(), np.abs(d["stt"][far] - stt[far]).max()) / 3e6
+    print(f"| a/{f} | {r['dofs']} | {d['stt'][0] / stt[0] - 1:+.2%} | {ray:.2%} | {r['wall_s']:.2f} |")

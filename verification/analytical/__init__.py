@@ -54,3 +54,15 @@ def p_wave_speed(E, nu, rho, plane="strain"):
     if plane == "stress":
         lam = 2 * lam * mu / (lam + 2 * mu)
     return math.sqrt((lam + 2 * mu) / rho)
+
+
+def kirsch_stresses(r, theta, a, p, sxx, syy):
+    """Stresses (srr, stt) Pa around a borehole of radius a with wall pressure p (compression positive) in an
+    infinite plate under far-field sxx, syy (tension positive); theta from the x axis (Kirsch + Lame)."""
+    r = np.asarray(r, dtype=float)
+    s_mean, s_dev = 0.5 * (sxx + syy), 0.5 * (sxx - syy)
+    q = (a / r) ** 2
+    c2 = np.cos(2 * theta)
+    srr = s_mean * (1 - q) + s_dev * (1 - 4 * q + 3 * q * q) * c2 - p * q
+    stt = s_mean * (1 + q) - s_dev * (1 + 3 * q * q) * c2 + p * q
+    return srr, stt
