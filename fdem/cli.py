@@ -17,7 +17,7 @@ def _progress_wanted():
 
 
 def cmd_run(args):
-    from .errors import NumericalError
+    from .errors import NumericalError, SceneError
     from .output import RunWriter
     from .scene import load_scene
     from .simulation import Simulation
@@ -38,10 +38,10 @@ def cmd_run(args):
         writer.finish(sim, "interrupted", "interrupted by the user")
         print(f"fdem: interrupted; results so far are in {writer.out}", file=sys.stderr)
         return 130
+    except SceneError as e:
+        writer.finish(sim, "failed", str(e))
+        raise
     except Exception as e:
-        if type(e).__name__ == "SceneError":
-            writer.finish(sim, "failed", str(e))
-            raise
         with open(os.path.join(writer.out, "error.log"), "w") as f:
             traceback.print_exc(file=f)
         writer.finish(sim, "failed", f"internal error: {type(e).__name__}: {e}")

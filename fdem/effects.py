@@ -338,12 +338,14 @@ class FluidFlow(Effect):
         return float(dt), f"fluid node {n} (Eq. 10: V / (Kw sum k), vertex {int(self.vertex[n])})"
 
     def fluid_advance(self, sim, dt):
+        fresh = False   # refresh() depends on p, s and apertures only, which the boundaries do not change
         if sim.fluid_subcycles_fixed:
             nsub = sim.fluid_subcycles_fixed
         else:
             nsub = 1
             if sim.solid:
                 self.refresh(sim)
+                fresh = True
                 free = self.in_network & (self.bc_kind != 1)
                 dtf = fluid.stable_step(self.V, self.ksum, free, self.Kw)
                 if np.isfinite(dtf):
@@ -352,7 +354,9 @@ class FluidFlow(Effect):
         h = dt / nsub
         for _ in range(nsub):
             self.apply_boundaries(sim, sim.step_count)
-            self.refresh(sim)
+            if not fresh:
+                self.refresh(sim)
+            fresh = False
             fluid.update_nodes(self.e, self.V, self.Vprev, self.Q, self.inject, self.in_network, self.bc_kind, self.bc_p,
                                self.Kw, h, self.p, self.s, self.supply)
             sup = self.supply

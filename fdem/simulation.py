@@ -315,7 +315,6 @@ class Simulation:
                         self.stop_reason = f"equilibrium: largest free nodal force below {self.scene['time']['equilibrium_tol']} x the largest load"
                         break
                     if steady_tol > 0 and self.has("fluid_flow"):
-                        fl = self.effect("fluid_flow")
                         q_in, q_out = self.flux_rates()
                         if q_in > 0 and abs(q_in - q_out) / q_in < steady_tol:
                             self.stop_reason = f"steady state: |inflow - outflow| / inflow < {steady_tol}"
