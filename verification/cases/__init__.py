@@ -1,0 +1,33 @@
+"""The verification catalogue: one module per case.
+
+Each case module defines
+    NAME, TITLE       identifiers and a one-line title;
+    ABOUT             a markdown paragraph: the problem, the reference and what is compared;
+    TOLERANCE         {quantity: bound on |relative or absolute error|} at the target resolutions;
+    REASON            {quantity: why that bound};
+    tasks(quick)      a list of task dicts {"method", "resolution", "h", "target", ...}, each independent;
+    run(task)         -> {"error": {quantity: value}, "wall_s", "steps", "elements", ...} (plain data only);
+and optionally figure(records, path) for a case-specific picture.
+
+A task runs in a fresh worker process (Dask), so run() builds everything it needs from the task dict.
+"""
+import importlib
+
+CASES = ["example1_dam", "example2_crack"]
+
+
+def load(name):
+    if name not in CASES:
+        raise KeyError(name)
+    return importlib.import_module(f"verification.cases.{name}")
+
+
+def fdem_record(sim, error, **extra):
+    """The common record of one FDEM run: error, stepping wall time (JIT apart), steps, elements, ns/element-step."""
+    steps = max(sim.step_count, 1)
+    elements = sim.elements()
+    rec = {"error": {k: float(v) for k, v in error.items()}, "wall_s": float(sim.stepping_s), "steps": int(sim.step_count),
+           "elements": int(elements),
+           "ns_per_element_step": float(sim.stepping_s / max(steps - 1, 1) / max(elements, 1) * 1e9) if sim.step_count > 1 else None}
+    rec.update(extra)
+    return rec

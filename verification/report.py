@@ -1,0 +1,345 @@
+"""`fdem verify [--quick] [--cases ...] [--scheduler ADDRESS] [--workers N] --out DIR`.
+
+Runs every task of the selected cases (and the stability suite) as independent Dask tasks, then writes
+DIR/results.json (every number), DIR/report.md, DIR/index.html (figures embedded) and DIR/*.png.
+Exit status 0 when every case and every stability run passed, 1 when one failed (it is shown as failed).
+"""
+from __future__ import annotations
+
+import base64
+import datetime
+import json
+import math
+import os
+import platform
+import sys
+import time
+import traceback
+
+import numpy as np
+
+from . import cases as catalogue
+from . import stability
+
+
+# -- one task, wherever it runs --------------------------------------------------------------------------------
+def execute(kind, name, task):
+    """Run one task in this process; never raises, so that a failed task is reported, not lost."""
+    t0 = time.perf_counter()
+    try:
+        if kind == "case":
+            rec = catalogue.load(name).run(dict(task))
+        else:
+            rec = stability.run(name, dict(task))
+        rec["failed"] = None
+    except Exception as e:   # noqa: BLE001 - a failing case must become a failed row, with its reason
+        rec = {"failed": f"{type(e).__name__}: {e}", "traceback": traceback.format_exc(limit=6)}
+    rec["task_wall_s"] = time.perf_counter() - t0
+    rec["host"] = platform.node()
+    return kind, name, dict(task), rec
+
+
+def _jobs(selected, quick):
+    jobs = []
+    for name in selected:
+        if name == "stability":
+            jobs += [("stability", n, t) for n, t in stability.tasks(quick)]
+        else:
+            jobs += [("case", name, t) for t in catalogue.load(name).tasks(quick)]
+    return jobs
+
+
+def _run_jobs(jobs, scheduler=None, workers=None, progress=True):
+    from tqdm import tqdm
+    bar = tqdm(total=len(jobs), unit="task", disable=not progress, file=sys.stderr)
+    out = []
+    if workers == 0 and scheduler is None:
+        for j in jobs:
+            out.append(execute(*j))
+            bar.update(1)
+        bar.close()
+        return out, {"engine": "in-process", "workers": 1}
+    from dask.distributed import Client, LocalCluster, as_completed
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+        engine = {"engine": "dask", "scheduler": scheduler}
+    else:
+        # one Numba thread per worker, one worker per core: the sweeps are embarrassingly parallel
+        os.environ["NUMBA_NUM_THREADS"] = "1"
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(n_workers=min(n, len(jobs)), threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40)
+        client = Client(cluster)
+        engine = {"engine": "dask LocalCluster", "workers": min(n, len(jobs)), "threads_per_worker": 1}
+    try:
+        # longest first, so that the slow tasks do not end up last on one worker
+        order = sorted(range(len(jobs)), key=lambda i: -float(jobs[i][2].get("cost", 1.0)))
+        futures = [client.submit(execute, *jobs[i], pure=False, key=f"{jobs[i][1]}-{i}") for i in order]
+        for f in as_completed(futures):
+            out.append(f.result())
+            bar.update(1)
+    finally:
+        bar.close()
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return out, engine
+
+
+# -- assembling the results ------------------------------------------------------------------------------------
+def observed_order(runs, quantity):
+    """Slope of log|e| against log h (scikit-fem style), over the runs that have both; None if fewer than 3."""
+    pts = [(r["h"], abs(r["error"][quantity])) for r in runs
+           if not r.get("failed") and r.get("h") and quantity in r.get("error", {}) and abs(r["error"][quantity]) > 0]
+    if len({h for h, _ in pts}) < 3:
+        return None
+    h, e = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])
+    return float(np.polyfit(h, e, 1)[0])
+
+
+def assemble_case(name, rows):
+    mod = catalogue.load(name)
+    runs = []
+    for _, _, task, rec in rows:
+        r = {"method": task["method"], "resolution": task["resolution"], "h": task.get("h"), "target": bool(task.get("target"))}
+        r.update({k: v for k, v in rec.items() if k not in ("traceback",)})
+        r.setdefault("error", {})
+        if rec.get("traceback"):
+            r["traceback"] = rec["traceback"]
+        runs.append(r)
+    runs.sort(key=lambda r: (r["method"], -(r["h"] or 0)))
+    checks, failures = [], []
+    for r in runs:
+        if r["failed"]:
+            failures.append(f"{r['method']} {r['resolution']}: {r['failed']}")
+            continue
+        if not r["target"]:
+            continue
+        for q, tol in mod.TOLERANCE.items():
+            if q in r["error"]:
+                ok = abs(r["error"][q]) <= tol and math.isfinite(r["error"][q])
+                checks.append(ok)
+                if not ok:
+                    failures.append(f"{r['method']} {r['resolution']}: |{q}| = {abs(r['error'][q]):.3g} > {tol:g}")
+    if not checks and not failures:
+        failures.append("no target run produced a checked quantity")
+    methods = sorted({r["method"] for r in runs})
+    by_method = {m: {q: observed_order([r for r in runs if r["method"] == m], q) for q in mod.TOLERANCE} for m in methods}
+    primary = "fdem" if "fdem" in by_method else (methods[0] if methods else None)
+    return {"name": name, "title": mod.TITLE, "about": mod.ABOUT, "passed": not failures and all(checks),
+            "failures": failures, "tolerance": dict(mod.TOLERANCE), "tolerance_reason": dict(mod.REASON),
+            "runs": runs, "observed_order": by_method.get(primary, {}) if primary else {},
+            "observed_order_by_method": by_method}
+
+
+def assemble_stability(rows):
+    out = []
+    for _, name, task, rec in rows:
+        r = {"name": name, "description": stability.DESCRIPTION[name]}
+        if rec.get("failed"):
+            r.update(outcome=f"task failed: {rec['failed']}", passed=False, max_pressure=None, energy_drift=None,
+                     mass_balance_error=None, nan_free=None)
+        else:
+            r.update(rec)
+        r.pop("traceback", None)
+        out.append(r)
+    order = list(stability.DESCRIPTION)
+    out.sort(key=lambda r: order.index(r["name"]))
+    return out
+
+
+# -- figures ---------------------------------------------------------------------------------------------------
+def _plots(case, outdir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    files = []
+    runs = [r for r in case["runs"] if not r["failed"]]
+    quantities = list(case["tolerance"])
+    have = [(q, [r for r in runs if q in r["error"] and r["wall_s"] and abs(r["error"][q]) > 0]) for q in quantities]
+    have = [(q, rs) for q, rs in have if rs]
+    if have:
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+        markers = {"fdem": "o-", "continuum": "s--"}
+        for q, rs in have:
+            for m in sorted({r["method"] for r in rs}):
+                sel = sorted([r for r in rs if r["method"] == m], key=lambda r: r["wall_s"])
+                style = markers.get(m.split(":")[0], "^-.")
+                axes[0].loglog([r["wall_s"] for r in sel], [abs(r["error"][q]) for r in sel], style, label=f"{m}: {q}")
+                hs = sorted([r for r in sel if r["h"]], key=lambda r: r["h"])
+                if hs:
+                    axes[1].loglog([r["h"] for r in hs], [abs(r["error"][q]) for r in hs], style, label=f"{m}: {q}")
+            axes[0].axhline(case["tolerance"][q], color="grey", lw=0.8, ls=":")
+            axes[1].axhline(case["tolerance"][q], color="grey", lw=0.8, ls=":")
+        axes[0].set_xlabel("wall time of the solve (s)")
+        axes[0].set_ylabel("|error|")
+        axes[0].set_title(f"{case['name']}: error against cost")
+        axes[1].set_xlabel("resolution h (mesh size, or time step)")
+        axes[1].set_title("convergence (dotted: tolerance)")
+        for ax in axes:
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        path = os.path.join(outdir, f"{case['name']}_cost.png")
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        files.append(os.path.basename(path))
+    mod = catalogue.load(case["name"])
+    if hasattr(mod, "figure") and runs:
+        path = os.path.join(outdir, f"{case['name']}.png")
+        try:
+            mod.figure(runs, path)
+            files.append(os.path.basename(path))
+        except Exception as e:  # noqa: BLE001 - a broken picture must not lose the numbers
+            case["failures"].append(f"figure: {type(e).__name__}: {e}")
+    case["figures"] = files
+    return files
+
+
+# -- writing ---------------------------------------------------------------------------------------------------
+def _fmt(v, spec=".3g"):
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, float)):
+        return format(v, spec)
+    return str(v)
+
+
+def report_markdown(results):
+    L = [f"# Verification report", "",
+         f"Generated by `fdem verify{' --quick' if results['quick'] else ''}` on {results['generated']} "
+         f"({results['engine']['engine']}, {results['machine']}). Wall times are of the solve alone "
+         f"(JIT compile and meshing apart); they vary from run to run, the errors do not.", "",
+         "| case | passed | quantity | tolerance | error at target | observed order (FDEM) |",
+         "|---|---|---|---|---|---|"]
+    for c in results["cases"]:
+        for q, tol in c["tolerance"].items():
+            tgt = [r for r in c["runs"] if r["target"] and not r["failed"] and q in r["error"]]
+            err = ", ".join(f"{r['method']} {_fmt(r['error'][q])}" for r in tgt) or "-"
+            L.append(f"| [{c['name']}](#{c['name']}) | {'PASS' if c['passed'] else '**FAIL**'} | {q} | {tol:g} | {err} | "
+                     f"{_fmt(c['observed_order'].get(q), '.2f')} |")
+    L += ["", "## Stability suite", "",
+          "| case | passed | outcome | max pressure (Pa) | energy drift | fluid mass-balance error | NaN-free |",
+          "|---|---|---|---|---|---|---|"]
+    for s in results["stability"]:
+        L.append(f"| {s['name']} | {'PASS' if s['passed'] else '**FAIL**'} | {s['outcome']} | {_fmt(s.get('max_pressure'))} | "
+                 f"{_fmt(s.get('energy_drift'))} | {_fmt(s.get('mass_balance_error'))} | {_fmt(s.get('nan_free'))} |")
+    L.append("")
+    for s in results["stability"]:
+        L.append(f"- **{s['name']}**: {s['description']}")
+    for c in results["cases"]:
+        L += ["", f"## {c['name']}", "", f"**{c['title']}** — {'PASS' if c['passed'] else '**FAIL**'}", "", c["about"], ""]
+        for q, tol in c["tolerance"].items():
+            L.append(f"- tolerance on `{q}`: {tol:g}. {c['tolerance_reason'].get(q, '')}")
+        for f in c["failures"]:
+            L.append(f"- failed: {f}")
+        qs = list(c["tolerance"])
+        extra = sorted({k for r in c["runs"] for k in r["error"] if k not in qs})
+        L += ["", "| method | resolution | h | target | " + " | ".join(qs + extra) + " | wall (s) | steps | elements | ns/element-step |",
+              "|" + "---|" * (8 + len(qs) + len(extra))]
+        for r in c["runs"]:
+            if r["failed"]:
+                L.append(f"| {r['method']} | {r['resolution']} | {_fmt(r['h'])} | {_fmt(r['target'])} | failed: {r['failed']} |")
+                continue
+            vals = " | ".join(_fmt(r["error"].get(q)) for q in qs + extra)
+            L.append(f"| {r['method']} | {r['resolution']} | {_fmt(r['h'])} | {_fmt(r['target'])} | {vals} | "
+                     f"{_fmt(r.get('wall_s'))} | {_fmt(r.get('steps'), 'd') if r.get('steps') is not None else '-'} | "
+                     f"{_fmt(r.get('elements'), 'd') if r.get('elements') is not None else '-'} | {_fmt(r.get('ns_per_element_step'))} |")
+        orders = {m: {q: v for q, v in o.items() if v is not None} for m, o in c["observed_order_by_method"].items()}
+        orders = {m: o for m, o in orders.items() if o}
+        if orders:
+            L += ["", "Observed orders (slope of log|e| against log h): " +
+                  "; ".join(f"{m}: " + ", ".join(f"{q} {v:.2f}" for q, v in o.items()) for m, o in orders.items())]
+        notes = [r["note"] for r in c["runs"] if r.get("note")]
+        for n in dict.fromkeys(notes):
+            L.append(f"\n{n}")
+        for f in c.get("figures", []):
+            L += ["", f"![{c['name']}]({f})"]
+    return "\n".join(L) + "\n"
+
+
+def report_html(markdown_text, outdir):
+    """A self-contained page: the markdown rendered by a small converter, PNGs embedded as data URIs."""
+    import html
+    import re
+    out, in_table = [], False
+    for line in markdown_text.splitlines():
+        def inline(s):
+            s = html.escape(s)
+            s = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", s)
+            s = re.sub(r"`(.+?)`", r"<code>\1</code>", s)
+            s = re.sub(r"\[(.+?)\]\(#(.+?)\)", r'<a href="#\2">\1</a>', s)
+            return s
+        m = re.match(r"!\[(.*?)\]\((.+?)\)", line)
+        if in_table and not line.startswith("|"):
+            out.append("</table>")
+            in_table = False
+        if m:
+            with open(os.path.join(outdir, m.group(2)), "rb") as f:
+                data = base64.b64encode(f.read()).decode()
+            out.append(f'<p><img alt="{html.escape(m.group(1))}" src="data:image/png;base64,{data}"></p>')
+        elif line.startswith("|"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if all(set(c) <= {"-"} for c in cells):
+                continue
+            tag = "th" if not in_table else "td"
+            if not in_table:
+                out.append("<table>")
+                in_table = True
+            out.append("<tr>" + "".join(f"<{tag}>{inline(c)}</{tag}>" for c in cells) + "</tr>")
+        elif line.startswith("## "):
+            anchor = line[3:].strip()
+            out.append(f'<h2 id="{html.escape(anchor)}">{inline(anchor)}</h2>')
+        elif line.startswith("# "):
+            out.append(f"<h1>{inline(line[2:])}</h1>")
+        elif line.startswith("- "):
+            out.append(f"<li>{inline(line[2:])}</li>")
+        elif line.strip():
+            out.append(f"<p>{inline(line)}</p>")
+    if in_table:
+        out.append("</table>")
+    style = ("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em}table{border-collapse:collapse;font-size:13px}"
+             "td,th{border:1px solid #ccc;padding:2px 6px}th{background:#eee}img{max-width:100%}")
+    return f"<!doctype html><html><head><meta charset='utf-8'><title>FDEM verification report</title><style>{style}</style></head><body>\n" + "\n".join(out) + "\n</body></html>\n"
+
+
+def write_report(results, outdir):
+    os.makedirs(outdir, exist_ok=True)
+    for c in results["cases"]:
+        _plots(c, outdir)
+    with open(os.path.join(outdir, "results.json"), "w") as f:
+        json.dump(results, f, indent=1, default=float)
+    md = report_markdown(results)
+    with open(os.path.join(outdir, "report.md"), "w") as f:
+        f.write(md)
+    with open(os.path.join(outdir, "index.html"), "w") as f:
+        f.write(report_html(md, outdir))
+
+
+def main(args):
+    selected = args.cases or (catalogue.CASES + ["stability"])
+    unknown = [c for c in selected if c not in catalogue.CASES + ["stability"]]
+    if unknown:
+        print(f"fdem verify: --cases {' '.join(unknown)}: unknown; expected some of: {', '.join(catalogue.CASES + ['stability'])}",
+              file=sys.stderr)
+        return 2
+    jobs = _jobs(selected, args.quick)
+    t0 = time.perf_counter()
+    rows, engine = _run_jobs(jobs, scheduler=args.scheduler, workers=getattr(args, "workers", None),
+                             progress=not getattr(args, "no_progress", False))
+    results = {"generated": datetime.datetime.now().isoformat(timespec="seconds"), "quick": bool(args.quick),
+               "engine": engine, "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+               "total_wall_s": time.perf_counter() - t0,
+               "cases": [assemble_case(n, [r for r in rows if r[0] == "case" and r[1] == n]) for n in selected if n != "stability"],
+               "stability": assemble_stability([r for r in rows if r[0] == "stability"])}
+    write_report(results, args.out)
+    bad = [c["name"] for c in results["cases"] if not c["passed"]] + [s["name"] for s in results["stability"] if not s["passed"]]
+    for c in results["cases"]:
+        print(f"{'PASS' if c['passed'] else 'FAIL'}  {c['name']}" + ("" if c["passed"] else f"  ({'; '.join(c['failures'])})"))
+    for s in results["stability"]:
+        print(f"{'PASS' if s['passed'] else 'FAIL'}  stability/{s['name']}: {s['outcome']}")
+    print(f"report: {os.path.join(args.out, 'index.html')} ({results['total_wall_s']:.0f} s)")
+    return 1 if bad else 0
