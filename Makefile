@@ -12,6 +12,7 @@ run: setup
 
 test: setup
 	@$(PY) -m pytest -q -p no:cacheprovider tests
+	@$(PY) -m fdem.cli verify --quick --no-progress --out runs/verify-quick
 
 report: setup
 	@$(PY) -m fdem.cli verify --out docs/verification

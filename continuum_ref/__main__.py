@@ -10,7 +10,7 @@ import numpy as np
 
 from . import ContinuumError, SolverError
 
-CASES = ("dam", "crack-diffusion", "kirsch")
+CASES = ("dam", "crack-diffusion", "kirsch", "sneddon")
 
 
 def main(argv=None):
@@ -34,6 +34,10 @@ def main(argv=None):
             r = kirsch(pressure=1e6, sxx=-2e6, syy=-1e6, h_wall=a.h)
             out = {ax: {k: np.asarray(v).tolist() for k, v in r[ax].items()} for ax in ("x_axis", "y_axis")}
             out.update(hoop_at_wall=r["hoop_at_wall"], wall_s=r["wall_s"], dofs=r["dofs"])
+        elif a.case == "sneddon":
+            from .elasticity import sneddon
+            r = sneddon(h_tip=a.h)
+            out = {"x": r["x"].tolist(), "w": r["w"].tolist(), **{k: r[k] for k in ("w_centre", "K_I", "J", "volume", "wall_s", "dofs")}}
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))

@@ -16,6 +16,7 @@ import dolfinx.fem.petsc  # noqa: F401  (registers the petsc submodule)
 from dolfinx import fem, mesh
 
 COMM = MPI.COMM_WORLD
+MPI_SUM = MPI.SUM
 
 
 def interval(n, length, comm=COMM):
@@ -121,6 +122,16 @@ def gather(array):
     """Concatenate an array from every MPI rank (owned entries only are passed in)."""
     parts = COMM.allgather(np.asarray(array))
     return np.concatenate(parts)
+
+
+def gather_points(values):
+    """Combine point values from evaluate() over the ranks: each point takes the value of a rank that holds it."""
+    v = np.asarray(values, dtype=float)
+    found = np.isfinite(v)
+    total = COMM.allreduce(np.where(found, v, 0.0), op=MPI.SUM)
+    count = COMM.allreduce(found.astype(float), op=MPI.SUM)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 0, total / np.maximum(count, 1), np.nan)
 
 
 def owned(V):

@@ -28,7 +28,7 @@ def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_fac
     import gmsh
     L = size_factor * radius
     hw = h_wall or radius / 16
-    gmsh.initialize()
+    gmsh.initialize(interruptible=False)   # also off the main thread (Dask workers)
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.model.add("kirsch")
     occ = gmsh.model.occ
@@ -101,3 +101,97 @@ def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_fac
     out["wall_s"] = time.perf_counter() - t0
     out["dofs"] = V.dofmap.index_map.size_global * V.dofmap.index_map_bs
     return out
+
+
+def _plane_strain(E, nu):
+    lam = E * nu / ((1 + nu) * (1 - 2 * nu))
+    mu = E / (2 * (1 + nu))
+
+    def sigma(w):
+        eps = ufl.sym(ufl.grad(w))
+        return lam * ufl.tr(eps) * ufl.Identity(2) + 2 * mu * eps
+    return sigma
+
+
+def sneddon(c=0.1, pressure=1e6, E=10e9, nu=0.25, size_factor=40.0, h_tip=None, degree=2, j_radii=(0.1, 0.4)):
+    """Sneddon's pressurised line crack (half-length c, uniform pressure p on its faces), plane strain, on the
+    quarter x >= 0, y >= 0 of a square of side size_factor x c: symmetry on x = 0 and on y = 0 ahead of the tip.
+
+    K_I comes from the domain form of the J-integral around the tip (q = 1 inside j_radii[0] c, 0 outside
+    j_radii[1] c), with the crack-face traction term; J of the quarter is half of the tip's J, and
+    K_I = sqrt(J E'). Returns the opening profile {"x", "w"} (m), "K_I" (Pa m^0.5), "volume" (m^2, the whole
+    crack), "w_centre", "wall_s" and "dofs".
+    """
+    for name, v in (("c", c), ("E", E), ("pressure", pressure)):
+        if not v > 0:
+            raise ContinuumError(f"sneddon: {name} = {v!r}: expected a positive number")
+    if not -1 < nu < 0.5:
+        raise ContinuumError(f"sneddon: nu = {nu!r}: expected a number in (-1, 0.5)")
+    if not size_factor > 2:
+        raise ContinuumError(f"sneddon: size_factor = {size_factor!r}: expected a domain wider than the crack (> 2)")
+    t0 = time.perf_counter()
+    import gmsh
+    L = 0.5 * size_factor * c
+    ht = h_tip or c / 40
+    gmsh.initialize(interruptible=False)   # also off the main thread (Dask workers)
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.model.add("sneddon")
+    geo = gmsh.model.geo
+    pts = [geo.addPoint(0, 0, 0), geo.addPoint(c, 0, 0), geo.addPoint(L, 0, 0), geo.addPoint(L, L, 0), geo.addPoint(0, L, 0)]
+    lines = [geo.addLine(pts[i], pts[(i + 1) % 5]) for i in range(5)]
+    geo.addPlaneSurface([geo.addCurveLoop(lines)])
+    geo.synchronize()
+    gmsh.model.addPhysicalGroup(2, [1], 1)
+    for tag, ln in ((1, lines[0]), (2, lines[1]), (3, lines[4])):     # crack face, ligament, x = 0
+        gmsh.model.addPhysicalGroup(1, [ln], tag)
+    gmsh.model.addPhysicalGroup(1, [lines[2], lines[3]], 4)
+    d = gmsh.model.mesh.field.add("Distance")
+    gmsh.model.mesh.field.setNumbers(d, "CurvesList", [lines[0]])
+    gmsh.model.mesh.field.setNumber(d, "Sampling", 200)
+    f = gmsh.model.mesh.field.add("Threshold")
+    gmsh.model.mesh.field.setNumber(f, "InField", d)
+    gmsh.model.mesh.field.setNumber(f, "SizeMin", ht)
+    gmsh.model.mesh.field.setNumber(f, "SizeMax", L / 8)
+    gmsh.model.mesh.field.setNumber(f, "DistMin", 0.5 * c)
+    gmsh.model.mesh.field.setNumber(f, "DistMax", 4 * L / 8)
+    gmsh.model.mesh.field.setAsBackgroundMesh(f)
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+    gmsh.model.mesh.generate(2)
+    msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
+    gmsh.finalize()
+
+    V = dx.vector_space(msh, degree)
+    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
+    sigma = _plane_strain(E, nu)
+    ds = dx.facet_measure(msh, facets)
+    traction = ufl.as_vector((0.0, pressure))          # p pushes the face y = 0+ upwards, into the body
+    a = ufl.inner(sigma(u), ufl.grad(v)) * ufl.dx
+    Lform = ufl.inner(traction, v) * ds(1)
+    bcs = [dx.dirichlet_component(V, 0, lambda x: np.isclose(x[0], 0.0), 0.0),
+           dx.dirichlet_component(V, 1, lambda x: np.isclose(x[1], 0.0) & (x[0] > c - 1e-9 * c), 0.0)]
+    uh, _ = dx.solve_linear(a, Lform, bcs)
+
+    # J-integral, domain form: J = int (sigma_ij u_i,1 - W delta_1j) q_,j dA - int_face t_i u_i,1 q ds
+    X = ufl.SpatialCoordinate(msh)
+    r = ufl.sqrt((X[0] - c) ** 2 + X[1] ** 2)
+    r1, r2 = j_radii[0] * c, j_radii[1] * c
+    q = ufl.conditional(ufl.lt(r, r1), 1.0, ufl.conditional(ufl.gt(r, r2), 0.0, (r2 - r) / (r2 - r1)))
+    grad_u = ufl.grad(uh)
+    s = sigma(uh)
+    W = 0.5 * ufl.inner(s, ufl.sym(grad_u))
+    du_dx1 = grad_u[:, 0]
+    integrand = sum(s[i, j] * du_dx1[i] * ufl.grad(q)[j] for i in range(2) for j in range(2))
+    J_form = (integrand - W * ufl.grad(q)[0]) * ufl.dx - ufl.dot(traction, du_dx1) * q * ds(1)
+    J_half = msh.comm.allreduce(dx.fem.assemble_scalar(dx.fem.form(J_form)), op=dx.MPI_SUM)
+    Ep = E / (1 - nu ** 2)
+    J = 2.0 * J_half
+    K = float(np.sqrt(max(J, 0.0) * Ep))
+
+    xs = np.linspace(0.0, 0.999 * c, 101)
+    uy = dx.evaluate(uh, np.column_stack([xs, np.full_like(xs, 1e-6 * c)]))[:, 1]
+    uy = dx.gather_points(uy)
+    w = 2.0 * uy
+    vol_half = msh.comm.allreduce(dx.fem.assemble_scalar(dx.fem.form(uh[1] * ds(1))), op=dx.MPI_SUM)
+    return {"x": xs, "w": w, "w_centre": float(w[0]), "K_I": K, "J": float(J), "volume": float(4.0 * vol_half),
+            "wall_s": time.perf_counter() - t0, "dofs": V.dofmap.index_map.size_global * V.dofmap.index_map_bs}

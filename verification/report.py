@@ -179,7 +179,8 @@ def _plots(case, outdir):
         axes[1].set_title("convergence (dotted: tolerance)")
         for ax in axes:
             ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize=7)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=7)
         fig.tight_layout()
         path = os.path.join(outdir, f"{case['name']}_cost.png")
         fig.savefig(path, dpi=90)

@@ -8,6 +8,7 @@ import pytest
 import fdem
 from fdem.output import RunWriter
 from fdem.scene import load_scene
+from verification.cases.example3_network import crack_in_network, track_run
 
 
 @pytest.fixture(scope="module")
@@ -15,27 +16,12 @@ def run(tmp_path_factory, examples_dir=os.path.join(os.path.dirname(__file__), "
     scene = load_scene(os.path.join(examples_dir, "example3_network.toml"))
     out = tmp_path_factory.mktemp("ex3")
     writer = RunWriter(str(out), scene)
-    sim = fdem.Simulation(scene)
-    # step in chunks and record, for each far crack, whether it is in the network and its largest pressure
-    track = {n: [] for n in ("J1", "J2", "J3", "J4", "J5", "J6", "J7")}
-    fl = sim.effect("fluid_flow")
-    nodes = {n: fl.vertex_to_fluid[np.unique(sim.mesh.crack_edges[n])] for n in track}
-    chunk = 100
-    while sim.step_count < sim.n_steps:
-        sim.run(steps=min(chunk, sim.n_steps - sim.step_count), writer=writer)
-        for n in track:
-            track[n].append((crack_in_network(sim, n)[1], float(fl.p[nodes[n]].max()), float((fl.V + fl.e)[nodes[n]].sum())))
+    # for each far crack: whether it is in the network and its largest pressure, every 100 steps
+    sim, track, _ = track_run(scene, writer)
     writer.finish(sim, "completed", sim.stop_reason)
     rows = list(csv.DictReader(open(out / "history.csv")))
     sim.track = track
     return sim, rows
-
-
-def crack_in_network(sim, name):
-    fl = sim.effect("fluid_flow")
-    edges = {tuple(sorted(e)) for e in sim.mesh.crack_edges[name]}
-    sel = np.array([tuple(e) in edges for e in sim.model.edge_vertices[fl.crack_edge]])
-    return bool(fl.crack_in_network[sel].all()), bool(fl.crack_in_network[sel].any())
 
 
 def test_unconnected_cracks_stay_at_exactly_zero(run):

@@ -6,6 +6,7 @@ import pytest
 
 from fdem.effects import SOFTENING_INTEGRAL
 from fdem.kernels import elastic, joints
+from verification.cases.joint_energy import drive_joint
 
 
 def small_mesh():
@@ -78,32 +79,7 @@ def _one_joint(L=0.1):
     return x, np.array([[0, 1, 2, 3]], dtype=np.int64)
 
 
-def _drive_joint(direction, total, steps, ft=1e6, c=2e6, pf=1e10, GI=10.0, GII=40.0, L=0.1):
-    """Move B's nodes along `direction` (opening along n = -y, slip along t = +x); return (work, soft work, broken)."""
-    x, jn = _one_joint(L)
-    h = np.array([L])
-    args = dict(ft=np.array([ft]), c=np.array([c]), tanphi=np.array([0.0]), pf=np.array([pf]),
-                dopen=np.array([GI / (SOFTENING_INTEGRAL * ft)]), dslip=np.array([GII / (SOFTENING_INTEGRAL * c)]))
-    damage = np.zeros((1, 2))
-    state = np.zeros((1, 2, 4))
-    work = np.zeros(1)
-    soft = np.zeros(1)
-    broken = np.zeros(1, dtype=np.bool_)
-    newly = np.zeros(1, dtype=np.bool_)
-    force = np.zeros((1, 4, 2))
-    W = 0.0
-    d = np.asarray(direction, float)
-    for k in range(steps):
-        x_old = x.copy()
-        x[2:] += d * total / steps
-        f_prev = force.copy()
-        joints.joint_forces(x, jn, h, args["ft"], args["c"], args["tanphi"], args["pf"], args["dopen"], args["dslip"],
-                            np.array([True]), broken, damage, state, work, soft, newly, force)
-        # work done by the driver against the joint force on B (trapezoid in the force)
-        W -= 0.5 * ((force[0, 2:] + f_prev[0, 2:]) * (x[2:] - x_old[2:])).sum()
-        if broken[0]:
-            break
-    return W, soft[0], bool(broken[0]), state
+_drive_joint = drive_joint   # the verification case's driver (verification/cases/joint_energy.py)
 
 
 def test_single_joint_pulled_apart_dissipates_GI_L():

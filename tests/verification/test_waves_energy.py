@@ -8,41 +8,10 @@ import pytest
 import fdem
 from fdem.scene import parse_scene
 from verification.analytical import p_wave_speed
+from verification.cases.wave_speed import front_time, strip
+from verification.cases.wave_speed import measured_speed as _measured_speed
 
-E, NU, RHO = 30e9, 0.25, 2700.0
-
-
-def strip(pf_over_E, plane="strain", steps=100, v0=0.1, damping=0.0, velocity_bc=True, init_v=None, safety=0.8):
-    d = {
-        "geometry": {"mesh_size": 0.025, "structured": True,
-                     "rectangles": [{"name": "s", "corner": [0.0, 0.0], "size": [2.0, 0.05], "material": "rock"}]},
-        "materials": {"rock": {"density": RHO, "youngs_modulus": E, "poisson_ratio": NU, "pf": pf_over_E * E,
-                               "breakable": False, "damping_ratio": damping}},
-        "model": {"plane": plane, "joints": "nowhere"},
-        "mechanical_bc": [{"boundary": "top", "type": "fixed", "components": ["y"]},
-                          {"boundary": "bottom", "type": "fixed", "components": ["y"]}],
-        "time": {"dt": "auto", "safety": safety, "steps": steps},
-    }
-    if velocity_bc:
-        d["mechanical_bc"].append({"boundary": "left", "type": "velocity", "value": [v0, 0.0], "components": ["x"]})
-    else:
-        d["mechanical_bc"].append({"boundary": "left", "type": "fixed", "components": ["x"]})
-    if init_v is not None:
-        d["initial_velocity"] = [{"material": "rock", "value": init_v}]
-    return parse_scene(d, "<strip>")
-
-
-def front_time(sim, x_probe, v0, t_max):
-    nodes = np.flatnonzero(np.abs(sim.model.node_x0[:, 0] - x_probe) < 1e-9)
-    prev_t, prev_v = sim.time, 0.0
-    while sim.time < t_max:
-        sim.step()
-        v = sim.node_v[nodes, 0].mean()
-        if v >= 0.5 * v0:
-            # linear interpolation of the crossing of v0/2
-            return prev_t + (0.5 * v0 - prev_v) / (v - prev_v) * (sim.time - prev_t)
-        prev_t, prev_v = sim.time, v
-    raise AssertionError("front never arrived")
+from verification.cases.wave_speed import E, NU, RHO  # noqa: E402
 
 
 @pytest.mark.parametrize("plane", ["strain", "stress"])
@@ -57,11 +26,7 @@ def test_p_wave_speed_in_a_laterally_confined_strip(plane):
 
 
 def measured_speed(pf_over_E):
-    sim = fdem.Simulation(strip(pf_over_E))
-    c = p_wave_speed(E, NU, RHO)
-    t1 = front_time(sim, 0.5, 0.1, 8.0 / c)
-    t2 = front_time(sim, 1.5, 0.1, 8.0 / c)
-    return 1.0 / (t2 - t1)
+    return _measured_speed(pf_over_E)[0]
 
 
 def test_joints_slow_the_wave_and_less_so_as_pf_grows():

@@ -13,7 +13,7 @@ A task runs in a fresh worker process (Dask), so run() builds everything it need
 """
 import importlib
 
-CASES = ["example1_dam", "example2_crack"]
+CASES = ["example1_dam", "example2_crack", "example3_network", "sneddon", "lame_borehole", "joint_energy", "wave_speed"]
 
 
 def load(name):

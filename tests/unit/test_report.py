@@ -1,0 +1,64 @@
+"""The verification report engine: results.json schema, a failing case shown as failed, observed orders."""
+import json
+import types
+
+import pytest
+
+from verification import cases, report
+
+
+def test_observed_order_is_the_log_log_slope():
+    runs = [{"h": h, "error": {"q": 3.0 * h ** 2}, "failed": None} for h in (0.1, 0.05, 0.025)]
+    assert report.observed_order(runs, "q") == pytest.approx(2.0, abs=1e-12)
+    assert report.observed_order(runs[:2], "q") is None          # two points are not a fit
+
+
+def _fake_case(monkeypatch, run):
+    mod = types.SimpleNamespace(NAME="fake", TITLE="fake case", ABOUT="a case for the engine's tests",
+                                TOLERANCE={"q": 0.1}, REASON={"q": "because"},
+                                tasks=lambda quick: [{"method": "fdem", "resolution": f"h = {h}", "h": h, "target": h == 0.25}
+                                                     for h in (1.0, 0.5, 0.25)],
+                                run=run)
+    real = cases.load
+    monkeypatch.setattr(cases, "load", lambda name: mod if name == "fake" else real(name))
+    monkeypatch.setattr(cases, "CASES", cases.CASES + ["fake"])
+
+
+def _verify(tmp_path, name):
+    args = types.SimpleNamespace(quick=True, cases=[name], out=str(tmp_path), scheduler=None, workers=0, no_progress=True)
+    return report.main(args), json.load(open(tmp_path / "results.json"))
+
+
+def test_results_json_schema_and_pass(monkeypatch, tmp_path):
+    _fake_case(monkeypatch, lambda t: {"error": {"q": t["h"] ** 2}, "wall_s": 1e-3 / t["h"], "steps": 10, "elements": 4})
+    rc, res = _verify(tmp_path, "fake")
+    assert rc == 0
+    c = res["cases"][0]
+    assert set(c) >= {"name", "passed", "tolerance", "runs", "observed_order"}
+    assert c["passed"] and c["tolerance"] == {"q": 0.1}
+    assert c["observed_order"]["q"] == pytest.approx(2.0)
+    for r in c["runs"]:
+        assert set(r) >= {"resolution", "error", "wall_s", "steps", "elements"}
+    for f in ("index.html", "report.md", "fake_cost.png"):
+        assert (tmp_path / f).exists()
+    assert "data:image/png;base64," in (tmp_path / "index.html").read_text()
+
+
+def test_a_case_outside_its_tolerance_or_raising_is_reported_failed(monkeypatch, tmp_path):
+    def run(t):
+        if t["h"] == 1.0:
+            raise RuntimeError("diverged")
+        return {"error": {"q": t["h"]}, "wall_s": 0.1, "steps": 1, "elements": 1}
+    _fake_case(monkeypatch, run)
+    rc, res = _verify(tmp_path, "fake")
+    assert rc == 1
+    c = res["cases"][0]
+    assert not c["passed"]
+    assert any("diverged" in f for f in c["failures"]) and any("0.25 > 0.1" in f for f in c["failures"])
+    assert "**FAIL**" in (tmp_path / "report.md").read_text()
+
+
+def test_unknown_case_is_refused(tmp_path, capsys):
+    args = types.SimpleNamespace(quick=True, cases=["nope"], out=str(tmp_path), scheduler=None, workers=0, no_progress=True)
+    assert report.main(args) == 2
+    assert "nope" in capsys.readouterr().err
