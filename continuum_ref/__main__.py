@@ -10,7 +10,7 @@ import numpy as np
 
 from . import ContinuumError, SolverError
 
-CASES = ("dam", "crack-diffusion", "kirsch", "sneddon")
+CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole")
 
 
 def main(argv=None):
@@ -38,6 +38,12 @@ def main(argv=None):
             from .elasticity import sneddon
             r = sneddon(h_tip=a.h)
             out = {"x": r["x"].tolist(), "w": r["w"].tolist(), **{k: r[k] for k in ("w_centre", "K_I", "J", "volume", "wall_s", "dofs")}}
+        elif a.case == "notched-borehole":
+            from .elasticity import notched_borehole
+            out = {}
+            for ang in (0.0, 30.0):
+                r = notched_borehole(angle_deg=ang, h_tip=a.h)
+                out[f"{ang:g}deg"] = {k: r[k] for k in ("K_I_tips", "K_I", "K_I_over_p", "wall_s", "dofs")}
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))

@@ -195,3 +195,139 @@ def sneddon(c=0.1, pressure=1e6, E=10e9, nu=0.25, size_factor=40.0, h_tip=None, 
     vol_half = msh.comm.allreduce(dx.fem.assemble_scalar(dx.fem.form(uh[1] * ds(1))), op=dx.MPI_SUM)
     return {"x": xs, "w": w, "w_centre": float(w[0]), "K_I": K, "J": float(J), "volume": float(4.0 * vol_half),
             "wall_s": time.perf_counter() - t0, "dofs": V.dofmap.index_map.size_global * V.dofmap.index_map_bs}
+
+
+def _j_integral(msh, uh, sigma, tip, direction, radii, face_measure, traction):
+    """Domain J-integral at `tip` for a crack running along unit `direction` (the tip's outward direction):
+    J = int (sigma_ij u_i,k e_k - W e_j) q_,j dA - int_faces t_i u_i,k e_k q ds, q = 1 inside radii[0], 0 beyond radii[1]."""
+    X = ufl.SpatialCoordinate(msh)
+    r = ufl.sqrt((X[0] - tip[0]) ** 2 + (X[1] - tip[1]) ** 2)
+    r1, r2 = radii
+    q = ufl.conditional(ufl.lt(r, r1), 1.0, ufl.conditional(ufl.gt(r, r2), 0.0, (r2 - r) / (r2 - r1)))
+    e = ufl.as_vector((float(direction[0]), float(direction[1])))
+    grad_u = ufl.grad(uh)
+    s = sigma(uh)
+    W = 0.5 * ufl.inner(s, ufl.sym(grad_u))
+    du_de = grad_u * e
+    gq = ufl.grad(q)
+    integrand = sum(s[i, j] * du_de[i] * gq[j] for i in range(2) for j in range(2)) - W * ufl.dot(e, gq)
+    form = integrand * ufl.dx
+    if face_measure is not None:
+        form = form - ufl.dot(traction, du_de) * q * face_measure
+    return msh.comm.allreduce(dx.fem.assemble_scalar(dx.fem.form(form)), op=dx.MPI_SUM)
+
+
+def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6, E=4e9, nu=0.3, width=0.2,
+                     h_tip=None, degree=2, crack_pressure=True):
+    """A square specimen (side `width`, outer edges free) with a borehole of `radius` at its centre and two
+    symmetric radial pre-set cracks of `crack_length` from the wall at `angle_deg`; pressure on the wall and
+    (crack_pressure) on both faces of each crack. Plane strain, P2 elements; the cracks are slits made by
+    gmsh's Crack plugin (duplicated nodes). Rigid motions are removed by pinning three far points with
+    zero-reaction symmetry (the load is self-equilibrated).
+
+    Returns K_I (Pa m^0.5) at each tip by the domain J-integral, their mean, K_I / p (m^0.5) and the
+    initiation pressure for a toughness K_Ic via `initiation_pressure(K_Ic)` (linear in p).
+    """
+    for name, v in (("radius", radius), ("crack_length", crack_length), ("E", E), ("pressure", pressure), ("width", width)):
+        if not v > 0:
+            raise ContinuumError(f"notched_borehole: {name} = {v!r}: expected a positive number")
+    if not -1 < nu < 0.5:
+        raise ContinuumError(f"notched_borehole: nu = {nu!r}: expected a number in (-1, 0.5)")
+    reach = radius + crack_length
+    t = math.radians(angle_deg)
+    # the tips must stay inside the square with room for the J domain
+    if reach * max(abs(math.cos(t)), abs(math.sin(t))) > 0.45 * width:
+        raise ContinuumError(f"notched_borehole: crack_length = {crack_length!r}: the cracks reach beyond the specimen "
+                             f"(radius + crack_length must stay below 0.45 width along the crack direction)")
+    t0 = time.perf_counter()
+    import gmsh
+    ht = h_tip or crack_length / 40
+    c = 0.5 * width
+    gmsh.initialize(interruptible=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.model.add("notched")
+    occ = gmsh.model.occ
+    plate = occ.addRectangle(0, 0, 0, width, width)
+    hole = occ.addDisk(c, c, 0, radius, radius)
+    body, _ = occ.cut([(2, plate)], [(2, hole)])
+    d = (math.cos(t), math.sin(t))
+    seg = []
+    for sgn in (1, -1):
+        p0 = occ.addPoint(c + sgn * radius * d[0], c + sgn * radius * d[1], 0)
+        p1 = occ.addPoint(c + sgn * reach * d[0], c + sgn * reach * d[1], 0)
+        seg.append(occ.addLine(p0, p1))
+    out, _ = occ.fragment(body, [(1, s) for s in seg])
+    occ.synchronize()
+    surf = [tag for dim, tag in gmsh.model.getEntities(2)]
+    gmsh.model.addPhysicalGroup(2, surf, 1)
+    cracks, wall, outer = [], [], []
+    for _, cu in gmsh.model.getEntities(1):
+        x, y, _ = occ.getCenterOfMass(1, cu)
+        rr = math.hypot(x - c, y - c)
+        if abs(rr - radius) < 1e-6 * width:
+            wall.append(cu)
+        elif rr < reach + 1e-9 and abs((x - c) * d[1] - (y - c) * d[0]) < 1e-6 * width:
+            cracks.append(cu)
+        else:
+            outer.append(cu)
+    gmsh.model.addPhysicalGroup(1, cracks, 10)
+    gmsh.model.addPhysicalGroup(1, wall, 2)
+    gmsh.model.addPhysicalGroup(1, outer, 3)
+    mouths = []
+    for cu in cracks:
+        for dim, pt in gmsh.model.getBoundary([(1, cu)], oriented=False):
+            x, y, _ = gmsh.model.getValue(0, pt, [])
+            if abs(math.hypot(x - c, y - c) - radius) < 1e-6 * width:
+                mouths.append(pt)
+    gmsh.model.addPhysicalGroup(0, mouths, 20)
+    dist = gmsh.model.mesh.field.add("Distance")
+    gmsh.model.mesh.field.setNumbers(dist, "CurvesList", cracks + wall)
+    gmsh.model.mesh.field.setNumber(dist, "Sampling", 200)
+    f = gmsh.model.mesh.field.add("Threshold")
+    gmsh.model.mesh.field.setNumber(f, "InField", dist)
+    gmsh.model.mesh.field.setNumber(f, "SizeMin", ht)
+    gmsh.model.mesh.field.setNumber(f, "SizeMax", width / 15)
+    gmsh.model.mesh.field.setNumber(f, "DistMin", 0.25 * crack_length)
+    gmsh.model.mesh.field.setNumber(f, "DistMax", 0.5 * width)
+    gmsh.model.mesh.field.setAsBackgroundMesh(f)
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+    gmsh.model.mesh.generate(2)
+    # open the slits: duplicate the nodes on the crack curves (and at their mouths on the wall)
+    gmsh.plugin.setNumber("Crack", "Dimension", 1)
+    gmsh.plugin.setNumber("Crack", "PhysicalGroup", 10)
+    gmsh.plugin.setNumber("Crack", "OpenBoundaryPhysicalGroup", 20)
+    gmsh.plugin.setNumber("Crack", "NewPhysicalGroup", 11)
+    gmsh.plugin.run("Crack")
+    gmsh.model.removePhysicalGroups([(0, 20)])
+    gmsh.model.mesh.renumberNodes()          # gmshio wants contiguous node tags
+    gmsh.model.mesh.renumberElements()
+    msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
+    gmsh.finalize()
+
+    V = dx.vector_space(msh, degree)
+    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
+    sigma = _plane_strain(E, nu)
+    ds = dx.facet_measure(msh, facets)
+    n = ufl.FacetNormal(msh)
+    faces = ds((10, 11))
+    a = ufl.inner(sigma(u), ufl.grad(v)) * ufl.dx
+    Lform = -pressure * ufl.inner(n, v) * (ds((2, 10, 11)) if crack_pressure else ds(2))
+    # three far pins: the centre of each of three outer edges, held in the component along that edge
+    eps = 1e-9 * width
+    bcs = [dx.dirichlet_component(V, 1, lambda x: np.isclose(x[0], 0.0, atol=eps) & np.isclose(x[1], c, atol=ht), 0.0),
+           dx.dirichlet_component(V, 1, lambda x: np.isclose(x[0], width, atol=eps) & np.isclose(x[1], c, atol=ht), 0.0),
+           dx.dirichlet_component(V, 0, lambda x: np.isclose(x[1], width, atol=eps) & np.isclose(x[0], c, atol=ht), 0.0)]
+    uh, _ = dx.solve_linear(a, Lform, bcs)
+    Ep = E / (1 - nu ** 2)
+    K = []
+    traction = -pressure * n
+    for sgn in (1, -1):
+        tip = (c + sgn * reach * d[0], c + sgn * reach * d[1])
+        J = _j_integral(msh, uh, sigma, tip, (sgn * d[0], sgn * d[1]), (0.1 * crack_length, 0.4 * crack_length),
+                        faces if crack_pressure else None, traction)
+        K.append(float(np.sqrt(max(J, 0.0) * Ep)))
+    Km = float(np.mean(K))
+    return {"K_I_tips": K, "K_I": Km, "K_I_over_p": Km / pressure, "wall_s": time.perf_counter() - t0,
+            "dofs": V.dofmap.index_map.size_global * V.dofmap.index_map_bs,
+            "initiation_pressure": lambda K_Ic: K_Ic / (Km / pressure)}

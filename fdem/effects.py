@@ -178,7 +178,7 @@ class Loads(Effect):
     def __init__(self, sim):
         m = sim.model
         self.traction = np.zeros((m.n_nodes, 2))
-        faces, p = [], []
+        faces, p, rate = [], [], []
         for bc in sim.scene["mechanical_bc"]:
             edges = sim.edges_named(bc["boundary"])
             if bc["type"] == "traction":
@@ -191,11 +191,18 @@ class Loads(Effect):
                 f = boundary_faces(m, edges)
                 faces.append(f)
                 p.append(np.full(len(f), bc["value"][0]))
+                rate.append(np.full(len(f), bc.get("rate", 0.0)))
         self.face_nodes = np.vstack(faces) if faces else np.zeros((0, 2), dtype=np.int64)
-        self.face_pressure = np.concatenate(p) if p else np.zeros(0)
+        self.face_pressure0 = np.concatenate(p) if p else np.zeros(0)
+        self.face_rate = np.concatenate(rate) if rate else np.zeros(0)
+        self.face_pressure = self.face_pressure0.copy()
+        self.ramped = bool(np.any(self.face_rate != 0))
 
     def solid_forces(self, sim):
         sim.node_fext += self.traction
+        if self.ramped:
+            # the same convention as the hydraulic ramp: the value at step n is value + rate n
+            self.face_pressure[:] = self.face_pressure0 + self.face_rate * sim.step_count
         if len(self.face_nodes):
             integrate.face_pressure_forces(sim.node_x, self.face_nodes, self.face_pressure, self.face_pressure, sim.node_fext)
 

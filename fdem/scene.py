@@ -129,6 +129,7 @@ LIST_SECTIONS = {
         "type": ("str", REQUIRED, (lambda v: v in ("fixed", "velocity", "traction", "pressure"), "'fixed', 'velocity', 'traction' or 'pressure'"), "-", "kind of condition"),
         "value": ("floats", [0.0, 0.0], None, "m/s, Pa", "velocity [vx, vy], traction [tx, ty], or pressure [p] (compression positive, along -n)"),
         "components": ("strs", ["x", "y"], None, "-", "which components a 'fixed' or 'velocity' condition holds"),
+        "rate": ("float", 0.0, None, "Pa/step", "for 'pressure': increase per step, p = value + rate x step (a ramp, as the hydraulic 'ramp')"),
     },
     "initial_velocity": {
         "material": ("str", REQUIRED, None, "-", "the material whose triangles start moving"),

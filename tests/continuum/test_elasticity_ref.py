@@ -56,3 +56,25 @@ def test_sneddon_bad_parameters_are_named():
         sneddon(size_factor=1.0)
     with pytest.raises(ContinuumError, match="E"):
         sneddon(E=-1.0)
+
+
+def test_notched_borehole_tends_to_sneddon_as_the_borehole_shrinks():
+    """Two radial cracks from a borehole of radius a << c (tip-to-tip 2c): K_I -> p sqrt(pi c). At a = c/100 in a
+    40c plate, within 1% (measured -0.4% at h = c/40; -1.4% at a = c/40, the borehole's own effect). Both tips
+    agree to 0.1% (the two are mirror images)."""
+    import math
+    from continuum_ref.elasticity import notched_borehole
+    c = 0.02
+    r = notched_borehole(radius=c / 100, crack_length=c * 0.99, width=40 * c, E=10e9, nu=0.25, pressure=1e6)
+    assert r["K_I"] == pytest.approx(1e6 * math.sqrt(math.pi * c), rel=0.01)
+    k1, k2 = r["K_I_tips"]
+    assert k1 == pytest.approx(k2, rel=1e-3)
+    assert r["initiation_pressure"](2 * r["K_I_over_p"]) == pytest.approx(2.0)
+
+
+def test_notched_borehole_bad_geometry_is_named():
+    from continuum_ref.elasticity import notched_borehole
+    with pytest.raises(ContinuumError, match="crack_length"):
+        notched_borehole(radius=0.01, crack_length=0.2, width=0.2)
+    with pytest.raises(ContinuumError, match="radius"):
+        notched_borehole(radius=0.0)

@@ -14,7 +14,8 @@ TITLE = "Example 2: pressure diffusion along a single crack (Carslaw-Jaeger)"
 ABOUT = ("A 1 m crack of fixed aperture 3e-5 m, P0 = 9.5 MPa suddenly at the left end, right end sealed "
          "(Kw = 2.2 GPa, mu = 1e-3 Pa s). The error is max |P/P0 - exact| over the crack at T = 0.1, 0.3 and 0.5. "
          "FDEM runs at 0.5 x its stable step; `fdem-paper-dt` uses the paper's dt = 2e-9 s at 20 segments, "
-         "so the step counts of the two schemes can be compared. The continuum runs use 200 steps per unit T.")
+         "so the step counts of the two schemes can be compared. The continuum runs refine h and the time step "
+         "together (dT = 1/(10 n) for n cells).")
 TOLERANCE = {"max_p_error": 0.01}
 REASON = {"max_p_error": "the issue's bound at the paper's 20 segments (and the 0.5% of continuum_ref is inside it)"}
 T_VALUES = (0.1, 0.3, 0.5)
@@ -40,10 +41,12 @@ def run(task):
     from verification.analytical import carslaw_jaeger, crack_diffusion_time
     if task["method"].startswith("continuum"):
         from continuum_ref.seepage import crack_diffusion
-        r = crack_diffusion(n=n, T=T_VALUES, scheme=task["scheme"])
+        # h and dT refined together (dT = 1/(10 n)), so that both orders show
+        r = crack_diffusion(n=n, T=T_VALUES, scheme=task["scheme"], steps_per_unit_T=10 * n)
         errs = [np.abs(p / P0 - carslaw_jaeger(L - r["x"], T)).max() for T, p in zip(r["T"], r["p"])]
-        return {"error": {"max_p_error": float(max(errs))}, "wall_s": r["wall_s"], "steps": int(200 * max(T_VALUES)),
-                "elements": n, "ns_per_element_step": r["wall_s"] / (200 * max(T_VALUES)) / n * 1e9,
+        steps = int(10 * n * max(T_VALUES))
+        return {"error": {"max_p_error": float(max(errs))}, "wall_s": r["wall_s"], "steps": steps,
+                "elements": n, "ns_per_element_step": r["wall_s"] / steps / n * 1e9,
                 "error_by_T": [float(e) for e in errs]}
     import fdem
     from fdem.scene import load_scene

@@ -24,15 +24,17 @@ E, NU, P, C = 10e9, 0.25, 1e6, 0.1
 
 def tasks(quick):
     fr = (10, 20) if quick else (10, 20, 40, 80)
-    out = [{"method": "fdem", "resolution": f"h = c/{n}", "h": C / n, "n": n, "target": n == 20, "cost": (n / 20) ** 3}
-           for n in fr]
+    # the rounding floor of the relative residual rises with refinement (about 1e-4 at c/80, where the centre
+    # opening has settled to 1e-5 by 120k steps): the finest mesh stops at 2e-4
+    out = [{"method": "fdem", "resolution": f"h = c/{n}", "h": C / n, "n": n, "target": n == 20, "cost": (n / 20) ** 3,
+            "equilibrium_tol": 2e-4 if n >= 80 else 3e-5} for n in fr]
     out.append({"method": "fdem-fluid", "resolution": "h = c/20", "h": C / 20, "n": 20, "target": True, "cost": 1.2})
     out += [{"method": "continuum", "resolution": f"h = c/{n}", "h": C / n, "n": n, "target": n == 40}
             for n in ((10, 20, 40) if quick else (10, 20, 40, 80))]
     return out
 
 
-def sneddon_scene(h, fluid):
+def sneddon_scene(h, fluid, equilibrium_tol=3e-5):
     from fdem.scene import parse_scene
     W = 20 * C
     d = {"geometry": {"mesh_size": W / 20, "grading": 0.25,
@@ -43,7 +45,7 @@ def sneddon_scene(h, fluid):
          "effects": ["elasticity", "cohesion", "loads"] + (["fluid_flow", "coupling"] if fluid else []),
          "mechanical_bc": [{"boundary": "bottom", "type": "fixed", "components": ["y"]},
                            {"boundary": "left", "type": "fixed", "components": ["x"]}],
-         "time": {"mode": "quasi_static", "steps": 400000, "equilibrium_tol": 3e-5},   # ~ the rounding floor
+         "time": {"mode": "quasi_static", "steps": 400000, "equilibrium_tol": equilibrium_tol},   # ~ the rounding floor
          "output": {"interval": 200}}
     if fluid:
         # the whole crack is held at p: uniform fluid pressure, no flow resistance
@@ -78,7 +80,7 @@ def run(task):
                           "volume": r["volume"] / V_exact - 1},
                 "wall_s": r["wall_s"], "steps": 1, "elements": r["dofs"], "x": r["x"].tolist(), "w": r["w"].tolist()}
     import fdem
-    sim = fdem.Simulation(sneddon_scene(task["h"], task["method"] == "fdem-fluid"))
+    sim = fdem.Simulation(sneddon_scene(task["h"], task["method"] == "fdem-fluid", task.get("equilibrium_tol", 3e-5)))
     sim.run()
     if not sim.stop_reason.startswith("equilibrium"):
         raise RuntimeError(f"no equilibrium within {sim.step_count} steps ({sim.stop_reason})")
