@@ -279,6 +279,7 @@ class FluidFlow(Effect):
             self.crack_aperture[:] = self.a0
         network.grow_network(np.flatnonzero(self.crack_active), self.crack_f0, self.crack_f1, self.crack_active,
                              self.crack_in_network, self.in_network, self.ptr, self.fcrack)
+        self.index_network()
         self.refresh(sim)
         s0 = sim.scene["fluid"]["initial_saturation"]
         self.Vprev[:] = self.V
@@ -324,6 +325,12 @@ class FluidFlow(Effect):
         self.crack_active[cracks] = True
         network.grow_network(np.asarray(cracks, dtype=np.int64), self.crack_f0, self.crack_f1, self.crack_active,
                              self.crack_in_network, self.in_network, self.ptr, self.fcrack)
+        self.index_network()
+
+    def index_network(self):
+        """Index arrays of the in-network cracks and nodes, which the sub-cycle kernel loops over."""
+        self.net_cracks = np.flatnonzero(self.crack_in_network)
+        self.net_nodes = np.flatnonzero(self.in_network)
 
     def refresh(self, sim):
         if not self.fixed_aperture and sim.has("coupling"):
@@ -359,17 +366,17 @@ class FluidFlow(Effect):
                     nsub = max(1, int(math.ceil(dt / (sim.scene["time"]["safety"] * dtf))))
         self.subcycles_used = max(self.subcycles_used, nsub)
         h = dt / nsub
-        for _ in range(nsub):
-            self.apply_boundaries(sim, sim.step_count)
-            if not fresh:
-                self.refresh(sim)
-            fresh = False
-            fluid.update_nodes(self.e, self.V, self.Vprev, self.Q, self.inject, self.in_network, self.bc_kind, self.bc_p,
-                               self.Kw, h, self.p, self.s, self.supply)
-            sup = self.supply
-            self.boundary_in += float(sup[sup > 0].sum())
-            self.boundary_out -= float(sup[sup < 0].sum())
-            self.injected += float(self.inject.sum()) * h
+        # boundaries change between solid steps only (ramps count steps; injection follows the network)
+        self.apply_boundaries(sim, sim.step_count)
+        if not fresh:
+            self.refresh(sim)
+        added, removed = fluid.advance_network(
+            nsub, h, self.net_cracks, self.net_nodes, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length,
+            self.y, self.rho_g, self.mu, self.ptr, self.fcrack, self.fsign, self.crack_in_network, self.V, self.Vprev,
+            self.inject, self.bc_kind, self.bc_p, self.Kw, self.e, self.p, self.s, self.crack_q, self.Q)
+        self.boundary_in += added
+        self.boundary_out += removed
+        self.injected += float(self.inject.sum()) * h * nsub
         self.check(sim)
 
     def check(self, sim):

@@ -70,6 +70,9 @@ def _structured(scene, mats):
 
 
 # --- gmsh ----------------------------------------------------------------------------------------------
+# gmsh's 2D algorithm numbers; frontal-delaunay gives the best shapes but rows of edges along a few directions
+MESH_ALGORITHMS = {"frontal-delaunay": 6, "delaunay": 5, "meshadapt": 1}
+
 def _gmsh(scene, mats):
     import gmsh
 
@@ -147,7 +150,7 @@ def _gmsh(scene, mats):
             gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
         gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] + g["rectangles"] + g["polygons"] if x["mesh_size"]]))
-        gmsh.option.setNumber("Mesh.Algorithm", 6)
+        gmsh.option.setNumber("Mesh.Algorithm", MESH_ALGORITHMS[g["mesh_algorithm"]])
         gmsh.model.mesh.generate(2)
         node_tags, coords, _ = gmsh.model.mesh.getNodes()
         tag_to_idx = {int(t): i for i, t in enumerate(node_tags)}

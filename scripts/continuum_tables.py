@@ -33,3 +33,25 @@ for f in (4, 8, 16, 32):
     far = d["r"] >= 0.2
     ray = max(np.abs(d["srr"][far] - srr[far]).max(), np.abs(d["stt"][far] - stt[far]).max()) / 3e6
     print(f"| a/{f} | {r['dofs']} | {d['stt'][0] / stt[0] - 1:+.2%} | {ray:.2%} | {r['wall_s']:.2f} |")
+
+print()
+import math
+from continuum_ref.elasticity import notched_borehole, sneddon
+c, p, E, nu = 0.1, 1e6, 10e9, 0.25
+print("| h at the crack | dofs | K_I error (J-integral) | centre opening error | volume error | wall s |")
+print("|---|---|---|---|---|---|")
+for f in (10, 20, 40, 80):
+    r = sneddon(c=c, pressure=p, E=E, nu=nu, h_tip=c / f)
+    w0 = 4 * p * (1 - nu ** 2) / E * c
+    V = 2 * math.pi * c * c * p * (1 - nu ** 2) / E
+    print(f"| c/{f} | {r['dofs']} | {r['K_I'] / (p * math.sqrt(math.pi * c)) - 1:+.2%} | {r['w_centre'] / w0 - 1:+.2%} | "
+          f"{r['volume'] / V - 1:+.2%} | {r['wall_s']:.2f} |")
+print()
+print("| angle | h at the crack | dofs | K_I/p (m^0.5), tips 1 and 2 | p_i = K_Ic/(K_I/p) for Example 4's plaster (kPa) | wall s |")
+print("|---|---|---|---|---|---|")
+Kic = math.sqrt(1.0 * 4e9 / (1 - 0.3 ** 2))
+for ang in (0.0, 30.0):
+    for f in (20, 40, 80):
+        r = notched_borehole(angle_deg=ang, h_tip=0.02 / f)
+        k1, k2 = r["K_I_tips"]
+        print(f"| {ang:g} deg | L/{f} | {r['dofs']} | {k1 / 1e6:.4f}, {k2 / 1e6:.4f} | {r['initiation_pressure'](Kic) / 1e3:.1f} | {r['wall_s']:.2f} |")

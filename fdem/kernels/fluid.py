@@ -23,24 +23,27 @@ def saturation_weight(s):
     return s * s * (3.0 - 2.0 * s)
 
 
+@njit(cache=True)
+def crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g, viscosity):
+    """Flow (m^2/s) from end 0 to end 1 of crack c: fs(upstream) a^3 / (12 mu L) (p0 - p1 + rho g (y0 - y1)), Eqs. 2-5."""
+    i, j = crack_f0[c], crack_f1[c]
+    a = crack_aperture[c]
+    k = a * a * a / (12.0 * viscosity * crack_length[c])
+    q = k * (fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[i] - fluid_y[j]))
+    if q > 0.0:
+        return q * saturation_weight(fluid_s[i])
+    return q * saturation_weight(fluid_s[j])
+
+
 @njit(parallel=True, cache=True)
 def crack_flows(crack_f0, crack_f1, crack_in_network, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y,
                 rho_g, viscosity, crack_q):
-    """Flow from end 0 to end 1 of each crack (nc,) m^2/s: fs(upstream) a^3 / (12 mu L) (p0 - p1 + rho g (y0 - y1))."""
+    """Flow from end 0 to end 1 of each crack (nc,) m^2/s (crack_flow), zero off the network."""
     for c in prange(crack_f0.shape[0]):
         if not crack_in_network[c]:
             crack_q[c] = 0.0
             continue
-        i, j = crack_f0[c], crack_f1[c]
-        a = crack_aperture[c]
-        k = a * a * a / (12.0 * viscosity * crack_length[c])
-        dp = fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[i] - fluid_y[j])
-        q = k * dp
-        if q > 0.0:
-            q *= saturation_weight(fluid_s[i])
-        else:
-            q *= saturation_weight(fluid_s[j])
-        crack_q[c] = q
+        crack_q[c] = crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g, viscosity)
 
 
 @njit(parallel=True, cache=True)
@@ -75,43 +78,88 @@ def stable_step(fluid_V, fluid_ksum, fluid_in_network, bulk_modulus):
     return dt
 
 
+@njit(cache=True)
+def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, bulk_modulus, dt,
+                fluid_p, fluid_s):
+    """Advance node n's excess volume by (Q + injection) dt - dV, hold its boundary, recover p and s (Eqs. 7, 9).
+
+    Returns the volume the boundary added (positive) or removed (negative) in this update (m^2).
+    """
+    V = fluid_V[n]
+    e = fluid_e[n] + (fluid_Q[n] + fluid_inject[n]) * dt - (V - fluid_Vprev[n])
+    fluid_Vprev[n] = V
+    kind = fluid_bc_kind[n]
+    supply = 0.0
+    if kind == 1:
+        target = V * fluid_bc_p[n] / bulk_modulus
+        supply = target - e
+        e = target
+    elif kind == 2 and e > 0.0:
+        supply = -e
+        e = 0.0
+    fluid_e[n] = e
+    if V + e < 0.0:
+        # more left than was there: a time step above the stable one (the guard reports it)
+        fluid_p[n] = 0.0
+        fluid_s[n] = 0.0
+    elif V <= 0.0:
+        fluid_p[n] = 0.0
+        fluid_s[n] = 1.0 if e > 0.0 else 0.0
+    elif e >= 0.0:
+        fluid_s[n] = 1.0
+        fluid_p[n] = bulk_modulus * e / V
+    else:
+        fluid_s[n] = 1.0 + e / V
+        fluid_p[n] = 0.0
+    return supply
+
+
 @njit(parallel=True, cache=True)
 def update_nodes(fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_in_network, fluid_bc_kind, fluid_bc_p,
                  bulk_modulus, dt, fluid_p, fluid_s, fluid_supply):
-    """Advance the excess volume e (nf,) by (Q + injection) dt - dV; recover p and s; hold boundary nodes.
-
-    bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains: p <= 0). fluid_supply (nf,) receives the
-    volume the boundary added (positive) or removed (negative) in this update (m^2).
-    """
+    """update_node over every network node (nf,); bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains:
+    p <= 0). fluid_supply (nf,) receives each node's boundary volume (m^2), zero off the network."""
     for n in prange(fluid_e.shape[0]):
         fluid_supply[n] = 0.0
-        if not fluid_in_network[n]:
-            continue
-        V = fluid_V[n]
-        e = fluid_e[n] + (fluid_Q[n] + fluid_inject[n]) * dt - (V - fluid_Vprev[n])
-        fluid_Vprev[n] = V
-        kind = fluid_bc_kind[n]
-        if kind == 1:
-            target = V * fluid_bc_p[n] / bulk_modulus
-            fluid_supply[n] = target - e
-            e = target
-        elif kind == 2 and e > 0.0:
-            fluid_supply[n] = -e
-            e = 0.0
-        fluid_e[n] = e
-        if V + e < 0.0:
-            # more left than was there: a time step above the stable one (the guard reports it)
-            fluid_p[n] = 0.0
-            fluid_s[n] = 0.0
-        elif V <= 0.0:
-            fluid_p[n] = 0.0
-            fluid_s[n] = 1.0 if e > 0.0 else 0.0
-        elif e >= 0.0:
-            fluid_s[n] = 1.0
-            fluid_p[n] = bulk_modulus * e / V
-        else:
-            fluid_s[n] = 1.0 + e / V
-            fluid_p[n] = 0.0
+        if fluid_in_network[n]:
+            fluid_supply[n] = update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p,
+                                          bulk_modulus, dt, fluid_p, fluid_s)
+
+
+@njit(cache=True)
+def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_aperture, crack_length, fluid_y, rho_g,
+                    viscosity, fluid_ptr, fluid_crack, fluid_sign, crack_in_network, fluid_V, fluid_Vprev, fluid_inject,
+                    fluid_bc_kind, fluid_bc_p, bulk_modulus, fluid_e, fluid_p, fluid_s, crack_q, fluid_Q):
+    """nsub explicit sub-steps of dt (s) on the network alone: net_cracks (k,) and net_nodes (m,) index the
+    in-network cracks and nodes, so the cost is that of the network, not of every candidate crack.
+
+    crack_q and fluid_Q must hold the flows of the current state on entry (refresh). Returns the boundary
+    volumes (added, removed) over the sub-steps (m^2). Serial: the sub-steps are sequential and small.
+    """
+    added = 0.0
+    removed = 0.0
+    for it in range(nsub):
+        if it > 0:
+            for k in range(net_cracks.shape[0]):
+                c = net_cracks[k]
+                crack_q[c] = crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y,
+                                        rho_g, viscosity)
+            for k in range(net_nodes.shape[0]):
+                n = net_nodes[k]
+                Q = 0.0
+                for i in range(fluid_ptr[n], fluid_ptr[n + 1]):
+                    c = fluid_crack[i]
+                    if crack_in_network[c]:
+                        Q += fluid_sign[i] * crack_q[c]
+                fluid_Q[n] = Q
+        for k in range(net_nodes.shape[0]):
+            sup = update_node(net_nodes[k], fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p,
+                              bulk_modulus, dt, fluid_p, fluid_s)
+            if sup > 0.0:
+                added += sup
+            else:
+                removed -= sup
+    return added, removed
 
 
 @njit(cache=True)

@@ -62,3 +62,12 @@ def test_unknown_case_is_refused(tmp_path, capsys):
     args = types.SimpleNamespace(quick=True, cases=["nope"], out=str(tmp_path), scheduler=None, workers=0, no_progress=True)
     assert report.main(args) == 2
     assert "nope" in capsys.readouterr().err
+
+
+def test_a_case_left_out_of_quick_is_shown_as_skipped(monkeypatch, tmp_path):
+    _fake_case(monkeypatch, lambda t: {"error": {"q": 0.0}, "wall_s": 0.1, "steps": 1, "elements": 1})
+    monkeypatch.setattr(cases.load("fake"), "QUICK", False, raising=False)
+    rc, res = _verify(tmp_path, "fake")
+    c = res["cases"][0]
+    assert rc == 0 and c["passed"] is None and "quick" in c["skipped"] and c["runs"] == []
+    assert "SKIPPED" in (tmp_path / "report.md").read_text()

@@ -7,13 +7,15 @@ Each case module defines
     REASON            {quantity: why that bound};
     tasks(quick)      a list of task dicts {"method", "resolution", "h", "target", ...}, each independent;
     run(task)         -> {"error": {quantity: value}, "wall_s", "steps", "elements", ...} (plain data only);
-and optionally figure(records, path) for a case-specific picture.
+and optionally figure(records, path) for a case-specific picture, and QUICK = False for a case that
+`--quick` skips (the report then says so; it is never silently missing).
 
 A task runs in a fresh worker process (Dask), so run() builds everything it needs from the task dict.
 """
 import importlib
 
-CASES = ["example1_dam", "example2_crack", "example3_network", "sneddon", "lame_borehole", "joint_energy", "wave_speed"]
+CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1", "example4_model2", "sneddon",
+         "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc"]
 
 
 def load(name):
