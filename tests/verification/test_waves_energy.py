@@ -8,10 +8,8 @@ import pytest
 import fdem
 from fdem.scene import parse_scene
 from verification.analytical import p_wave_speed
-from verification.cases.wave_speed import front_time, strip
+from verification.cases.wave_speed import E, NU, RHO, front_time, strip
 from verification.cases.wave_speed import measured_speed as _measured_speed
-
-from verification.cases.wave_speed import E, NU, RHO  # noqa: E402
 
 
 @pytest.mark.parametrize("plane", ["strain", "stress"])

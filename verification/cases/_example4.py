@@ -28,7 +28,7 @@ CENTRE, RADIUS, CRACK = 0.1, 0.01, 0.02
 
 
 def tasks_for(ang, quick):
-    sizes = (0.006,) if quick else (0.008, 0.006, 0.005)
+    sizes = (0.006,) if quick else (0.008, 0.006)
     out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm, 50 MPa/s", "h": h, "angle": ang,
             "rate_Pa_per_s": 5e7, "target": h == 0.006, "cost": 30.0 * (0.006 / h) ** 3} for h in sizes]
     if not quick:

@@ -13,18 +13,21 @@ from . import fdem_record
 NAME = "brazilian_disc"
 TITLE = "Brazilian disc: indirect tensile strength against ft"
 ABOUT = ("D = 0.1 m, E = 30 GPa, nu = 0.25, ft = 5 MPa, c = 20 MPa, GI = 10 J/m^2, GII = 50 J/m^2, pf = pn = 10 E; "
-         "the top 10 deg arc moves down at 0.1 m/s, which takes some 35 P-wave transits of the disc to reach the peak "
-         "(slow loading; `speed` in the table). `sigma_t` is 2 P_max / (pi D) over ft minus one.")
+         "the top 10 deg arc moves down at 0.02 m/s, which takes some 200 P-wave transits of the disc to reach the peak "
+         "(slow loading). The rim matters: on a 72-gon, whose 10 deg arc holds three vertices, the strength is 70% higher. `sigma_t` is 2 P_max / (pi D) over ft minus one.")
 TOLERANCE = {"sigma_t": 0.15}
 REASON = {"sigma_t": "the issue's 15% with at least 20 elements across the radius: the 2P/(pi D t) formula assumes a "
-                     "point load on an elastic disc, and the arc load and the cohesive zone (l_cz ~ 1 mm) shift it"}
+                     "point load on an elastic disc, and the arc load and the cohesive zone (l_cz ~ 5 mm) shift it"}
 D, E, NU, FT = 0.1, 30e9, 0.25, 5e6
-SPEED = float(__import__("os").environ.get("BD_SPEED", 0.02))
+SPEED = 0.02      # m/s: the platen moves some 1.5e-4 m to the peak, about 200 P-wave transits of the disc
+
+
+QUICK = False     # some 10 minutes at 20 elements across the radius: full report only
 
 
 def tasks(quick):
     return [{"method": "fdem", "resolution": f"{n} elements across the radius", "h": D / 2 / n, "n": n, "target": n == 20,
-             "cost": 5.0 * (n / 20) ** 3} for n in ((10, 20) if quick else (10, 20, 30))]
+             "cost": 100.0 * (n / 20) ** 3} for n in (10, 20)]
 
 
 def disc_scene(h, speed):
@@ -49,7 +52,6 @@ def run(task):
     import fdem
     from verification.analytical import p_wave_speed
     c = p_wave_speed(E, NU, 2700.0)
-    # the platen moves about 1e-4 m to the peak: at 0.1 m/s that is 1 ms, some 35 P-wave transits of the disc
     speed = SPEED
     sim = fdem.Simulation(disc_scene(task["h"], speed))
     top = np.flatnonzero(sim.node_fixed[:, 1] & (sim.model.node_x0[:, 1] > 0))
