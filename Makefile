@@ -15,7 +15,8 @@ test: setup
 	@$(PY) -m fdem.cli verify --quick --no-progress --out runs/verify-quick
 
 report: setup
-	@$(PY) -m fdem.cli verify --out docs/verification
+	@# the report is written even when a case fails (it shows the failure); make does not stop on that
+	-@$(PY) -m fdem.cli verify --out docs/verification
 
 bench: setup
 	@$(PY) -m fdem.cli bench --json docs/bench.json

@@ -1,4 +1,5 @@
-"""python -m continuum_ref CASE --out DIR [--h H]: run one reference solver and write result.json + fields."""
+"""python -m continuum_ref CASE --out DIR [--h H]: run one reference solver and write result.json and the fields
+(XDMF). Runs the same under `mpirun -n N`: rank 0 writes result.json, the XDMF is written in parallel."""
 from __future__ import annotations
 
 import argparse
@@ -9,6 +10,7 @@ import sys
 import numpy as np
 
 from . import ContinuumError, SolverError
+from . import _dolfinx as dx
 
 CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole")
 
@@ -27,8 +29,9 @@ def main(argv=None):
             r = dam(n=n)
             out = {k: r[k] for k in ("discharge", "discharge_exact", "exit_height", "free_surface", "snes_iterations", "wall_s")}
             out["cells"] = list(r["cells"])
-            np.savetxt(os.path.join(a.out, "w.csv"), np.column_stack([r["coordinates"], r["w"]]), delimiter=",",
-                       header="x,y,w", comments="")
+            if dx.COMM.rank == 0:
+                np.savetxt(os.path.join(a.out, "w.csv"), np.column_stack([r["coordinates"], r["w"]]), delimiter=",",
+                           header="x,y,w", comments="")
         elif a.case == "kirsch":
             from .elasticity import kirsch
             r = kirsch(pressure=1e6, sxx=-2e6, syy=-1e6, h_wall=a.h)
@@ -44,17 +47,22 @@ def main(argv=None):
             for ang in (0.0, 30.0):
                 r = notched_borehole(angle_deg=ang, h_tip=a.h)
                 out[f"{ang:g}deg"] = {k: r[k] for k in ("K_I_tips", "K_I", "K_I_over_p", "wall_s", "dofs")}
+                dx.write_xdmf(os.path.join(a.out, f"fields_{ang:g}deg.xdmf"), r["fields"])
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))
             r = crack_diffusion(n=n)
             out = {"x": r["x"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]], "wall_s": r["wall_s"]}
+        if a.case != "notched-borehole":
+            dx.write_xdmf(os.path.join(a.out, "fields.xdmf"), r["fields"])
     except (ContinuumError, SolverError) as e:
         print(f"continuum_ref: error: {e}", file=sys.stderr)
         return 2
-    with open(os.path.join(a.out, "result.json"), "w") as f:
-        json.dump(out, f, indent=1)
-    print(f"continuum_ref: {a.case}: wrote {os.path.join(a.out, 'result.json')}")
+    out["mpi_ranks"] = dx.COMM.size
+    if dx.COMM.rank == 0:
+        with open(os.path.join(a.out, "result.json"), "w") as f:
+            json.dump(out, f, indent=1)
+        print(f"continuum_ref: {a.case}: wrote {os.path.join(a.out, 'result.json')} and the fields (XDMF, for ParaView)")
     return 0
 
 

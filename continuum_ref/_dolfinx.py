@@ -138,10 +138,20 @@ def owned(V):
     return V.dofmap.index_map.size_local * V.dofmap.index_map_bs
 
 
-def write_xdmf(path, msh, functions):
+def write_xdmf(path, functions):
+    """Write Functions (name -> Function, all on one mesh) to an XDMF file for ParaView; fields of degree > 1
+    are interpolated to P1 first (XDMF holds the mesh geometry's degree). Works under MPI."""
+    fns = list(functions.items())
+    msh = fns[0][1].function_space.mesh
     with dolfinx.io.XDMFFile(msh.comm, path, "w") as f:
         f.write_mesh(msh)
-        for fn in functions:
+        for name, fn in fns:
+            if fn.function_space.ufl_element().degree() > 1:
+                V1 = vector_space(msh, 1) if fn.function_space.num_sub_spaces else scalar_space(msh, 1)
+                g = fem.Function(V1)
+                g.interpolate(fn)
+                fn = g
+            fn.name = name
             f.write_function(fn)
 
 

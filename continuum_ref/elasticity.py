@@ -91,7 +91,7 @@ def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_fac
         pts = np.zeros((len(r), 2))
         pts[:, axis] = r
         pts[:, 1 - axis] += 1e-6 * radius     # just inside the quarter, off the symmetry line
-        vals = dx.evaluate(s, pts).reshape(len(r), 2, 2)
+        vals = dx.gather_points(dx.evaluate(s, pts)).reshape(len(r), 2, 2)
         if axis == 0:
             srr, stt = vals[:, 0, 0], vals[:, 1, 1]
         else:
@@ -99,6 +99,7 @@ def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_fac
         out[name] = {"r": r, "srr": srr, "stt": stt}
     out["hoop_at_wall"] = {"x_axis": float(out["x_axis"]["stt"][0]), "y_axis": float(out["y_axis"]["stt"][0])}
     out["wall_s"] = time.perf_counter() - t0
+    out["fields"] = {"displacement": uh}
     out["dofs"] = V.dofmap.index_map.size_global * V.dofmap.index_map_bs
     return out
 
@@ -193,7 +194,7 @@ def sneddon(c=0.1, pressure=1e6, E=10e9, nu=0.25, size_factor=40.0, h_tip=None, 
     uy = dx.gather_points(uy)
     w = 2.0 * uy
     vol_half = msh.comm.allreduce(dx.fem.assemble_scalar(dx.fem.form(uh[1] * ds(1))), op=dx.MPI_SUM)
-    return {"x": xs, "w": w, "w_centre": float(w[0]), "K_I": K, "J": float(J), "volume": float(4.0 * vol_half),
+    return {"x": xs, "w": w, "w_centre": float(w[0]), "K_I": K, "J": float(J), "volume": float(4.0 * vol_half), "fields": {"displacement": uh},
             "wall_s": time.perf_counter() - t0, "dofs": V.dofmap.index_map.size_global * V.dofmap.index_map_bs}
 
 
@@ -328,6 +329,6 @@ def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6
                         faces if crack_pressure else None, traction)
         K.append(float(np.sqrt(max(J, 0.0) * Ep)))
     Km = float(np.mean(K))
-    return {"K_I_tips": K, "K_I": Km, "K_I_over_p": Km / pressure, "wall_s": time.perf_counter() - t0,
+    return {"K_I_tips": K, "K_I": Km, "K_I_over_p": Km / pressure, "wall_s": time.perf_counter() - t0, "fields": {"displacement": uh},
             "dofs": V.dofmap.index_map.size_global * V.dofmap.index_map_bs,
             "initiation_pressure": lambda K_Ic: K_Ic / (Km / pressure)}

@@ -53,7 +53,8 @@ def crack_diffusion(length=1.0, aperture=3e-5, bulk_modulus=2.2e9, viscosity=1e-
     ph = dx.fem.Function(V)
     out_T, out_p, out_t = [], [], []
     step = 0
-    coords = dx.dof_coordinates(V)[:, 0]
+    n_own = dx.owned(V)
+    coords = dx.gather(dx.dof_coordinates(V)[:n_own, 0])     # every rank sees the whole line (MPI)
     order = np.argsort(coords)
     for Tt in sorted(T):
         target = int(round(Tt / dT))
@@ -72,8 +73,8 @@ def crack_diffusion(length=1.0, aperture=3e-5, bulk_modulus=2.2e9, viscosity=1e-
             step += 1
         out_T.append(step * dT)
         out_t.append(step * dt)
-        out_p.append(ph.x.array[order].copy())
-    return {"x": coords[order], "T": out_T, "t": out_t, "p": out_p, "wall_s": time.perf_counter() - t0,
+        out_p.append(dx.gather(ph.x.array[:n_own])[order])
+    return {"x": coords[order], "T": out_T, "t": out_t, "p": out_p, "wall_s": time.perf_counter() - t0, "fields": {"pressure": ph},
             "n": n, "steps_per_unit_T": steps_per_unit_T, "scheme": scheme, "diffusivity": D}
 
 
@@ -114,8 +115,9 @@ def dam(B=8.0, H=4.0, h1=4.0, h2=1.0, conductivity=1.0, n=64):
     its, reason = dx.solve_vi(F, w, [bc], lower=0.0)
     if reason < 0:
         raise SolverError(f"dam: SNES vinewtonrsls did not converge (reason {reason}, {its} iterations)")
-    xy = dx.dof_coordinates(V)
-    wv = w.x.array.copy()
+    n_own = dx.owned(V)
+    xy = dx.gather(dx.dof_coordinates(V)[:n_own])     # every rank post-processes the whole field (MPI)
+    wv = dx.gather(w.x.array[:n_own])
     # the free surface: in each column of nodes, the top of {w > 0}
     cols = np.unique(np.round(xy[:, 0], 12))
     hx = []
@@ -152,7 +154,7 @@ def dam(B=8.0, H=4.0, h1=4.0, h2=1.0, conductivity=1.0, n=64):
     # linear extrapolation of the free surface from the last interior columns to x = B
     c = np.polyfit(cols[-4:-1], hx[-4:-1], 1)
     exit_height = float(np.polyval(c, B))
-    return {"free_surface": {"x": cols.tolist(), "h": hx.tolist()}, "exit_height": exit_height,
+    return {"free_surface": {"x": cols.tolist(), "h": hx.tolist()}, "exit_height": exit_height, "fields": {"baiocchi_w": w},
             "discharge": float(discharge), "discharge_exact": float(exact), "w": wv, "coordinates": xy,
             "snes_iterations": int(its), "snes_reason": int(reason), "cells": (nx, n),
             "wall_s": time.perf_counter() - t0}

@@ -50,7 +50,7 @@ def scene_for(angle, h, rate_Pa_per_s):
     if rate_Pa_per_s < 4.9e7:
         # the slow ramp: the largest stable step rather than the paper's 1e-7 s
         scene.data["time"]["dt"] = "auto"
-        scene.data["time"]["safety"] = 0.8
+        scene.data["time"]["safety"] = 0.5      # 0.8 is caught unstable by the guard on this jointed mesh (docs/examples.md)
     return scene
 
 
