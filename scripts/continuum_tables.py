@@ -51,7 +51,7 @@ print("| angle | h at the crack | dofs | K_I/p (m^0.5), tips 1 and 2 | p_i = K_I
 print("|---|---|---|---|---|---|")
 Kic = math.sqrt(1.0 * 4e9 / (1 - 0.3 ** 2))
 for ang in (0.0, 30.0):
-    for f in (20, 40, 80):
+    for f in (10, 20, 40, 80):
         r = notched_borehole(angle_deg=ang, h_tip=0.02 / f)
         k1, k2 = r["K_I_tips"]
         print(f"| {ang:g} deg | L/{f} | {r['dofs']} | {k1 / 1e6:.4f}, {k2 / 1e6:.4f} | {r['initiation_pressure'](Kic) / 1e3:.1f} | {r['wall_s']:.2f} |")

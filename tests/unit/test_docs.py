@@ -14,3 +14,22 @@ def test_scene_format_doc_matches_the_validator_schema():
 def test_readme_gives_the_two_commands():
     text = open(os.path.join(ROOT, "README.md")).read()
     assert "make run" in text and "make test" in text
+
+
+def test_committed_report_covers_every_case_and_the_stability_suite():
+    """docs/verification/ is the full report (`make report`): every catalogued case and every stability run
+    is in it, with its tolerance, runs and figures; none is silently missing."""
+    import json
+    from verification import cases, stability
+    res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
+    assert not res["quick"]
+    assert [c["name"] for c in res["cases"]] == cases.CASES
+    assert [s["name"] for s in res["stability"]] == list(stability.DESCRIPTION)
+    for c in res["cases"]:
+        assert c["tolerance"] and c["runs"], c["name"]
+        assert isinstance(c["passed"], bool), c["name"]
+        for f in c["figures"]:
+            assert os.path.exists(os.path.join(ROOT, "docs", "verification", f)), f
+    md = open(os.path.join(ROOT, "docs", "verification", "report.md")).read()
+    for c in res["cases"]:
+        assert f"## {c['name']}" in md

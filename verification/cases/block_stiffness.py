@@ -14,8 +14,8 @@ TITLE = "Jointed block: artificial compliance against pf/E"
 ABOUT = ("A 1.0 m x 0.5 m block with unbreakable joints on every internal edge (mean edge about 0.05 m), "
          "on rollers, pulled by 1 MPa at the right edge, solved to equilibrium by dynamic relaxation. "
          "`compliance` = E / E_eff - 1 against pf/E = 1, 10, 100 and 1000 (the `h` column holds E/pf), and "
-         "against the mesh size at pf/E = 100: the joints add a compliance of order E h / pf per cell, so the "
-         "penalty must grow as the mesh is refined to keep the same accuracy.")
+         "against the mesh size at pf/E = 100. Each joint adds an opening of order sigma h / pf over a cell of size h, "
+         "so the compliance is about 1.7 E / pf whatever the mesh (0.0167, 0.0171, 0.0178 at h = 0.1, 0.05, 0.025 m).")
 TOLERANCE = {"compliance": 0.01}
 REASON = {"compliance": "at pf/E = 1000 the joints' compliance should be of order E/pf = 0.1%; 1% leaves room for the "
                         "equilibrium tolerance"}
