@@ -16,7 +16,8 @@ ABOUT = ("D = 0.1 m, E = 30 GPa, nu = 0.25, ft = 5 MPa, c = 20 MPa, GI = 10 J/m^
          "the top 10 deg arc moves down at 0.02 m/s, which takes some 200 P-wave transits of the disc to reach the peak "
          "(slow loading). The rim matters: on a 72-gon, whose 10 deg arc holds three vertices, the strength is 70% higher. `sigma_t` is 2 P_max / (pi D) over ft minus one.")
 TOLERANCE = {"sigma_t": 0.15}
-REASON = {"sigma_t": "the issue's 15% with at least 20 elements across the radius: the 2P/(pi D t) formula assumes a "
+REASON = {"sigma_t": "the issue's 15% with at least 20 elements across the radius (the target has about 38; at about 19 "
+                     "it is +26%): the 2P/(pi D t) formula assumes a "
                      "point load on an elastic disc, and the arc load and the cohesive zone (l_cz ~ 5 mm) shift it"}
 D, E, NU, FT = 0.1, 30e9, 0.25, 5e6
 SPEED = 0.02      # m/s: the platen moves some 1.5e-4 m to the peak, about 200 P-wave transits of the disc
@@ -26,8 +27,17 @@ QUICK = False     # some 10 minutes at 20 elements across the radius: full repor
 
 
 def tasks(quick):
-    return [{"method": "fdem", "resolution": f"{n} elements across the radius", "h": D / 2 / n, "n": n, "target": n == 20,
-             "cost": 100.0 * (n / 20) ** 3} for n in (10, 20)]
+    # the 120-gon rim (2.6 mm sides) sets the mesh for any mesh_size above 2.6 mm: 5 mm gives about 19
+    # elements across the radius and 2.5 mm about 38 (values.elements_across_radius), so only two sizes
+    return [{"method": "fdem", "resolution": f"mesh_size = {h * 1e3:g} mm", "h": h, "target": h == 0.0025,
+             "cost": 100.0 * (0.0025 / h) ** 3} for h in (0.005, 0.0025)]
+
+
+def elements_across_radius(sim):
+    """R over the mean edge length of the mesh."""
+    e = sim.model.edge_vertices
+    p = sim.mesh.points
+    return float(D / 2 / np.linalg.norm(p[e[:, 1]] - p[e[:, 0]], axis=1).mean())
 
 
 def disc_scene(h, speed):
@@ -71,4 +81,5 @@ def run(task):
     sigma_t = 2 * peak / (math.pi * D)
     return fdem_record(sim, {"sigma_t": sigma_t / FT - 1.0},
                        values={"P_max_N_per_m": peak, "sigma_t_MPa": sigma_t / 1e6, "speed_m_per_s": speed,
+                               "elements_across_radius": elements_across_radius(sim),
                                "broken_joints": int(sim.monitors().get("broken_joints", 0))})

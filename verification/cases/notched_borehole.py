@@ -36,7 +36,7 @@ def K_Ic():
 
 def tasks(quick):
     out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm at the crack", "h": h, "target": h == 0.008,
-            "cost": 60.0 * (0.008 / h) ** 3} for h in ((0.008,) if quick else (0.008, 0.006, 0.005))]
+            "cost": 60.0 * (0.008 / h) ** 3} for h in ((0.008,) if quick else (0.008, 0.007, 0.006, 0.005))]
     out += [{"method": "continuum", "resolution": f"h = L/{n}", "h": L / n, "n": n, "target": n == 40}
             for n in ((20, 40) if quick else (20, 40, 80))]
     return out

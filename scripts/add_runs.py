@@ -1,0 +1,35 @@
+"""Run the tasks of CASE that docs/verification/results.json lacks and merge them in (then re-render):
+    .venv/bin/python scripts/add_runs.py CASE [CASE ...]
+For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
+import json
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+
+from verification import cases
+from verification.report import assemble_case, execute, write_report
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+out = os.path.join(os.path.dirname(__file__), "..", "docs", "verification")
+res = json.load(open(os.path.join(out, "results.json")))
+jobs = []
+for name in sys.argv[1:]:
+    case = next(c for c in res["cases"] if c["name"] == name)
+    have = {(r["method"], r["resolution"]) for r in case["runs"]}
+    jobs += [("case", name, t) for t in cases.load(name).tasks(False) if (t["method"], t["resolution"]) not in have]
+print(f"{len(jobs)} new tasks")
+with ProcessPoolExecutor(max_workers=os.cpu_count()) as pool:
+    new = list(pool.map(execute, *zip(*jobs))) if jobs else []
+for i, c in enumerate(res["cases"]):
+    if c["name"] not in sys.argv[1:]:
+        continue
+    rows = []
+    for r in c["runs"]:
+        task = {k: r[k] for k in ("method", "resolution", "h", "target")}
+        rec = {k: v for k, v in r.items() if k not in task}
+        rows.append(("case", c["name"], task, rec))
+    rows += [n for n in new if n[1] == c["name"]]
+    res["cases"][i] = assemble_case(c["name"], rows)
+write_report(res, out)
+for c in res["cases"]:
+    print(c["name"], c["passed"], c["failures"])
