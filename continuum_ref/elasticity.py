@@ -12,6 +12,25 @@ from . import ContinuumError
 from . import _dolfinx as dx
 
 
+def _mesh_graded(gmsh, curves, size_min, size_max, dist_min, dist_max, sampling=None):
+    """Generate the 2D mesh with size_min within dist_min of `curves`, growing linearly to size_max at dist_max."""
+    field = gmsh.model.mesh.field
+    d = field.add("Distance")
+    field.setNumbers(d, "CurvesList", curves)
+    if sampling:
+        field.setNumber(d, "Sampling", sampling)
+    f = field.add("Threshold")
+    field.setNumber(f, "InField", d)
+    field.setNumber(f, "SizeMin", size_min)
+    field.setNumber(f, "SizeMax", size_max)
+    field.setNumber(f, "DistMin", dist_min)
+    field.setNumber(f, "DistMax", dist_max)
+    field.setAsBackgroundMesh(f)
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+    gmsh.model.mesh.generate(2)
+
+
 def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_factor=20.0, h_wall=None, degree=2):
     """Quarter of a square plate (side size_factor x radius) with a borehole of `radius` at the origin.
 
@@ -51,18 +70,7 @@ def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_fac
             tags["sym"].append(c)
     for i, k in enumerate(("wall", "right", "top", "sym")):
         gmsh.model.addPhysicalGroup(1, tags[k], i + 1)
-    d = gmsh.model.mesh.field.add("Distance")
-    gmsh.model.mesh.field.setNumbers(d, "CurvesList", tags["wall"])
-    f = gmsh.model.mesh.field.add("Threshold")
-    gmsh.model.mesh.field.setNumber(f, "InField", d)
-    gmsh.model.mesh.field.setNumber(f, "SizeMin", hw)
-    gmsh.model.mesh.field.setNumber(f, "SizeMax", L / 10)
-    gmsh.model.mesh.field.setNumber(f, "DistMin", 0.0)
-    gmsh.model.mesh.field.setNumber(f, "DistMax", 4 * (L / 10 - hw))
-    gmsh.model.mesh.field.setAsBackgroundMesh(f)
-    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
-    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
-    gmsh.model.mesh.generate(2)
+    _mesh_graded(gmsh, tags["wall"], hw, L / 10, 0.0, 4 * (L / 10 - hw))
     msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
     gmsh.finalize()
 
@@ -146,19 +154,7 @@ def sneddon(c=0.1, pressure=1e6, E=10e9, nu=0.25, size_factor=40.0, h_tip=None, 
     for tag, ln in ((1, lines[0]), (2, lines[1]), (3, lines[4])):     # crack face, ligament, x = 0
         gmsh.model.addPhysicalGroup(1, [ln], tag)
     gmsh.model.addPhysicalGroup(1, [lines[2], lines[3]], 4)
-    d = gmsh.model.mesh.field.add("Distance")
-    gmsh.model.mesh.field.setNumbers(d, "CurvesList", [lines[0]])
-    gmsh.model.mesh.field.setNumber(d, "Sampling", 200)
-    f = gmsh.model.mesh.field.add("Threshold")
-    gmsh.model.mesh.field.setNumber(f, "InField", d)
-    gmsh.model.mesh.field.setNumber(f, "SizeMin", ht)
-    gmsh.model.mesh.field.setNumber(f, "SizeMax", L / 8)
-    gmsh.model.mesh.field.setNumber(f, "DistMin", 0.5 * c)
-    gmsh.model.mesh.field.setNumber(f, "DistMax", 4 * L / 8)
-    gmsh.model.mesh.field.setAsBackgroundMesh(f)
-    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
-    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
-    gmsh.model.mesh.generate(2)
+    _mesh_graded(gmsh, [lines[0]], ht, L / 8, 0.5 * c, 4 * L / 8, sampling=200)
     msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
     gmsh.finalize()
 
@@ -281,19 +277,7 @@ def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6
             if abs(math.hypot(x - c, y - c) - radius) < 1e-6 * width:
                 mouths.append(pt)
     gmsh.model.addPhysicalGroup(0, mouths, 20)
-    dist = gmsh.model.mesh.field.add("Distance")
-    gmsh.model.mesh.field.setNumbers(dist, "CurvesList", cracks + wall)
-    gmsh.model.mesh.field.setNumber(dist, "Sampling", 200)
-    f = gmsh.model.mesh.field.add("Threshold")
-    gmsh.model.mesh.field.setNumber(f, "InField", dist)
-    gmsh.model.mesh.field.setNumber(f, "SizeMin", ht)
-    gmsh.model.mesh.field.setNumber(f, "SizeMax", width / 15)
-    gmsh.model.mesh.field.setNumber(f, "DistMin", 0.25 * crack_length)
-    gmsh.model.mesh.field.setNumber(f, "DistMax", 0.5 * width)
-    gmsh.model.mesh.field.setAsBackgroundMesh(f)
-    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
-    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
-    gmsh.model.mesh.generate(2)
+    _mesh_graded(gmsh, cracks + wall, ht, width / 15, 0.25 * crack_length, 0.5 * width, sampling=200)
     # open the slits: duplicate the nodes on the crack curves (and at their mouths on the wall)
     gmsh.plugin.setNumber("Crack", "Dimension", 1)
     gmsh.plugin.setNumber("Crack", "PhysicalGroup", 10)
