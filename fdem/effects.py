@@ -260,7 +260,6 @@ class FluidFlow(Effect):
         self.Q = np.zeros(nf)
         self.ksum = np.zeros(nf)
         self.inject = np.zeros(nf)
-        self.supply = np.zeros(nf)
         self.in_network = np.zeros(nf, dtype=np.bool_)
         self.bc_kind = np.zeros(nf, dtype=np.int64)
         self.bc_p = np.zeros(nf)

@@ -83,7 +83,7 @@ def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_b
                 fluid_p, fluid_s):
     """Advance node n's excess volume by (Q + injection) dt - dV, hold its boundary, recover p and s (Eqs. 7, 9).
 
-    Returns the volume the boundary added (positive) or removed (negative) in this update (m^2).
+    bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains: p <= 0). Returns the volume the boundary added (positive) or removed (negative) in this update (m^2).
     """
     V = fluid_V[n]
     e = fluid_e[n] + (fluid_Q[n] + fluid_inject[n]) * dt - (V - fluid_Vprev[n])
@@ -112,18 +112,6 @@ def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_b
         fluid_s[n] = 1.0 + e / V
         fluid_p[n] = 0.0
     return supply
-
-
-@njit(parallel=True, cache=True)
-def update_nodes(fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_in_network, fluid_bc_kind, fluid_bc_p,
-                 bulk_modulus, dt, fluid_p, fluid_s, fluid_supply):
-    """update_node over every network node (nf,); bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains:
-    p <= 0). fluid_supply (nf,) receives each node's boundary volume (m^2), zero off the network."""
-    for n in prange(fluid_e.shape[0]):
-        fluid_supply[n] = 0.0
-        if fluid_in_network[n]:
-            fluid_supply[n] = update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p,
-                                          bulk_modulus, dt, fluid_p, fluid_s)
 
 
 @njit(cache=True)
