@@ -216,6 +216,9 @@ class FluidFlow(Effect):
         self.Kw, self.mu, self.rho_g = fl["bulk_modulus"], fl["viscosity"], fl["density"] * fl["gravity"]
         self.a0, self.ares, self.amax = fl["a0"], fl["ares"], fl["amax"]
         self.fixed_aperture = fl["aperture"] == "fixed"
+        self.implicit = fl["scheme"] == "implicit"
+        self.crack_w = np.zeros(0)
+        self.active_set_iterations = 0     # the most active-set passes one implicit step needed
         # candidate crack elements: edges that are or may become cracks
         if fl["flow_paths"] == "all_edges":
             cand = np.flatnonzero(m.edge_internal)
@@ -330,6 +333,7 @@ class FluidFlow(Effect):
         """Index arrays of the in-network cracks and nodes, which the sub-cycle kernel loops over."""
         self.net_cracks = np.flatnonzero(self.crack_in_network)
         self.net_nodes = np.flatnonzero(self.in_network)
+        self.local = -np.ones(len(self.p), dtype=np.int64)   # row of each unknown node in the implicit system
 
     def refresh(self, sim):
         if not self.fixed_aperture and sim.has("coupling"):
@@ -341,6 +345,8 @@ class FluidFlow(Effect):
                                       self.crack_aperture, self.crack_length, self.mu, self.V, self.Q, self.ksum)
 
     def stable_dt(self, sim):
+        if self.implicit:
+            return None     # backward Euler has no stability limit; the solid step (or the scene's dt) rules
         self.refresh(sim)
         free = self.in_network & (self.bc_kind != 1)
         dt = fluid.stable_step(self.V, self.ksum, free, self.Kw)
@@ -351,6 +357,8 @@ class FluidFlow(Effect):
         return float(dt), f"fluid node {n} (Eq. 10: V / (Kw sum k), vertex {int(self.vertex[n])})"
 
     def fluid_advance(self, sim, dt):
+        if self.implicit:
+            return self.implicit_advance(sim, dt)
         fresh = False   # refresh() depends on p, s and apertures only, which the boundaries do not change
         if sim.fluid_subcycles_fixed:
             nsub = sim.fluid_subcycles_fixed
@@ -376,6 +384,67 @@ class FluidFlow(Effect):
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * h * nsub
+        self.check(sim)
+
+    def implicit_advance(self, sim, dt):
+        """One backward-Euler step of the network (kernels.fluid, implicit section): an active-set loop finds the
+        nodes that end the step saturated, a sparse direct solve gives their pressures, and the explicit node
+        update then applies the flows, so mass is conserved as in the explicit scheme."""
+        import scipy.sparse as sp
+        from scipy.sparse.linalg import spsolve
+        self.apply_boundaries(sim, sim.step_count)
+        self.refresh(sim)
+        if len(self.crack_w) != len(self.crack_q):
+            self.crack_w = np.zeros(len(self.crack_q))
+        nodes, cracks = self.net_nodes, self.net_cracks
+        free = self.bc_kind[nodes] == 0
+        held = nodes[self.bc_kind[nodes] == 1]
+        self.p[held] = self.bc_p[held]
+        self.p[nodes[self.bc_kind[nodes] == 2]] = 0.0
+        sat = np.zeros(len(self.p), dtype=np.bool_)
+        sat[nodes[free & (self.e[nodes] >= 0.0) & (self.V[nodes] > 0.0)]] = True
+        sat_or_held = sat.copy()
+        for it in range(1, 101):
+            sat_or_held[:] = sat
+            sat_or_held[held] = True
+            fluid.implicit_weights(cracks, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length, self.p,
+                                   self.s, sat_or_held, self.y, self.rho_g, self.mu, self.crack_w)
+            unknown_nodes = np.flatnonzero(sat)
+            self.p[nodes[free & ~sat[nodes]]] = 0.0
+            nu = len(unknown_nodes)
+            if nu:
+                self.local[unknown_nodes] = np.arange(nu)
+                cap = nu + 4 * len(cracks)
+                rows, cols = np.empty(cap, np.int64), np.empty(cap, np.int64)
+                vals, rhs = np.empty(cap), np.zeros(nu)
+                nnz = fluid.implicit_system(dt, cracks, nodes, self.local, self.crack_f0, self.crack_f1, self.crack_w, self.y,
+                                            self.rho_g, sat, self.p, self.V, self.Vprev, self.e, self.inject, self.Kw,
+                                            rows, cols, vals, rhs)
+                A = sp.csc_matrix((vals[:nnz], (rows[:nnz], cols[:nnz])), shape=(nu, nu))
+                self.p[unknown_nodes] = spsolve(A, rhs) if nu > 1 else rhs / A[0, 0]
+                self.local[unknown_nodes] = -1
+            fluid.implicit_flows(cracks, nodes, self.crack_f0, self.crack_f1, self.crack_w, self.y, self.rho_g, self.p,
+                                 self.crack_q, self.Q)
+            e_new = self.e[nodes] + (self.Q[nodes] + self.inject[nodes]) * dt - (self.V[nodes] - self.Vprev[nodes])
+            leave = free & sat[nodes] & (self.p[nodes] < 0.0)
+            join = free & ~sat[nodes] & (e_new > 0.0) & (self.V[nodes] > 0.0)
+            if not leave.any() and not join.any():
+                break
+            sat[nodes[leave]] = False
+            sat[nodes[join]] = True
+        else:
+            raise NumericalError(
+                f"step {sim.step_count}: the implicit fluid step's active set (saturated nodes) did not settle in 100 "
+                f"passes; likely cause: a time step {dt:.3e} s so long that the wet region jumps back and forth",
+                step=sim.step_count, entity="fluid network", cause="implicit active set not converged")
+        self.active_set_iterations = max(self.active_set_iterations, it)
+        added, removed = fluid.advance_network(
+            1, dt, cracks, nodes, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length, self.y, self.rho_g,
+            self.mu, self.ptr, self.fcrack, self.fsign, self.crack_in_network, self.V, self.Vprev, self.inject, self.bc_kind,
+            self.bc_p, self.Kw, self.e, self.p, self.s, self.crack_q, self.Q)
+        self.boundary_in += added
+        self.boundary_out += removed
+        self.injected += float(self.inject.sum()) * dt
         self.check(sim)
 
     def check(self, sim):

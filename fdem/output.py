@@ -160,9 +160,11 @@ def run_summary(sim, status, reason):
     if sim.has("fluid_flow"):
         fl = sim.effect("fluid_flow")
         stored, err = fl.mass_balance()
-        s["fluid"] = {"scheme": sim.fluid_scheme, "subcycles_max": fl.subcycles_used,
-                      "time_stepping": ("fluid sub-cycled inside each solid step" if sim.solid else "fluid alone, at its own stable step")
-                      if sim.fluid_scheme == "explicit" else "steady network solve",
+        stepping = {"explicit": "fluid sub-cycled inside each solid step" if sim.solid else "fluid alone, at its own stable step",
+                    "implicit": "one backward-Euler network solve per solid step" if sim.solid else "backward Euler at the scene's dt",
+                    "steady": "steady network solve"}[sim.fluid_scheme]
+        s["fluid"] = {"scheme": sim.fluid_scheme, "subcycles_max": fl.subcycles_used, "time_stepping": stepping,
+                      "active_set_passes_max": fl.active_set_iterations,
                       "mass_balance_error": err, "stored": stored, "injected": fl.injected,
                       "boundary_inflow": fl.boundary_in, "boundary_outflow": fl.boundary_out}
         if hasattr(sim, "steady_result"):

@@ -89,8 +89,9 @@ SECTIONS = {
                      "'fixed' keeps a = a0 (Examples 1 and 2); 'mechanical' uses a = a0 + u_n bounded to [ares, amax]"),
         "flow_paths": ("str", "cracks", (lambda v: v in ("cracks", "all_edges"), "'cracks' or 'all_edges'"), "-",
                        "'all_edges' makes every internal mesh edge a crack element (a jointed medium, Example 1)"),
-        "scheme": ("str", "explicit", (lambda v: v in ("explicit", "steady"), "'explicit' or 'steady'"), "-",
-                   "'explicit': the paper's scheme (Eqs. 7, 9); 'steady': a direct steady network solve (rigid scenes)"),
+        "scheme": ("str", "explicit", (lambda v: v in ("explicit", "implicit", "steady"), "'explicit', 'implicit' or 'steady'"), "-",
+                   "'explicit': the paper's scheme (Eqs. 7, 9), sub-cycled inside a solid step; 'implicit': one backward-Euler "
+                   "network solve per step, no fluid step limit (docs/physics.md); 'steady': a direct steady network solve (rigid scenes)"),
         "initial_saturation": ("float", 0.0, (lambda v: 0 <= v <= 1, "a number in [0, 1]"), "-",
                                "saturation of the network's crack elements at the start (1: filled at p = 0, as Example 2 assumes)"),
         "subcycles": ("int", 0, (_nonneg, "an integer >= 0"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),

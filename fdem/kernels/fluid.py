@@ -187,3 +187,80 @@ def mechanical_apertures(un, crack_joint, a0, ares, amax, crack_aperture):
         elif a > amax:
             a = amax
         crack_aperture[c] = a
+
+
+# --- implicit (backward Euler) network step ------------------------------------------------------------
+# One step solves, on the nodes that end the step saturated (set S), the linear system
+#   (V_i / Kw) p_i + dt sum_c w_c (p_i - p_j) = e_i - (V_i - V_i,prev) + dt (inj_i + gravity flows_i)
+# with p = 0 on unsaturated nodes and the boundary's p on held nodes; the flows then update every node's
+# excess e exactly as the explicit scheme does, so mass is conserved to rounding whatever the solve's
+# residual. S is found by an active-set loop (Eq. 7 where e >= 0, Eq. 9 where e < 0).
+
+@njit(cache=True)
+def implicit_weights(net_cracks, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, node_sat, fluid_y,
+                     rho_g, viscosity, crack_w):
+    """Crack conductance a^3 / (12 mu L) times fs of its upstream node (m^2/(Pa s)), upstream by the current
+    potentials; a node in the saturated set (node_sat) counts as s = 1."""
+    for k in range(net_cracks.shape[0]):
+        c = net_cracks[k]
+        i, j = crack_f0[c], crack_f1[c]
+        a = crack_aperture[c]
+        g = a * a * a / (12.0 * viscosity * crack_length[c])
+        up = i if fluid_p[i] + rho_g * fluid_y[i] >= fluid_p[j] + rho_g * fluid_y[j] else j
+        s = 1.0 if node_sat[up] else fluid_s[up]
+        crack_w[c] = g * saturation_weight(s)
+
+
+@njit(cache=True)
+def implicit_system(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_w, fluid_y, rho_g, unknown, fluid_p,
+                    fluid_V, fluid_Vprev, fluid_e, fluid_inject, bulk_modulus, rows, cols, vals, rhs):
+    """COO entries (returned count) and right-hand side of the system above over the unknown nodes, numbered
+    by local (fluid node -> row, -1 off the network); known pressures (held or p = 0) go to the right side."""
+    nnz = 0
+    for k in range(net_nodes.shape[0]):
+        n = net_nodes[k]
+        if unknown[n]:
+            r = local[n]
+            rows[nnz] = r
+            cols[nnz] = r
+            vals[nnz] = fluid_V[n] / bulk_modulus
+            nnz += 1
+            rhs[r] = fluid_e[n] - (fluid_V[n] - fluid_Vprev[n]) + dt * fluid_inject[n]
+    for k in range(net_cracks.shape[0]):
+        c = net_cracks[k]
+        i, j = crack_f0[c], crack_f1[c]
+        w = dt * crack_w[c]
+        if w == 0.0:
+            continue
+        grav = w * rho_g * (fluid_y[i] - fluid_y[j])   # gravity flow i -> j times dt
+        for a, b, sgn in ((i, j, 1.0), (j, i, -1.0)):
+            if not unknown[a]:
+                continue
+            ra = local[a]
+            rows[nnz] = ra
+            cols[nnz] = ra
+            vals[nnz] = w
+            nnz += 1
+            rhs[ra] -= sgn * grav
+            if unknown[b]:
+                rows[nnz] = ra
+                cols[nnz] = local[b]
+                vals[nnz] = -w
+                nnz += 1
+            else:
+                rhs[ra] += w * fluid_p[b]
+    return nnz
+
+
+@njit(cache=True)
+def implicit_flows(net_cracks, net_nodes, crack_f0, crack_f1, crack_w, fluid_y, rho_g, fluid_p, crack_q, fluid_Q):
+    """Flows crack_q (m^2/s, end 0 -> end 1) and net node inflows fluid_Q from the pressures fluid_p and weights crack_w."""
+    for k in range(net_nodes.shape[0]):
+        fluid_Q[net_nodes[k]] = 0.0
+    for k in range(net_cracks.shape[0]):
+        c = net_cracks[k]
+        i, j = crack_f0[c], crack_f1[c]
+        q = crack_w[c] * (fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[i] - fluid_y[j]))
+        crack_q[c] = q
+        fluid_Q[i] -= q
+        fluid_Q[j] += q
