@@ -90,8 +90,8 @@ def test_empty_crack_fills_at_zero_pressure_then_pressurises(tmp_path):
 
 def test_coupled_implicit_at_the_solid_step_matches_explicit_converged_in_dt():
     """Injection into a pre-set crack in an elastic block (the sub-cycle test's scene). The explicit scheme's
-    well pressure moves with the solid dt (30.5, 27.3, 26.6 kPa at dt, dt/4, dt/16: the fluid sees each solid
-    step's volume change at once); one implicit solve per solid step at dt gives the dt/16 value within 0.2%
+    well pressure moves with the solid dt (30.5, 27.3, 26.6 kPa at dt, dt/4, dt/16: a first-order time error of
+    the staggered coupling that the sub-cycle count does not remove); one implicit solve per solid step at dt gives the dt/16 value within 0.2%
     (what the two schemes share is the spatial discretisation; what is left is the explicit scheme's time error)."""
     def well_pressure(scheme, f):
         sc = injected_crack(0)
