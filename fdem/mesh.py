@@ -140,7 +140,7 @@ def _gmsh(scene, mats):
                 fields.append(_refine_segment(gmsh, c, h, g["grading"]))
         for s in g["rectangles"] + g["polygons"]:
             if s["mesh_size"]:
-                fields.append(_box_field(gmsh, s, h))
+                fields.append(_box_field(gmsh, s, h, g["grading"]))
         fields = [f for f in fields if f is not None]
         if fields:
             fmin = gmsh.model.mesh.field.add("Min")
@@ -218,8 +218,10 @@ def _refine_segment(gmsh, crack, h, grading):
     return _threshold(gmsh, curves, crack["mesh_size"], h, grading) if curves else None
 
 
-def _box_field(gmsh, shape, h):
-    """Size shape["mesh_size"] inside the shape's bounding box (a gmsh Box field), h outside."""
+def _box_field(gmsh, shape, h, grading):
+    """Size shape["mesh_size"] inside the shape's bounding box (a gmsh Box field), growing outside it with slope
+    `grading` to h, as around holes and cracks (without the transition layer the coarse mesh meets the fine one
+    in fans of long triangles that stiffen the region next to it)."""
     if "corner" in shape:
         (x0, y0), (w, hh) = shape["corner"], shape["size"]
         x1, y1 = x0 + w, y0 + hh
@@ -228,7 +230,7 @@ def _box_field(gmsh, shape, h):
         (x0, y0), (x1, y1) = P.min(axis=0), P.max(axis=0)
     f = gmsh.model.mesh.field.add("Box")
     for k, v in (("VIn", shape["mesh_size"]), ("VOut", h), ("XMin", x0), ("XMax", x1), ("YMin", y0), ("YMax", y1),
-                 ("ZMin", -1.0), ("ZMax", 1.0)):
+                 ("ZMin", -1.0), ("ZMax", 1.0), ("Thickness", max(h - shape["mesh_size"], 0.0) / grading)):
         gmsh.model.mesh.field.setNumber(f, k, v)
     return f
 

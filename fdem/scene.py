@@ -56,7 +56,7 @@ SECTIONS = {
         "mesh_size": ("float", None, (_pos, "a positive length"), "m", "target edge length (required unless mesh_file is given)"),
         "mesh_file": ("str", "", None, "-", "a gmsh .msh file read through meshio, relative to the scene file (replaces shapes)"),
         "grading": ("float", 0.5, (lambda v: 0 < v <= 1, "a number in (0, 1]"), "-",
-                    "how fast the element size grows away from a refined hole or crack (size change per unit distance)"),
+                    "how fast the element size grows away from a refined hole, crack or shape (size change per unit distance)"),
         "structured": ("bool", False, None, "-", "structured right-triangle mesh (one rectangle, no holes; cracks on grid lines)"),
         "grid": ("floats", None, (lambda v: len(v) == 2 and all(x >= 1 and x == int(x) for x in v), "two positive integers [nx, ny]"), "-",
                  "cells along x and y of a structured mesh (default: from mesh_size)"),

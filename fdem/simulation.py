@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from . import effects as fx
+from . import fracture
 from .errors import NumericalError, SceneError
 from .kernels import integrate
 from .mesh import build_mesh
@@ -86,6 +87,8 @@ class Simulation:
         self.first_step_s = None
         self.stop_reason = None
         self.probes = self._probes()
+        self.fracture_monitor = self.has("cohesion") and self.has("fluid_flow") and \
+            any(bc["type"] == "injection" for bc in scene["hydraulic_bc"])
 
     # -- helpers ------------------------------------------------------------------------------------------
     def has(self, name):
@@ -248,6 +251,8 @@ class Simulation:
             row["external_work"] = self.work_external
             stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + row.get("damping_dissipated", 0.0)
             row["energy_balance_error"] = (self.work_external - stored) / max(abs(self.work_external), abs(stored), 1e-300)
+        if self.fracture_monitor:
+            row.update(fracture.measures(self))
         if self.probes:
             p = self.effect("fluid_flow").p
             for name, n in self.probes:
