@@ -124,6 +124,9 @@ class Cohesion(Effect):
         self.newly = np.zeros(nj, dtype=np.bool_)
         self.force = np.zeros((nj, 4, 2))
         self.events = []   # (step, joint, mode, x, y)
+        # with fluid.enter_joints = "softening", joints join the fluid network once past their peak
+        self.report_softening = sim.scene["fluid"]["enter_joints"] == "softening" if "fluid_flow" in sim.enabled else False
+        self.softening_reported = self.broken.copy()
 
     def solid_forces(self, sim):
         m = sim.model
@@ -140,6 +143,11 @@ class Cohesion(Effect):
                 x, y = sim.node_x[m.joint_nodes[j, :2]].mean(axis=0)
                 self.events.append((sim.step_count, int(j), mode, float(x), float(y)))
             sim.joints_broken(js)
+        if self.report_softening:
+            fresh = np.flatnonzero((self.damage.max(axis=1) > 0.0) & ~self.softening_reported)
+            if len(fresh):
+                self.softening_reported[fresh] = True
+                sim.joints_softening(fresh)
 
     def stable_dt(self, sim):
         m = sim.model
@@ -256,6 +264,10 @@ class FluidFlow(Effect):
         self.fsign = np.concatenate([-np.ones(nc), np.ones(nc)])[order]
         self.y = pts[verts, 1].copy()
         self.p = np.zeros(nf)
+        self.Kw_node = np.full(nf, self.Kw)   # bulk modulus per node: Kw, or less where the coupling limiter acts
+        self.limited_nodes = 0                 # the most nodes the limiter has held below Kw in one step
+        self.Kw_min_ratio = 1.0                # the smallest Kw_node / Kw it has used
+        self._min_node_mass = None
         self.s = np.zeros(nf)
         self.e = np.zeros(nf)       # excess of fluid volume over pore volume: stored fluid = V + e
         self.V = np.zeros(nf)
@@ -313,7 +325,7 @@ class FluidFlow(Effect):
 
     def fill_boundary_nodes(self):
         held = (self.bc_kind == 1) & self.in_network
-        self.e[held] = self.V[held] * self.bc_p[held] / self.Kw
+        self.e[held] = self.V[held] * self.bc_p[held] / self.Kw_node[held]
         self.p[held] = self.bc_p[held]
         self.s[held] = np.where(self.V[held] > 0, 1.0, 0.0)
         self.mass0 = self.stored()
@@ -349,14 +361,42 @@ class FluidFlow(Effect):
             return None     # backward Euler has no stability limit; the solid step (or the scene's dt) rules
         self.refresh(sim)
         free = self.in_network & (self.bc_kind != 1)
-        dt = fluid.stable_step(self.V, self.ksum, free, self.Kw)
+        dt = fluid.stable_step(self.V, self.ksum, free, self.Kw_node)
         if not np.isfinite(dt):
             return None
-        ratio = np.where(free & (self.ksum > 0), self.V / np.maximum(self.Kw * self.ksum, 1e-300), np.inf)
+        ratio = np.where(free & (self.ksum > 0), self.V / np.maximum(self.Kw_node * self.ksum, 1e-300), np.inf)
         n = int(np.argmin(ratio))
         return float(dt), f"fluid node {n} (Eq. 10: V / (Kw sum k), vertex {int(self.vertex[n])})"
 
+    def limit_coupling_stiffness(self, sim, dt):
+        """Coupling limiter (decision, docs/physics.md): a saturated node of pore volume V on crack faces of total
+        length l acts on a face node of mass m as a spring of stiffness up to Kw l^2 / V; an explicit solid step
+        is stable only while that stays within the budget the solid's own step leaves, about m / dt^2. Where it
+        does not (tiny apertures at a tip), the node's fluid is made more compressible: Kw_node = min(Kw,
+        m V / (dt^2 l^2)). Mass is still conserved exactly; the fluid those nodes hold is a negligible part of
+        the network's volume, which the summary reports with the count of limited nodes."""
+        if self._min_node_mass is None:
+            mm = np.full(len(self.p), np.inf)
+            f = self.vertex_to_fluid[sim.model.node_vertex]
+            ok = f >= 0
+            np.minimum.at(mm, f[ok], sim.model.node_mass[ok])
+            self._min_node_mass = mm
+        ell = np.zeros(len(self.p))
+        c = self.net_cracks
+        np.add.at(ell, self.crack_f0[c], 0.5 * self.crack_length[c])
+        np.add.at(ell, self.crack_f1[c], 0.5 * self.crack_length[c])
+        n = self.net_nodes
+        cap = self._min_node_mass[n] * self.V[n] / (dt * dt * np.maximum(ell[n], 1e-300) ** 2)
+        self.Kw_node[n] = np.minimum(self.Kw, cap)
+        limited = int((cap < self.Kw).sum())
+        if limited:
+            self.limited_nodes = max(self.limited_nodes, limited)
+            self.Kw_min_ratio = min(self.Kw_min_ratio, float(cap.min() / self.Kw))
+
     def fluid_advance(self, sim, dt):
+        if sim.solid and sim.has("coupling") and not self.fixed_aperture:
+            self.refresh(sim)
+            self.limit_coupling_stiffness(sim, dt)
         if self.implicit:
             return self.implicit_advance(sim, dt)
         fresh = False   # refresh() depends on p, s and apertures only, which the boundaries do not change
@@ -368,7 +408,7 @@ class FluidFlow(Effect):
                 self.refresh(sim)
                 fresh = True
                 free = self.in_network & (self.bc_kind != 1)
-                dtf = fluid.stable_step(self.V, self.ksum, free, self.Kw)
+                dtf = fluid.stable_step(self.V, self.ksum, free, self.Kw_node)
                 if np.isfinite(dtf):
                     nsub = max(1, int(math.ceil(dt / (sim.scene["time"]["safety"] * dtf))))
         self.subcycles_used = max(self.subcycles_used, nsub)
@@ -380,7 +420,7 @@ class FluidFlow(Effect):
         added, removed = fluid.advance_network(
             nsub, h, self.net_cracks, self.net_nodes, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length,
             self.y, self.rho_g, self.mu, self.ptr, self.fcrack, self.fsign, self.crack_in_network, self.V, self.Vprev,
-            self.inject, self.bc_kind, self.bc_p, self.Kw, self.e, self.p, self.s, self.crack_q, self.Q)
+            self.inject, self.bc_kind, self.bc_p, self.Kw_node, self.e, self.p, self.s, self.crack_q, self.Q)
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * h * nsub
@@ -418,7 +458,7 @@ class FluidFlow(Effect):
                 rows, cols = np.empty(cap, np.int64), np.empty(cap, np.int64)
                 vals, rhs = np.empty(cap), np.zeros(nu)
                 nnz = fluid.implicit_system(dt, cracks, nodes, self.local, self.crack_f0, self.crack_f1, self.crack_w, self.y,
-                                            self.rho_g, sat, self.p, self.V, self.Vprev, self.e, self.inject, self.Kw,
+                                            self.rho_g, sat, self.p, self.V, self.Vprev, self.e, self.inject, self.Kw_node,
                                             rows, cols, vals, rhs)
                 A = sp.csc_matrix((vals[:nnz], (rows[:nnz], cols[:nnz])), shape=(nu, nu))
                 self.p[unknown_nodes] = spsolve(A, rhs) if nu > 1 else rhs / A[0, 0]
@@ -441,7 +481,7 @@ class FluidFlow(Effect):
         added, removed = fluid.advance_network(
             1, dt, cracks, nodes, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length, self.y, self.rho_g,
             self.mu, self.ptr, self.fcrack, self.fsign, self.crack_in_network, self.V, self.Vprev, self.inject, self.bc_kind,
-            self.bc_p, self.Kw, self.e, self.p, self.s, self.crack_q, self.Q)
+            self.bc_p, self.Kw_node, self.e, self.p, self.s, self.crack_q, self.Q)
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * dt
@@ -464,7 +504,7 @@ class FluidFlow(Effect):
             over = np.flatnonzero(self.p > bound * (1.0 + 1e-9) + 1e-9)
             if len(over):
                 n = int(over[np.argmax(self.p[over])])
-                dtf = fluid.stable_step(self.V, self.ksum, self.in_network & (self.bc_kind != 1), self.Kw)
+                dtf = fluid.stable_step(self.V, self.ksum, self.in_network & (self.bc_kind != 1), self.Kw_node)
                 raise NumericalError(
                     f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}) pressure {self.p[n]:.6g} Pa exceeds "
                     f"the largest boundary pressure plus head {bound:.6g} Pa (maximum principle); likely cause: "

@@ -165,6 +165,7 @@ def run_summary(sim, status, reason):
                     "steady": "steady network solve"}[sim.fluid_scheme]
         s["fluid"] = {"scheme": sim.fluid_scheme, "subcycles_max": fl.subcycles_used, "time_stepping": stepping,
                       "active_set_passes_max": fl.active_set_iterations,
+                      "coupling_limited_nodes_max": fl.limited_nodes, "coupling_Kw_min_ratio": fl.Kw_min_ratio,
                       "mass_balance_error": err, "stored": stored, "injected": fl.injected,
                       "boundary_inflow": fl.boundary_in, "boundary_outflow": fl.boundary_out}
         if hasattr(sim, "steady_result"):

@@ -95,6 +95,10 @@ SECTIONS = {
         "initial_saturation": ("float", 0.0, (lambda v: 0 <= v <= 1, "a number in [0, 1]"), "-",
                                "saturation of the network's crack elements at the start (1: filled at p = 0, as Example 2 assumes)"),
         "subcycles": ("int", 0, (_nonneg, "an integer >= 0"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),
+        "enter_joints": ("str", "broken", (lambda v: v in ("broken", "softening"), "'broken' or 'softening'"), "-",
+                         "when a joint becomes a crack element for the fluid: 'broken' (D = 1, Yan et al. 2016) or "
+                         "'softening' (past its peak, D > 0: the fluid fills the cohesive zone, as cohesive-zone "
+                         "hydraulic-fracture models do; docs/propagation.md)"),
     },
     "in_situ_stress": {
         "sxx": ("float", 0.0, None, "Pa", "initial stress xx (tension positive)"),

@@ -182,6 +182,13 @@ class Simulation:
     def joints_broken(self, js):
         if self.has("contact"):
             self.effect("contact").activate_joints(self, js)
+        self.joints_to_fluid(js)
+
+    def joints_softening(self, js):
+        """Joints js just passed their peak (fluid.enter_joints = "softening"): they join the fluid's crack elements."""
+        self.joints_to_fluid(js)
+
+    def joints_to_fluid(self, js):
         if self.has("fluid_flow"):
             fl = self.effect("fluid_flow")
             edges = self.model.joint_edge[js]

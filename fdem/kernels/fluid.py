@@ -67,19 +67,19 @@ def node_volumes_and_inflow(fluid_ptr, fluid_crack, fluid_sign, crack_q, crack_i
 
 
 @njit(cache=True)
-def stable_step(fluid_V, fluid_ksum, fluid_in_network, bulk_modulus):
-    """Eq. 10: min over network nodes of V / (Kw sum k_i) (s); inf when no node has a flow path."""
+def stable_step(fluid_V, fluid_ksum, fluid_in_network, fluid_Kw):
+    """Eq. 10: min over network nodes of V / (Kw sum k_i) (s), Kw per node (nf,); inf when no node has a flow path."""
     dt = np.inf
     for n in range(fluid_V.shape[0]):
         if fluid_in_network[n] and fluid_ksum[n] > 0.0 and fluid_V[n] > 0.0:
-            d = fluid_V[n] / (bulk_modulus * fluid_ksum[n])
+            d = fluid_V[n] / (fluid_Kw[n] * fluid_ksum[n])
             if d < dt:
                 dt = d
     return dt
 
 
 @njit(cache=True)
-def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, bulk_modulus, dt,
+def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, fluid_Kw, dt,
                 fluid_p, fluid_s):
     """Advance node n's excess volume by (Q + injection) dt - dV, hold its boundary, recover p and s (Eqs. 7, 9).
 
@@ -91,7 +91,7 @@ def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_b
     kind = fluid_bc_kind[n]
     supply = 0.0
     if kind == 1:
-        target = V * fluid_bc_p[n] / bulk_modulus
+        target = V * fluid_bc_p[n] / fluid_Kw[n]
         supply = target - e
         e = target
     elif kind == 2 and e > 0.0:
@@ -107,7 +107,7 @@ def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_b
         fluid_s[n] = 1.0 if e > 0.0 else 0.0
     elif e >= 0.0:
         fluid_s[n] = 1.0
-        fluid_p[n] = bulk_modulus * e / V
+        fluid_p[n] = fluid_Kw[n] * e / V
     else:
         fluid_s[n] = 1.0 + e / V
         fluid_p[n] = 0.0
@@ -117,7 +117,7 @@ def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_b
 @njit(cache=True)
 def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_aperture, crack_length, fluid_y, rho_g,
                     viscosity, fluid_ptr, fluid_crack, fluid_sign, crack_in_network, fluid_V, fluid_Vprev, fluid_inject,
-                    fluid_bc_kind, fluid_bc_p, bulk_modulus, fluid_e, fluid_p, fluid_s, crack_q, fluid_Q):
+                    fluid_bc_kind, fluid_bc_p, fluid_Kw, fluid_e, fluid_p, fluid_s, crack_q, fluid_Q):
     """nsub explicit sub-steps of dt (s) on the network alone: net_cracks (k,) and net_nodes (m,) index the
     in-network cracks and nodes, so the cost is that of the network, not of every candidate crack.
 
@@ -142,7 +142,7 @@ def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_a
                 fluid_Q[n] = Q
         for k in range(net_nodes.shape[0]):
             sup = update_node(net_nodes[k], fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p,
-                              bulk_modulus, dt, fluid_p, fluid_s)
+                              fluid_Kw, dt, fluid_p, fluid_s)
             if sup > 0.0:
                 added += sup
             else:
@@ -213,7 +213,7 @@ def implicit_weights(net_cracks, crack_f0, crack_f1, crack_aperture, crack_lengt
 
 @njit(cache=True)
 def implicit_system(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_w, fluid_y, rho_g, unknown, fluid_p,
-                    fluid_V, fluid_Vprev, fluid_e, fluid_inject, bulk_modulus, rows, cols, vals, rhs):
+                    fluid_V, fluid_Vprev, fluid_e, fluid_inject, fluid_Kw, rows, cols, vals, rhs):
     """COO entries (returned count) and right-hand side of the system above over the unknown nodes, numbered
     by local (fluid node -> row, -1 off the network); known pressures (held or p = 0) go to the right side."""
     nnz = 0
@@ -223,7 +223,7 @@ def implicit_system(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_
             r = local[n]
             rows[nnz] = r
             cols[nnz] = r
-            vals[nnz] = fluid_V[n] / bulk_modulus
+            vals[nnz] = fluid_V[n] / fluid_Kw[n]
             nnz += 1
             rhs[r] = fluid_e[n] - (fluid_V[n] - fluid_Vprev[n]) + dt * fluid_inject[n]
     for k in range(net_cracks.shape[0]):

@@ -1,0 +1,73 @@
+"""Closed forms for fluid-driven fracture propagation in plane strain (issue #7), apart from every solver.
+
+Notation: E' = E / (1 - nu^2), K_Ic = sqrt(GI E'), K' = 4 sqrt(2 / pi) K_Ic, mu' = 12 mu, Q0 = total injection rate
+into both wings (m^2/s), l = half-length. SI units.
+"""
+import math
+
+
+def plane_strain_modulus(E, nu):
+    """E' = E / (1 - nu^2), Pa."""
+    return E / (1.0 - nu * nu)
+
+
+def toughness_from_GI(GI, Ep):
+    """K_Ic = sqrt(GI E'), Pa m^0.5."""
+    return math.sqrt(GI * Ep)
+
+
+def k_prime(K_Ic):
+    """K' = 4 sqrt(2 / pi) K_Ic (Detournay 2004), Pa m^0.5."""
+    return 4.0 * math.sqrt(2.0 / math.pi) * K_Ic
+
+
+def dimensionless_toughness(Kp, Ep, mu, Q0):
+    """KGD dimensionless toughness K = K' / (E'^3 mu' Q0)^(1/4); the K-vertex applies for K >= 4 (Detournay 2004)."""
+    return Kp / (Ep ** 3 * 12.0 * mu * Q0) ** 0.25
+
+
+def cohesive_zone_length(Ep, GI, ft):
+    """l_cz ~ (pi / 8) E' GI / ft^2 (Rice 1968, Dugdale-Barenblatt estimate), m."""
+    return math.pi / 8.0 * Ep * GI / ft ** 2
+
+
+# --- KGD, toughness-dominated (K-vertex; Spence & Sharp 1985, Garagash 2006) -----------------------------
+def kgd_k_half_length(t, Ep, Kp, Q0):
+    """l(t) = 0.932388 (E' Q0 t / K')^(2/3), m."""
+    return 0.932388 * (Ep * Q0 * t / Kp) ** (2.0 / 3.0)
+
+
+def kgd_k_inlet_opening(t, Ep, Kp, Q0):
+    """w(0, t) = 0.682784 (K'^2 Q0 t / E'^2)^(1/3), m."""
+    return 0.682784 * (Kp ** 2 * Q0 * t / Ep ** 2) ** (1.0 / 3.0)
+
+
+def kgd_k_net_pressure(t, Ep, Kp, Q0):
+    """p(t) = 0.183074 (K'^4 / (E' Q0 t))^(1/3), uniform net pressure, Pa."""
+    return 0.183074 * (Kp ** 4 / (Ep * Q0 * t)) ** (1.0 / 3.0)
+
+
+# --- KGD, viscosity-dominated (M-vertex; Adachi & Detournay 2002) ------------------------------------------
+def kgd_m_half_length(t, Ep, mu, Q0):
+    """l(t) = 0.6152 (E' Q0^3 t^4 / mu')^(1/6), m."""
+    return 0.6152 * (Ep * Q0 ** 3 * t ** 4 / (12.0 * mu)) ** (1.0 / 6.0)
+
+
+# --- Griffith crack filled by a volume V (per unit thickness), uniform pressure --------------------------
+def griffith_critical_volume(a0, Ep, GI):
+    """V_c = (4 pi GI a0^3 / E')^(1/2), m^2: the volume at which the crack of half-length a0 starts to grow."""
+    return math.sqrt(4.0 * math.pi * GI * a0 ** 3 / Ep)
+
+
+def griffith_pressure(V, a0, Ep, GI):
+    """p(V) = E' V / (2 pi a0^2) before V_c, (2 E' GI^2 / (pi V))^(1/3) after, Pa."""
+    if V <= griffith_critical_volume(a0, Ep, GI):
+        return Ep * V / (2.0 * math.pi * a0 ** 2)
+    return (2.0 * Ep * GI ** 2 / (math.pi * V)) ** (1.0 / 3.0)
+
+
+def griffith_half_length(V, a0, Ep, GI):
+    """a(V) = a0 before V_c, (E' V^2 / (4 pi GI))^(1/3) after, m."""
+    if V <= griffith_critical_volume(a0, Ep, GI):
+        return a0
+    return (Ep * V ** 2 / (4.0 * math.pi * GI)) ** (1.0 / 3.0)

@@ -1,0 +1,141 @@
+"""KGD hydraulic fracture, toughness-dominated (K-vertex): the FDEM half-length, inlet opening and inlet pressure
+against the closed forms of Spence & Sharp / Garagash (verification/analytical/propagation.py).
+
+The scene is examples/kgd_toughness.toml with the path mesh size h (a strip h thick on each side of y = 0 is the
+only breakable material). Errors are relative, at the end time t = 0.033 s, where the analytical l is 1 m
+(23 l_cz): `half_length` with the tip where D reaches 1 (the issue's definition), `energy_length`
+= a0 + (energy dissipated in fracture) / (2 GI), the LEFM-equivalent length that counts the cohesive zone,
+`inlet_opening` and `inlet_pressure` (the net pressure: no in-situ stress).
+"""
+import math
+import os
+import time
+
+import numpy as np
+
+from . import fdem_record
+
+NAME = "kgd_toughness"
+TITLE = "KGD, toughness-dominated: half-length, inlet opening and pressure against the K-vertex"
+E, NU, GI, FT, Q0, MU, A0 = 10e9, 0.25, 93.75, 3e6, 1e-2, 2.8e-6, 0.3
+T_END = 0.033
+ABOUT = ("Plane strain KGD from a seed of half-length a0 = 0.3 m in a fixed 16 m square: E = 10 GPa, nu = 0.25, "
+         "K_Ic = 1 MPa m^0.5 (GI = 93.75 J/m^2), ft = 3 MPa, water of viscosity 2.8e-6 Pa s (dimensionless toughness "
+         "3.99), Q0 = 1e-2 m^2/s, implicit fluid step, fluid entering joints once they soften. "
+         "The fracture is confined to y = 0 (a breakable strip h thick each side). Errors at t = 0.033 s "
+         "(analytical l = 1 m); `half_length` takes the tip where D = 1, `energy_length` is a0 + dissipated / (2 GI). "
+         "The `damping/2` row halves the viscous damping (0.1 -> 0.05 of critical). docs/propagation.md.")
+TOLERANCE = {"half_length": 0.05, "energy_length": 0.05, "inlet_opening": 0.05, "inlet_pressure": 0.05}
+REASON = {"half_length": "the issue's 5% (the level GEOS and PyFrac reach) for l >= 10 l_cz; the tip at D = 1 lags the "
+                         "LEFM-equivalent tip by part of the cohesive zone, which ft = 3 MPa makes 0.1-0.15 m long here",
+          "energy_length": "the issue's 5%, for the tip that counts the cohesive zone by its dissipated energy",
+          "inlet_opening": "the issue's 5%", "inlet_pressure": "the issue's 5%"}
+SCENE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "kgd_toughness.toml")
+
+
+def constants():
+    from verification.analytical import propagation as an
+    Ep = an.plane_strain_modulus(E, NU)
+    K_Ic = an.toughness_from_GI(GI, Ep)
+    Kp = an.k_prime(K_Ic)
+    return Ep, Kp, an.dimensionless_toughness(Kp, Ep, MU, Q0), an.cohesive_zone_length(Ep, GI, FT)
+
+
+def tasks(quick):
+    if quick:
+        # CI: the middle mesh to t = 0.012 s (analytical l = 0.5 m = 11 l_cz), about 1.5 min
+        return [{"method": "fdem", "resolution": "h = 3 cm on the path, to t = 0.012 s", "h": 0.03, "target": True,
+                 "damping": 0.1, "end_time": 0.012, "cost": 90.0}]
+    out = [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
+            "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.03, 0.02)]
+    out.append({"method": "fdem damping/2", "resolution": "h = 2 cm on the path", "h": 0.02, "target": False,
+                "damping": 0.05, "cost": 300.0})
+    return out
+
+
+def scene(h, damping=0.1, end_time=T_END):
+    from fdem.scene import load_scene
+    sc = load_scene(SCENE)
+    g = sc.data["geometry"]
+    for r in g["rectangles"]:
+        if r["name"] == "path_top":
+            r["size"][1], r["mesh_size"] = h, h
+        elif r["name"] == "path_bottom":
+            r["corner"][1], r["size"][1], r["mesh_size"] = -h, h, h
+    for m in sc.data["materials"].values():
+        m["damping_ratio"] = damping
+    sc.data["time"]["end_time"] = end_time
+    sc.data["time"]["steps"] = None
+    sc.data["output"]["pictures"] = False
+    return sc
+
+
+def run(task):
+    import fdem
+    from fdem.simulation import Simulation
+    from verification.analytical import propagation as an
+    Ep, Kp, K_dimless, l_cz = constants()
+    sim = Simulation(scene(task["h"], task["damping"], task.get("end_time", T_END)))
+    n = sim.n_steps
+    samples = 60
+    series = {"t": [], "half_length": [], "energy_length": [], "inlet_opening": [], "inlet_pressure": []}
+    t0 = time.perf_counter()
+    done = 0
+    for k in range(1, samples + 1):
+        target = int(round(n * (k / samples) ** 1.5))     # denser early: log axes in the figure
+        if target <= done:
+            continue
+        sim.run(steps=target - done)
+        done = target
+        row = sim.monitors()
+        series["t"].append(sim.time)
+        series["half_length"].append(row["fracture_half_length"])
+        series["energy_length"].append(A0 + row["fracture_dissipated"] / (2.0 * GI))
+        series["inlet_opening"].append(row["inlet_opening"])
+        series["inlet_pressure"].append(row["inlet_pressure"])
+    wall = time.perf_counter() - t0
+    t = sim.time
+    ref = {"half_length": an.kgd_k_half_length(t, Ep, Kp, Q0), "inlet_opening": an.kgd_k_inlet_opening(t, Ep, Kp, Q0),
+           "inlet_pressure": an.kgd_k_net_pressure(t, Ep, Kp, Q0)}
+    ref["energy_length"] = ref["half_length"]
+    err = {q: series[q][-1] / ref[q] - 1.0 for q in ref}
+    fl = sim.effect("fluid_flow")
+    rec = fdem_record(sim, err, series=series, dimensionless_toughness=K_dimless, l_cz=l_cz,
+                      regime="K-vertex (toughness-dominated, K >= 4)", fluid_scheme=sim.fluid_scheme,
+                      active_set_passes_max=fl.active_set_iterations, mass_balance_error=float(fl.mass_balance()[1]),
+                      damping_dissipated=float(sim.monitors().get("damping_dissipated", 0.0)),
+                      fracture_dissipated=float(sim.monitors()["fracture_dissipated"]),
+                      external_work=float(sim.work_external))
+    rec["wall_s"] = float(sim.stepping_s) if sim.stepping_s else wall
+    rec["note"] = (f"dimensionless toughness {K_dimless:.2f} (the K-vertex assumes >= 4); l_cz = {l_cz:.3f} m; "
+                   f"fluid {sim.fluid_scheme}, at most {fl.active_set_iterations} active-set passes per step")
+    return rec
+
+
+def figure(runs, path):
+    import matplotlib.pyplot as plt
+    from verification.analytical import propagation as an
+    Ep, Kp, _, _ = constants()
+    fr = [r for r in runs if r.get("series")]
+    if not fr:
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    t = np.geomspace(1e-3, T_END, 100)
+    for ax, q, f, lab in ((axes[0], "half_length", an.kgd_k_half_length, "half-length l (m)"),
+                          (axes[1], "inlet_opening", an.kgd_k_inlet_opening, "inlet opening w(0) (m)"),
+                          (axes[2], "inlet_pressure", an.kgd_k_net_pressure, "inlet net pressure p (Pa)")):
+        ax.loglog(t, f(t, Ep, Kp, Q0), "k-", lw=1.5, label="K-vertex")
+        for r in fr:
+            s = r["series"]
+            ok = np.asarray(s[q]) > 0
+            ax.loglog(np.asarray(s["t"])[ok], np.asarray(s[q])[ok], ".-", ms=3, lw=0.8,
+                      label=f"{r['method']}, {r['resolution']}")
+            if q == "half_length":
+                ax.loglog(s["t"], s["energy_length"], ":", lw=0.8, label=f"energy length, {r['resolution']}")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(lab)
+    axes[0].legend(fontsize=6)
+    fig.suptitle("KGD, toughness-dominated: FDEM against the K-vertex solution")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
