@@ -386,7 +386,9 @@ class FluidFlow(Effect):
         np.add.at(ell, self.crack_f0[c], 0.5 * self.crack_length[c])
         np.add.at(ell, self.crack_f1[c], 0.5 * self.crack_length[c])
         n = self.net_nodes
-        cap = self._min_node_mass[n] * self.V[n] / (dt * dt * np.maximum(ell[n], 1e-300) ** 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # a node with no crack of the network yet (a well before any crack joins) carries no face: no limit
+            cap = np.where(ell[n] > 0.0, self._min_node_mass[n] * self.V[n] / (dt * dt * ell[n] ** 2), np.inf)
         self.Kw_node[n] = np.minimum(self.Kw, cap)
         limited = int((cap < self.Kw).sum())
         if limited:

@@ -1,4 +1,5 @@
-"""Run the tasks of CASE that docs/verification/results.json lacks and merge them in (then re-render):
+"""Run the tasks of CASE that docs/verification/results.json lacks (all of them for a case it does not have yet)
+and merge them in (then re-render):
     .venv/bin/python scripts/add_runs.py CASE [CASE ...]
 For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
 import json
@@ -14,7 +15,10 @@ out = os.path.join(os.path.dirname(__file__), "..", "docs", "verification")
 res = json.load(open(os.path.join(out, "results.json")))
 jobs = []
 for name in sys.argv[1:]:
-    case = next(c for c in res["cases"] if c["name"] == name)
+    case = next((c for c in res["cases"] if c["name"] == name), None)
+    if case is None:                     # a case new to the catalogue: all its tasks
+        case = {"name": name, "runs": []}
+        res["cases"].append(case)
     have = {(r["method"], r["resolution"]) for r in case["runs"]}
     jobs += [("case", name, t) for t in cases.load(name).tasks(False) if (t["method"], t["resolution"]) not in have]
 print(f"{len(jobs)} new tasks")

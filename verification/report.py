@@ -114,6 +114,9 @@ def assemble_case(name, rows, skip=None):
     runs = []
     for _, _, task, rec in rows:
         r = {"method": task["method"], "resolution": task["resolution"], "h": task.get("h"), "target": bool(task.get("target"))}
+        if task.get("tolerance"):
+            # a task's own bounds (the CI variant of a case whose full target needs a finer mesh)
+            r["tolerance"], r["tolerance_reason"] = dict(task["tolerance"]), task.get("tolerance_reason", "")
         r.update({k: v for k, v in rec.items() if k not in ("traceback",)})
         r.setdefault("error", {})
         if rec.get("traceback"):
@@ -127,7 +130,7 @@ def assemble_case(name, rows, skip=None):
             continue
         if not r["target"]:
             continue
-        for q, tol in mod.TOLERANCE.items():
+        for q, tol in (r.get("tolerance") or mod.TOLERANCE).items():
             if q in r["error"]:
                 ok = abs(r["error"][q]) <= tol and math.isfinite(r["error"][q])
                 checks.append(ok)
@@ -254,6 +257,10 @@ def report_markdown(results):
             continue
         for q, tol in c["tolerance"].items():
             L.append(f"- tolerance on `{q}`: {tol:g}. {c['tolerance_reason'].get(q, '')}")
+        for r in c["runs"]:
+            if r.get("tolerance"):
+                L.append(f"- the run `{r['method']}, {r['resolution']}` is judged against its own bounds "
+                         f"{', '.join(f'`{q}` {v:g}' for q, v in r['tolerance'].items())}: {r.get('tolerance_reason', '')}")
         for f in c["failures"]:
             L.append(f"- failed: {f}")
         qs = list(c["tolerance"])

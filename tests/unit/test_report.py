@@ -71,3 +71,20 @@ def test_a_case_left_out_of_quick_is_shown_as_skipped(monkeypatch, tmp_path):
     c = res["cases"][0]
     assert rc == 0 and c["passed"] is None and "quick" in c["skipped"] and c["runs"] == []
     assert "SKIPPED" in (tmp_path / "report.md").read_text()
+
+
+def test_a_task_with_its_own_bounds_is_judged_against_them():
+    """A CI variant carries its own tolerance: judged against it (and said so), not against the case's."""
+    mod = types.SimpleNamespace(TITLE="t", ABOUT="a", TOLERANCE={"q": 0.01}, REASON={"q": "r"})
+    rows = [("case", "fake", {"method": "fdem", "resolution": "coarse", "h": 1.0, "target": True,
+                              "tolerance": {"q": 0.2}, "tolerance_reason": "CI bound"}, {"error": {"q": 0.1}, "failed": None})]
+    orig = cases.load
+    try:
+        cases.load = lambda name: mod
+        c = report.assemble_case("fake", rows)
+        rows[0][2]["tolerance"] = {"q": 0.05}
+        c2 = report.assemble_case("fake", rows)
+    finally:
+        cases.load = orig
+    assert c["passed"] and c["runs"][0]["tolerance"] == {"q": 0.2}
+    assert not c2["passed"] and "0.05" in c2["failures"][0]

@@ -106,3 +106,16 @@ def test_fluid_enters_joints_when_the_scene_says(enter):
     else:
         assert softening.any()
     assert abs(fl.mass_balance()[1]) < 1e-9
+
+
+def test_m_vertex_series_holds_the_injected_volume():
+    """The M-vertex opening series integrates to the injected volume: 2 l int_0^1 w dxi = Q0 t (0.5%: the series
+    is truncated at 7 terms and the trapezoid rule meets the tip's w ~ (1 - xi)^(2/3))."""
+    Ep, mu, Q0 = an.plane_strain_modulus(E, NU), 1e-3, 1e-2
+    for t in (0.01, 0.05):
+        xi = np.linspace(0.0, 1.0 - 1e-9, 20001)
+        w = an.kgd_m_opening(xi, t, Ep, mu, Q0)
+        volume = 2.0 * an.kgd_m_half_length(t, Ep, mu, Q0) * np.trapz(w, xi)
+        assert volume == pytest.approx(Q0 * t, rel=5e-3)
+        assert an.kgd_m_inlet_opening(t, Ep, mu, Q0) == pytest.approx(w[0], rel=1e-12)
+        assert an.kgd_m_inlet_pressure(t, Ep, mu, Q0) > 0

@@ -5,6 +5,8 @@ into both wings (m^2/s), l = half-length. SI units.
 """
 import math
 
+import numpy as np
+
 
 def plane_strain_modulus(E, nu):
     """E' = E / (1 - nu^2), Pa."""
@@ -71,3 +73,50 @@ def griffith_half_length(V, a0, Ep, GI):
     if V <= griffith_critical_volume(a0, Ep, GI):
         return a0
     return (Ep * V ** 2 / (4.0 * math.pi * GI)) ** (1.0 / 3.0)
+
+
+# M-vertex opening and pressure profiles: the series of Adachi & Detournay (2002), Eqs. for n = 1 (Newtonian),
+# in the scaling L_m = (E' Q0^3 t^4 / mu')^(1/6), eps_m = (mu' / (E' t))^(1/3), xi = x / l in [0, 1).
+M_VERTEX_GAMMA = 0.61524
+M_VERTEX_B = 0.06858
+M_VERTEX_A = (1.61750, 0.39650, 1.00297e-2, 1.06179e-2, -2.97947e-3, -0.74268e-3, -1.34675e-3)
+
+
+def _m_scales(t, Ep, mu, Q0):
+    mup = 12.0 * mu
+    L = (Ep * Q0 ** 3 * t ** 4 / mup) ** (1.0 / 6.0)
+    eps = (mup / (Ep * t)) ** (1.0 / 3.0)
+    return L, eps
+
+
+def kgd_m_opening(xi, t, Ep, mu, Q0):
+    """w(x, t) of the M-vertex at xi = x / l (array in [0, 1)), m: eps_m L_m gamma (B W** + sum_j A_j W*_j), with
+    W*_j = (1 - xi^2)^(2/3) C^(1/6)_(2j-2)(xi) (Gegenbauer) and W** = 4 s + 2 xi^2 ln((1 - s) / (1 + s)), s = sqrt(1 - xi^2)."""
+    from scipy.special import eval_gegenbauer
+    xi = np.atleast_1d(np.asarray(xi, dtype=float))
+    s = np.sqrt(1.0 - xi * xi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_term = np.where(xi == 0.0, 0.0, 2.0 * xi * xi * np.log(np.abs((1.0 - s) / (1.0 + s))))
+    w = M_VERTEX_B * (4.0 * s + log_term)
+    for j, A in enumerate(M_VERTEX_A, start=1):
+        w = w + A * (1.0 - xi * xi) ** (2.0 / 3.0) * eval_gegenbauer(2 * j - 2, 1.0 / 6.0, xi)
+    L, eps = _m_scales(t, Ep, mu, Q0)
+    return eps * L * M_VERTEX_GAMMA * w
+
+
+def kgd_m_inlet_opening(t, Ep, mu, Q0):
+    """w(0, t) of the M-vertex, m."""
+    return float(kgd_m_opening(0.0, t, Ep, mu, Q0)[0])
+
+
+def kgd_m_inlet_pressure(t, Ep, mu, Q0):
+    """Net pressure at the inlet of the M-vertex, Pa: eps_m E' (2 B + sum_j A_j P*_j(0)), with
+    P*_1(0) = (2/3) / (2 pi) B(1/2, 2/3) and, for j > 1, P*_j(0) = -(1/2) (1/3)(2j - 1) / (4 pi (j - 1/3)) B(1/2 - j, 2/3 + j)."""
+    from scipy.special import beta
+    a = 2.0 / 3.0
+    total = 2.0 * M_VERTEX_B + M_VERTEX_A[0] * a / (2.0 * math.pi) * beta(0.5, a)
+    for j in range(2, len(M_VERTEX_A) + 1):
+        pref = (2 * a - 1) * (2 * j - 1) / (4.0 * math.pi * (j - 1 + a)) * beta(0.5 - j, a + j)
+        total += M_VERTEX_A[j - 1] * pref * (-0.5)
+    _, eps = _m_scales(t, Ep, mu, Q0)
+    return eps * Ep * total

@@ -7,9 +7,7 @@ only breakable material). Errors are relative, at the end time t = 0.033 s, wher
 = a0 + (energy dissipated in fracture) / (2 GI), the LEFM-equivalent length that counts the cohesive zone,
 `inlet_opening` and `inlet_pressure` (the net pressure: no in-situ stress).
 """
-import math
 import os
-import time
 
 import numpy as np
 
@@ -41,11 +39,18 @@ def constants():
     return Ep, Kp, an.dimensionless_toughness(Kp, Ep, MU, Q0), an.cohesive_zone_length(Ep, GI, FT)
 
 
+QUICK_REASON = ("CI regression bounds for this coarse, short run: about 1.5 x the errors it gave when they were set "
+                "(docs/propagation.md); the issue's 5% is judged on the full report's target")
+# set from the full report's h = 3 cm run (-0.118, +0.062, -0.050, +0.160), x 1.5
+QUICK_BOUNDS = {"half_length": 0.18, "energy_length": 0.09, "inlet_opening": 0.08, "inlet_pressure": 0.24}
+
+
 def tasks(quick):
     if quick:
-        # CI: the middle mesh to t = 0.012 s (analytical l = 0.5 m = 11 l_cz), about 1.5 min
-        return [{"method": "fdem", "resolution": "h = 3 cm on the path, to t = 0.012 s", "h": 0.03, "target": True,
-                 "damping": 0.1, "end_time": 0.012, "cost": 90.0}]
+        # CI: the middle mesh (about 3 min here); a shorter run would stop just after breakdown
+        return [{"method": "fdem", "resolution": "h = 3 cm on the path", "h": 0.03, "target": True,
+                 "damping": 0.1, "cost": 200.0, "tolerance": QUICK_BOUNDS,
+                 "tolerance_reason": QUICK_REASON}]
     out = [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
             "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.03, 0.02)]
     out.append({"method": "fdem damping/2", "resolution": "h = 2 cm on the path", "h": 0.02, "target": False,
@@ -53,9 +58,11 @@ def tasks(quick):
     return out
 
 
-def scene(h, damping=0.1, end_time=T_END):
+def scene(h, damping=0.1, end_time=T_END, path=SCENE):
+    """The scene file at `path` with the path mesh (and strip thickness) h, the damping ratio and the end time
+    (None: the file's)."""
     from fdem.scene import load_scene
-    sc = load_scene(SCENE)
+    sc = load_scene(path)
     g = sc.data["geometry"]
     for r in g["rectangles"]:
         if r["name"] == "path_top":
@@ -64,25 +71,20 @@ def scene(h, damping=0.1, end_time=T_END):
             r["corner"][1], r["size"][1], r["mesh_size"] = -h, h, h
     for m in sc.data["materials"].values():
         m["damping_ratio"] = damping
-    sc.data["time"]["end_time"] = end_time
-    sc.data["time"]["steps"] = None
+    if end_time is not None:
+        sc.data["time"]["end_time"] = end_time
+        sc.data["time"]["steps"] = None
     sc.data["output"]["pictures"] = False
     return sc
 
 
-def run(task):
-    import fdem
-    from fdem.simulation import Simulation
-    from verification.analytical import propagation as an
-    Ep, Kp, K_dimless, l_cz = constants()
-    sim = Simulation(scene(task["h"], task["damping"], task.get("end_time", T_END)))
+def sample(sim, a0, GI_, samples=60):
+    """Step sim to its end, recording the fracture measures at `samples` times, denser early (log axes)."""
     n = sim.n_steps
-    samples = 60
     series = {"t": [], "half_length": [], "energy_length": [], "inlet_opening": [], "inlet_pressure": []}
-    t0 = time.perf_counter()
     done = 0
     for k in range(1, samples + 1):
-        target = int(round(n * (k / samples) ** 1.5))     # denser early: log axes in the figure
+        target = int(round(n * (k / samples) ** 1.5))
         if target <= done:
             continue
         sim.run(steps=target - done)
@@ -90,52 +92,72 @@ def run(task):
         row = sim.monitors()
         series["t"].append(sim.time)
         series["half_length"].append(row["fracture_half_length"])
-        series["energy_length"].append(A0 + row["fracture_dissipated"] / (2.0 * GI))
+        series["energy_length"].append(a0 + row["fracture_dissipated"] / (2.0 * GI_))
         series["inlet_opening"].append(row["inlet_opening"])
         series["inlet_pressure"].append(row["inlet_pressure"])
-    wall = time.perf_counter() - t0
+    return series
+
+
+def kgd_record(sim, err, series, K_dimless, l_cz, regime):
+    """fdem_record plus what every KGD run reports: toughness, regime, fluid scheme, energies, mass balance."""
+    fl = sim.effect("fluid_flow")
+    row = sim.monitors()
+    rec = fdem_record(sim, err, series=series, values={"dimensionless_toughness": K_dimless}, l_cz=l_cz, regime=regime,
+                      fluid_scheme=sim.fluid_scheme, active_set_passes_max=fl.active_set_iterations,
+                      coupling_limited_nodes_max=fl.limited_nodes, mass_balance_error=float(fl.mass_balance()[1]),
+                      damping_dissipated=float(row.get("damping_dissipated", 0.0)),
+                      fracture_dissipated=float(row["fracture_dissipated"]), external_work=float(sim.work_external))
+    rec["note"] = (f"dimensionless toughness {K_dimless:.3g}: the reference assumes the {regime}; l_cz = {l_cz:.3g} m; "
+                   f"fluid {sim.fluid_scheme}, at most {fl.active_set_iterations} active-set passes per step")
+    return rec
+
+
+def run(task):
+    from fdem.simulation import Simulation
+    from verification.analytical import propagation as an
+    Ep, Kp, K_dimless, l_cz = constants()
+    sim = Simulation(scene(task["h"], task["damping"], task.get("end_time", T_END)))
+    series = sample(sim, A0, GI)
     t = sim.time
     ref = {"half_length": an.kgd_k_half_length(t, Ep, Kp, Q0), "inlet_opening": an.kgd_k_inlet_opening(t, Ep, Kp, Q0),
            "inlet_pressure": an.kgd_k_net_pressure(t, Ep, Kp, Q0)}
     ref["energy_length"] = ref["half_length"]
     err = {q: series[q][-1] / ref[q] - 1.0 for q in ref}
-    fl = sim.effect("fluid_flow")
-    rec = fdem_record(sim, err, series=series, dimensionless_toughness=K_dimless, l_cz=l_cz,
-                      regime="K-vertex (toughness-dominated, K >= 4)", fluid_scheme=sim.fluid_scheme,
-                      active_set_passes_max=fl.active_set_iterations, mass_balance_error=float(fl.mass_balance()[1]),
-                      damping_dissipated=float(sim.monitors().get("damping_dissipated", 0.0)),
-                      fracture_dissipated=float(sim.monitors()["fracture_dissipated"]),
-                      external_work=float(sim.work_external))
-    rec["wall_s"] = float(sim.stepping_s) if sim.stepping_s else wall
-    rec["note"] = (f"dimensionless toughness {K_dimless:.2f} (the K-vertex assumes >= 4); l_cz = {l_cz:.3f} m; "
-                   f"fluid {sim.fluid_scheme}, at most {fl.active_set_iterations} active-set passes per step")
-    return rec
+    return kgd_record(sim, err, series, K_dimless, l_cz, "K-vertex (toughness-dominated, K >= 4)")
+
+
+def log_panels(runs, t, refs, label, title, path, energy_length=False):
+    """l(t), w(0, t) and p(t) of each run on log axes against the reference curves refs = [(quantity, values at t,
+    axis label)], written to path."""
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for ax, (q, ref, lab) in zip(axes, refs):
+        ax.loglog(t, ref, "k-", lw=1.5, label=label)
+        for r in runs:
+            s = r["series"]
+            ok = np.asarray(s[q]) > 0
+            ax.loglog(np.asarray(s["t"])[ok], np.asarray(s[q])[ok], ".-", ms=3, lw=0.8,
+                      label=f"{r['method']}, {r['resolution']}")
+            if q == "half_length" and energy_length:
+                ax.loglog(s["t"], s["energy_length"], ":", lw=0.8, label=f"energy length, {r['resolution']}")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(lab)
+    axes[0].legend(fontsize=6)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 def figure(runs, path):
-    import matplotlib.pyplot as plt
     from verification.analytical import propagation as an
     Ep, Kp, _, _ = constants()
     fr = [r for r in runs if r.get("series")]
     if not fr:
         return
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     t = np.geomspace(1e-3, T_END, 100)
-    for ax, q, f, lab in ((axes[0], "half_length", an.kgd_k_half_length, "half-length l (m)"),
-                          (axes[1], "inlet_opening", an.kgd_k_inlet_opening, "inlet opening w(0) (m)"),
-                          (axes[2], "inlet_pressure", an.kgd_k_net_pressure, "inlet net pressure p (Pa)")):
-        ax.loglog(t, f(t, Ep, Kp, Q0), "k-", lw=1.5, label="K-vertex")
-        for r in fr:
-            s = r["series"]
-            ok = np.asarray(s[q]) > 0
-            ax.loglog(np.asarray(s["t"])[ok], np.asarray(s[q])[ok], ".-", ms=3, lw=0.8,
-                      label=f"{r['method']}, {r['resolution']}")
-            if q == "half_length":
-                ax.loglog(s["t"], s["energy_length"], ":", lw=0.8, label=f"energy length, {r['resolution']}")
-        ax.set_xlabel("t (s)")
-        ax.set_ylabel(lab)
-    axes[0].legend(fontsize=6)
-    fig.suptitle("KGD, toughness-dominated: FDEM against the K-vertex solution")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    refs = (("half_length", an.kgd_k_half_length(t, Ep, Kp, Q0), "half-length l (m)"),
+            ("inlet_opening", an.kgd_k_inlet_opening(t, Ep, Kp, Q0), "inlet opening w(0) (m)"),
+            ("inlet_pressure", an.kgd_k_net_pressure(t, Ep, Kp, Q0), "inlet net pressure p (Pa)"))
+    log_panels(fr, t, refs, "K-vertex", "KGD, toughness-dominated: FDEM against the K-vertex solution", path,
+               energy_length=True)

@@ -1,0 +1,113 @@
+"""A Griffith crack driven by the injected fluid volume: FDEM p(V), a(V) and the dissipated energy against the
+closed forms (verification/analytical/propagation.py), before and after the crack starts to grow.
+
+The scene is examples/griffith_volume.toml (a0 = 0.44 m = 10 l_cz, negligible viscosity so that the pressure is
+uniform) with the path mesh h. Errors are relative: `p_before` at V = V_c / 2, `p_peak` the largest inlet
+pressure against p_c = (E' GI / (pi a0))^(1/2), and at the end (V = Q0 t = 2.9e-4 m^2, analytical a = 0.91 m)
+`p_after`, `a_after` (tip at D = 1), `a_energy` (a0 + dissipated / (2 GI)) and `energy` (dissipated energy
+against GI x 2 (a(V) - a0)).
+"""
+import os
+import time
+
+import numpy as np
+
+from . import fdem_record
+from .kgd_toughness import E, NU, GI, FT, scene
+
+NAME = "griffith_volume"
+TITLE = "Griffith crack by volume: p(V), a(V) and GI x 2 da"
+A0, Q0 = 0.44, 1.2e-2
+SCENE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "griffith_volume.toml")
+ABOUT = ("Pre-set crack of half-length a0 = 0.44 m (10 l_cz) in a fixed 16 m square of the KGD rock (E = 10 GPa, "
+         "nu = 0.25, GI = 93.75 J/m^2, ft = 3 MPa), fluid of viscosity 1e-6 Pa s injected at its centre at 1.2e-2 m^2/s "
+         "(uniform pressure; the crack grows at about 1/40 of the Rayleigh speed), implicit fluid step, fluid entering "
+         "softening joints, the fracture confined to y = 0. p(V) and a(V) against Griffith: E' V / (2 pi a0^2) before "
+         "V_c = (4 pi GI a0^3 / E')^(1/2), (2 E' GI^2 / (pi V))^(1/3) and (E' V^2 / (4 pi GI))^(1/3) after.")
+TOLERANCE = {"p_before": 0.03, "p_peak": 0.03, "p_after": 0.03, "a_after": 0.03, "a_energy": 0.03, "energy": 0.02}
+REASON = {q: "the issue's 3% on p(V) and a(V) once h <= l_cz / 5 and a0 >= 10 l_cz" for q in
+          ("p_before", "p_peak", "p_after", "a_after", "a_energy")}
+REASON["energy"] = "the issue's 2% on the energy dissipated, GI x 2 da"
+
+
+QUICK_REASON = ("CI regression bounds for this coarse, short run: about 1.5 x the errors it gave when they were set "
+                "(docs/propagation.md); the issue's targets are judged on the full report's finest mesh")
+# set from the quick run (+0.071, +0.059, +0.048, -0.153, -0.015, -0.047), x 1.5 (a_energy: at least 3%)
+QUICK_BOUNDS = {"p_before": 0.11, "p_peak": 0.09, "p_after": 0.075, "a_after": 0.23, "a_energy": 0.03, "energy": 0.071}
+
+
+def tasks(quick):
+    if quick:
+        # CI: the coarsest mesh to t = 0.014 s (past the peak, a = 0.6 m), judged against regression bounds
+        return [{"method": "fdem", "resolution": "h = 2.2 cm on the path, to t = 0.014 s", "h": 0.022, "target": True,
+                 "end_time": 0.014, "cost": 80.0, "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON}]
+    return [{"method": "fdem", "resolution": f"h = {h * 100:.3g} cm on the path", "h": h, "target": h == 0.011,
+             "cost": 100.0 * (0.022 / h) ** 2} for h in (0.022, 0.0147, 0.011)]
+
+
+def run(task):
+    from fdem.simulation import Simulation
+    from verification.analytical import propagation as an
+    Ep = an.plane_strain_modulus(E, NU)
+    sim = Simulation(scene(task["h"], end_time=task.get("end_time"), path=SCENE))
+    fl = sim.effect("fluid_flow")
+    n = sim.n_steps
+    series = {"V": [], "p": [], "a": [], "a_energy": [], "dissipated": []}
+    done = 0
+    t0 = time.perf_counter()
+    for k in range(1, 121):
+        target = int(round(n * k / 120))
+        sim.run(steps=target - done)
+        done = target
+        row = sim.monitors()
+        series["V"].append(fl.injected)
+        series["p"].append(row["inlet_pressure"])
+        series["a"].append(row["fracture_half_length"])
+        series["a_energy"].append(A0 + row["fracture_dissipated"] / (2.0 * GI))
+        series["dissipated"].append(row["fracture_dissipated"])
+    wall = time.perf_counter() - t0
+    V = np.asarray(series["V"])
+    Vc = an.griffith_critical_volume(A0, Ep, GI)
+    pc = an.griffith_pressure(Vc, A0, Ep, GI)
+    V_end = V[-1]
+    a_end = an.griffith_half_length(V_end, A0, Ep, GI)
+    p_half = float(np.interp(0.5 * Vc, V, series["p"]))
+    err = {"p_before": p_half / an.griffith_pressure(0.5 * Vc, A0, Ep, GI) - 1.0,
+           "p_peak": max(series["p"]) / pc - 1.0,
+           "p_after": series["p"][-1] / an.griffith_pressure(V_end, A0, Ep, GI) - 1.0,
+           "a_after": series["a"][-1] / a_end - 1.0,
+           "a_energy": series["a_energy"][-1] / a_end - 1.0,
+           "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - A0)) - 1.0}
+    rec = fdem_record(sim, err, series=series, V_c=Vc, p_c=pc, l_cz=an.cohesive_zone_length(Ep, GI, FT),
+                      mass_balance_error=float(fl.mass_balance()[1]),
+                      damping_dissipated=float(sim.monitors().get("damping_dissipated", 0.0)))
+    rec["wall_s"] = float(sim.stepping_s) if sim.stepping_s else wall
+    return rec
+
+
+def figure(runs, path):
+    import matplotlib.pyplot as plt
+    from verification.analytical import propagation as an
+    Ep = an.plane_strain_modulus(E, NU)
+    fr = [r for r in runs if r.get("series")]
+    if not fr:
+        return
+    V = np.linspace(1e-7, max(max(r["series"]["V"]) for r in fr), 300)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
+    ax1.plot(V, [an.griffith_pressure(v, A0, Ep, GI) for v in V], "k-", lw=1.5, label="Griffith")
+    ax2.plot(V, [an.griffith_half_length(v, A0, Ep, GI) for v in V], "k-", lw=1.5, label="Griffith")
+    for r in fr:
+        s = r["series"]
+        ax1.plot(s["V"], s["p"], ".-", ms=3, lw=0.8, label=r["resolution"])
+        ax2.plot(s["V"], s["a"], ".-", ms=3, lw=0.8, label=f"D = 1 tip, {r['resolution']}")
+        ax2.plot(s["V"], s["a_energy"], ":", lw=0.8, label=f"energy length, {r['resolution']}")
+    ax1.set_xlabel("injected volume V (m^2)")
+    ax1.set_ylabel("inlet pressure p (Pa)")
+    ax2.set_xlabel("injected volume V (m^2)")
+    ax2.set_ylabel("half-length a (m)")
+    ax1.legend(fontsize=7)
+    ax2.legend(fontsize=6)
+    fig.suptitle("Griffith crack by volume: FDEM against the closed forms")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

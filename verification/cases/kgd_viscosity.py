@@ -1,0 +1,68 @@
+"""KGD hydraulic fracture, viscosity-dominated (M-vertex): the FDEM half-length against Adachi & Detournay's
+l(t) = 0.6152 (E' Q0^3 t^4 / mu')^(1/6); the inlet opening and pressure against their self-similar series
+(verification/analytical/propagation.py), reported.
+
+The scene is examples/kgd_viscosity.toml with the path mesh h. Errors are relative at t = 0.05 s (analytical
+l = 0.82 m): `half_length` (tip at D = 1), `inlet_opening`, `inlet_pressure` (net pressure at the inlet).
+"""
+import os
+
+import numpy as np
+
+from .kgd_toughness import E, NU, Q0, kgd_record, log_panels, sample, scene
+
+NAME = "kgd_viscosity"
+TITLE = "KGD, viscosity-dominated: half-length against the M-vertex, inlet opening and pressure reported"
+GI, FT, MU, A0, T_END = 0.9375, 0.3e6, 1e-3, 0.12, 0.05
+SCENE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "kgd_viscosity.toml")
+ABOUT = ("The KGD rock with K_Ic = 0.1 MPa m^0.5 (GI = 0.9375 J/m^2) and ft = 0.3 MPa (l_cz = 0.044 m, resolved), "
+         "water of 1e-3 Pa s at Q0 = 1e-2 m^2/s (dimensionless toughness 0.09), a seed of half-length 0.12 m, implicit "
+         "fluid step, fluid entering softening joints, fracture confined to y = 0. Errors at t = 0.05 s against the "
+         "M-vertex (zero toughness, no lag): l(t) is judged; w(0, t) and p(0, t) from the self-similar series are "
+         "reported. docs/propagation.md.")
+TOLERANCE = {"half_length": 0.05}
+REASON = {"half_length": "the issue's 5% on l for the M-vertex"}
+
+
+def constants():
+    from verification.analytical import propagation as an
+    Ep = an.plane_strain_modulus(E, NU)
+    Kp = an.k_prime(an.toughness_from_GI(GI, Ep))
+    return Ep, an.dimensionless_toughness(Kp, Ep, MU, Q0), an.cohesive_zone_length(Ep, GI, FT)
+
+
+QUICK = False    # its half-length is far outside the tolerance (docs/propagation.md): full report only
+
+
+def tasks(quick):
+    if quick:
+        return [{"method": "fdem", "resolution": "h = 4 cm on the path, to t = 0.02 s", "h": 0.04, "target": True,
+                 "end_time": 0.02, "cost": 40.0}]
+    return [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
+             "cost": 400.0 * (0.02 / h) ** 2} for h in (0.04, 0.03, 0.02)]
+
+
+def run(task):
+    from fdem.simulation import Simulation
+    from verification.analytical import propagation as an
+    Ep, K_dimless, l_cz = constants()
+    sim = Simulation(scene(task["h"], end_time=task.get("end_time", T_END), path=SCENE))
+    series = sample(sim, A0, GI)
+    t = sim.time
+    ref = {"half_length": an.kgd_m_half_length(t, Ep, MU, Q0), "inlet_opening": an.kgd_m_inlet_opening(t, Ep, MU, Q0),
+           "inlet_pressure": an.kgd_m_inlet_pressure(t, Ep, MU, Q0)}
+    err = {q: series[q][-1] / ref[q] - 1.0 for q in ref}
+    return kgd_record(sim, err, series, K_dimless, l_cz, "M-vertex (viscosity-dominated, K <= 1)")
+
+
+def figure(runs, path):
+    from verification.analytical import propagation as an
+    Ep, _, _ = constants()
+    fr = [r for r in runs if r.get("series")]
+    if not fr:
+        return
+    t = np.geomspace(1e-3, T_END, 100)
+    refs = (("half_length", [an.kgd_m_half_length(x, Ep, MU, Q0) for x in t], "half-length l (m)"),
+            ("inlet_opening", [an.kgd_m_inlet_opening(x, Ep, MU, Q0) for x in t], "inlet opening w(0) (m)"),
+            ("inlet_pressure", [an.kgd_m_inlet_pressure(x, Ep, MU, Q0) for x in t], "inlet net pressure p (Pa)"))
+    log_panels(fr, t, refs, "M-vertex", "KGD, viscosity-dominated: FDEM against the M-vertex solution", path)
