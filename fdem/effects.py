@@ -396,19 +396,21 @@ class FluidFlow(Effect):
             self.Kw_min_ratio = min(self.Kw_min_ratio, float(cap.min() / self.Kw))
 
     def fluid_advance(self, sim, dt):
+        fresh = False   # refresh() depends on p, s and apertures only, which the boundaries do not change
         if sim.solid and sim.has("coupling") and not self.fixed_aperture:
             self.refresh(sim)
+            fresh = True
             self.limit_coupling_stiffness(sim, dt)
         if self.implicit:
-            return self.implicit_advance(sim, dt)
-        fresh = False   # refresh() depends on p, s and apertures only, which the boundaries do not change
+            return self.implicit_advance(sim, dt, fresh)
         if sim.fluid_subcycles_fixed:
             nsub = sim.fluid_subcycles_fixed
         else:
             nsub = 1
             if sim.solid:
-                self.refresh(sim)
-                fresh = True
+                if not fresh:
+                    self.refresh(sim)
+                    fresh = True
                 free = self.in_network & (self.bc_kind != 1)
                 dtf = fluid.stable_step(self.V, self.ksum, free, self.Kw_node)
                 if np.isfinite(dtf):
@@ -428,14 +430,15 @@ class FluidFlow(Effect):
         self.injected += float(self.inject.sum()) * h * nsub
         self.check(sim)
 
-    def implicit_advance(self, sim, dt):
+    def implicit_advance(self, sim, dt, fresh=False):
         """One backward-Euler step of the network (kernels.fluid, implicit section): an active-set loop finds the
         nodes that end the step saturated, a sparse direct solve gives their pressures, and the explicit node
         update then applies the flows, so mass is conserved as in the explicit scheme."""
         import scipy.sparse as sp
         from scipy.sparse.linalg import spsolve
         self.apply_boundaries(sim, sim.step_count)
-        self.refresh(sim)
+        if not fresh:
+            self.refresh(sim)
         if len(self.crack_w) != len(self.crack_q):
             self.crack_w = np.zeros(len(self.crack_q))
         nodes, cracks = self.net_nodes, self.net_cracks
