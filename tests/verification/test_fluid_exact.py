@@ -75,17 +75,20 @@ def test_empty_crack_fills_in_V_over_Q_at_zero_pressure(tmp_path):
     assert (fl.s == 1).all() and (fl.p > 0).all()
 
 
-def test_fluid_step_above_the_stable_one_is_caught(tmp_path):
-    """1.1 x Eq. 10 on a uniform chain is unstable (it is the FTCS limit); the guard names the step and node."""
-    extra = """
+INLET = """
 [[boundaries]]
 name = "inlet"
 box = [-1e-6, 0.049, 1e-6, 0.051]
 [[hydraulic_bc]]
 boundary = "inlet"
 type = "pressure"
-value = 9.5e6
+value = {p}
 """
+
+
+def test_fluid_step_above_the_stable_one_is_caught(tmp_path):
+    """1.1 x Eq. 10 on a uniform chain is unstable (it is the FTCS limit); the guard names the step and node."""
+    extra = INLET.format(p=9.5e6)
     scene = scene_from_text(tmp_path, CRACK.format(h=0.05, L=1.0, s0=1.0, extra=extra, dt='"auto"', steps=2000))
     probe = fdem.Simulation(scene)
     dt_f = probe.dt_stable

@@ -7,21 +7,11 @@ import pytest
 import fdem
 from tests.conftest import scene_from_text
 from tests.verification.test_coupled_fluid import injected_crack
-from tests.verification.test_fluid_exact import CRACK, injection_scene
-
-INLET = """
-[[boundaries]]
-name = "inlet"
-box = [-1e-6, 0.049, 1e-6, 0.051]
-[[hydraulic_bc]]
-boundary = "inlet"
-type = "pressure"
-value = 1e6
-"""
+from tests.verification.test_fluid_exact import CRACK, INLET, injection_scene
 
 
 def chain_scene(tmp_path, dt, steps, name="chain.toml"):
-    scene = scene_from_text(tmp_path, CRACK.format(h=0.05, L=1.0, s0=1.0, extra=INLET, dt=dt, steps=steps), name)
+    scene = scene_from_text(tmp_path, CRACK.format(h=0.05, L=1.0, s0=1.0, extra=INLET.format(p=1e6), dt=dt, steps=steps), name)
     scene.data["fluid"]["scheme"] = "implicit"
     return scene
 
