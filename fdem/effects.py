@@ -52,9 +52,15 @@ class Elasticity(Effect):
         self.stress = np.zeros((m.n_triangles, 3))
         self.visc_power = np.zeros(m.n_triangles)
         self.p_wave = np.sqrt((self.lam + 2 * self.mu) / self.rho)
+        self.corner_f = np.zeros((3 * m.n_triangles, 2)) if m.continuous else None
 
     def solid_forces(self, sim):
         m = sim.model
+        if m.continuous:
+            elastic.triangle_corner_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, self.lam, self.mu,
+                                           self.visc, self.sigma0, self.corner_f, self.stress, self.visc_power)
+            joints.gather_slots(m.node_corner_ptr, m.node_corner_slot, self.corner_f, sim.node_f)
+            return
         elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu,
                                 self.visc, self.sigma0, sim.node_f, self.stress, self.visc_power)
 

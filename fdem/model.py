@@ -1,6 +1,7 @@
 """The FDEM discretisation of a mesh, held as a struct of NumPy arrays.
 
-Every triangle owns 3 nodes (node 3t+k is corner k of triangle t). A 4-node joint sits on every
+Every triangle owns 3 nodes (node 3t+k is corner k of triangle t), unless `model.continuous` makes the
+triangles share one node per vertex (a plain CST finite-element mesh, for comparison: no joints). A 4-node joint sits on every
 internal mesh edge of a deformable scene; joints inside breakable material may break, pre-set cracks
 are joints that start broken. Fluid nodes are mesh vertices on crack-capable edges (shared by all
 the solid nodes of that vertex). CSR indices give race-free per-node gathers.
@@ -51,6 +52,10 @@ class Model:
     node_joint_ptr: np.ndarray = None  # (nn+1,) CSR over joint slots j*4+s touching each node
     node_joint_slot: np.ndarray = None  # (4 nj,) flat slot indices
     edge_joint: np.ndarray = None      # (ne,) joint index on each edge, -1 for none
+    # model.continuous: triangles share the nodes of their vertices (plain CST finite elements, no joints)
+    continuous: bool = False
+    node_corner_ptr: np.ndarray = None   # (nn+1,) CSR over the corner slots 3 t + k of each node
+    node_corner_slot: np.ndarray = None  # (3 nt,)
 
     @property
     def n_triangles(self):
@@ -66,16 +71,23 @@ class Model:
 
 
 def build_model(mesh: Mesh, scene) -> Model:
-    """Duplicate nodes per triangle, find edges, place joints, lump masses and prepare the CSR gathers."""
+    """Duplicate nodes per triangle, find edges, place joints, lump masses and prepare the CSR gathers
+    (model.continuous: one node per vertex shared by its triangles, and no joints)."""
     pts, tris = mesh.points, mesh.triangles
     nt = len(tris)
     mats = [scene["materials"][n] for n in mesh.material_names]
-    tri_nodes = np.arange(3 * nt, dtype=np.int64).reshape(nt, 3)
-    node_vertex = tris.ravel().copy()
-    node_x0 = pts[node_vertex].copy()
     area = signed_areas(pts, tris)
     rho = np.array([m["density"] for m in mats])[mesh.tri_material]
-    node_mass = np.repeat(rho * area / 3.0, 3)
+    continuous = bool(scene["model"]["continuous"])
+    if continuous:
+        tri_nodes = tris.astype(np.int64).copy()
+        node_vertex = np.arange(len(pts), dtype=np.int64)
+        node_mass = np.bincount(tri_nodes.ravel(), weights=np.repeat(rho * area / 3.0, 3), minlength=len(pts))
+    else:
+        tri_nodes = np.arange(3 * nt, dtype=np.int64).reshape(nt, 3)
+        node_vertex = tris.ravel().copy()
+        node_mass = np.repeat(rho * area / 3.0, 3)
+    node_x0 = pts[node_vertex].copy()
 
     p = pts[tris]
     D = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]], axis=2)  # columns are edges
@@ -112,6 +124,10 @@ def build_model(mesh: Mesh, scene) -> Model:
     model = Model(mesh=mesh, node_x0=node_x0, node_vertex=node_vertex, node_mass=node_mass, tri_nodes=tri_nodes,
                   tri_material=mesh.tri_material.copy(), tri_area0=area, tri_Dinv0=Dinv, tri_h=tri_h,
                   edge_vertices=edge_vertices, edge_tris=edge_tris, edge_internal=edge_internal, edge_preset=edge_preset)
+    if continuous:
+        model.continuous = True
+        model.node_corner_ptr, model.node_corner_slot = csr_from_pairs(tri_nodes.ravel(), len(node_x0))
+        return model
     if scene["model"]["rigid"]:
         return model
 

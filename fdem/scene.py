@@ -71,6 +71,9 @@ SECTIONS = {
     "model": {
         "plane": ("str", "strain", (lambda v: v in ("strain", "stress"), "'strain' or 'stress'"), "-", "plane condition"),
         "rigid": ("bool", False, None, "-", "rigid solid: no solid mechanics at all (seepage-only scenes)"),
+        "continuous": ("bool", False, None, "-",
+                       "triangles share their vertices' nodes: plain continuous CST finite elements, no joints, so no "
+                       "fracture, contact or fluid (a reference, e.g. the wave speed without joints)"),
         "joints": ("strs_or_str", "everywhere", None, "-",
                    "where joints may break: 'everywhere', 'nowhere', or a list of material region names"),
         "gravity": ("point", [0.0, 0.0], None, "m/s^2", "body acceleration of the solid"),
@@ -421,12 +424,23 @@ def _effects(file, raw, data):
     """The physics the scene calls for: given by `effects = [...]`, or inferred from its content."""
     has_fluid = "fluid" in raw
     rigid = data["model"]["rigid"]
+    continuous = data["model"]["continuous"]
+    if continuous:
+        if rigid:
+            raise SceneError(file, "model.continuous", True, "false when model.rigid = true (a rigid scene has no triangles to join)")
+        if data["geometry"]["cracks"]:
+            raise SceneError(file, "model.continuous", True, "false in a scene with geometry.cracks (a continuous mesh has no joints to crack)")
+        if has_fluid:
+            raise SceneError(file, "model.continuous", True, "false in a scene with a [fluid] section (fluid flows in joints)")
     inferred = []
     if not rigid:
         inferred.append("elasticity")
-        inferred.append("cohesion")
+        if not continuous:
+            inferred.append("cohesion")
         g = data["geometry"]
-        if g["cracks"] or data["model"]["joints"] != "nowhere" or len(g["rectangles"]) + len(g["polygons"]) > 1 or g["mesh_file"]:
+        if continuous:
+            pass
+        elif g["cracks"] or data["model"]["joints"] != "nowhere" or len(g["rectangles"]) + len(g["polygons"]) > 1 or g["mesh_file"]:
             inferred.append("contact")
         if any(v != 0 for v in data["model"]["gravity"]):
             inferred.append("gravity")
@@ -452,6 +466,8 @@ def _effects(file, raw, data):
         raise SceneError(file, "effects", given, "a [fluid] section for fluid effects")
     if "coupling" in given and "elasticity" not in given:
         raise SceneError(file, "effects", given, "'elasticity' with 'coupling'")
+    if continuous and any(e in given for e in ("cohesion", "contact")):
+        raise SceneError(file, "effects", given, "no 'cohesion' or 'contact' when model.continuous = true (no joints)")
     if not rigid and "elasticity" not in given:
         raise SceneError(file, "effects", given, "'elasticity' in every non-rigid scene (or set model.rigid = true)")
     return [e for e in EFFECTS if e in given], False

@@ -1,7 +1,7 @@
 """Run the tasks of CASE that docs/verification/results.json lacks (all of them for a case it does not have yet)
 and merge them in (then re-render):
-    .venv/bin/python scripts/add_runs.py CASE [CASE ...]
-For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
+    .venv/bin/python scripts/add_runs.py [--rerun] CASE [CASE ...]
+(--rerun: drop the runs the file has for these cases and run all their tasks again.) For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
 import json
 import os
 import sys
@@ -13,19 +13,23 @@ from verification.report import assemble_case, execute, write_report
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 out = os.path.join(os.path.dirname(__file__), "..", "docs", "verification")
 res = json.load(open(os.path.join(out, "results.json")))
+rerun = "--rerun" in sys.argv
+names = [a for a in sys.argv[1:] if a != "--rerun"]
 jobs = []
-for name in sys.argv[1:]:
+for name in names:
     case = next((c for c in res["cases"] if c["name"] == name), None)
     if case is None:                     # a case new to the catalogue: all its tasks
         case = {"name": name, "runs": []}
         res["cases"].append(case)
+    if rerun:
+        case["runs"] = []
     have = {(r["method"], r["resolution"]) for r in case["runs"]}
     jobs += [("case", name, t) for t in cases.load(name).tasks(False) if (t["method"], t["resolution"]) not in have]
 print(f"{len(jobs)} new tasks")
 with ProcessPoolExecutor(max_workers=os.cpu_count()) as pool:
     new = list(pool.map(execute, *zip(*jobs))) if jobs else []
 for i, c in enumerate(res["cases"]):
-    if c["name"] not in sys.argv[1:]:
+    if c["name"] not in names:
         continue
     rows = []
     for r in c["runs"]:

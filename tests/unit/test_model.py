@@ -108,3 +108,28 @@ def test_named_edges_found(built):
     for name in ("a.left", "b.right", "hole", "all"):
         assert len(mesh.boundary_edges[name]) > 0
     assert len(mesh.crack_edges["c"]) >= 3
+
+
+CONTINUOUS = SCENE.replace('cracks = [{ name = "c", start = [1.1, 0.1], end = [1.4, 0.4] }]\n', "") + """
+[model]
+continuous = true
+"""
+
+
+def test_continuous_model_shares_one_node_per_vertex_and_has_no_joints(tmp_path):
+    """model.continuous: nodes are the mesh vertices, masses lump rho A / 3 onto shared nodes, no joints, and the
+    scene infers neither cohesion nor contact."""
+    scene = scene_from_text(tmp_path, CONTINUOUS)
+    mesh = build_mesh(scene)
+    m = build_model(mesh, scene)
+    assert m.continuous and m.n_joints == 0
+    assert m.n_nodes == len(mesh.points)
+    assert np.array_equal(m.tri_nodes, mesh.triangles)
+    rho = np.array([2000.0, 3000.0])[mesh.tri_material]
+    assert m.node_mass.sum() == pytest.approx((rho * signed_areas(mesh.points, mesh.triangles)).sum(), rel=1e-12)
+    # every corner slot 3 t + k appears once, under its own node
+    ptr, slot = m.node_corner_ptr, m.node_corner_slot
+    owner = np.repeat(np.arange(m.n_nodes), np.diff(ptr))
+    assert np.array_equal(np.sort(slot), np.arange(3 * m.n_triangles))
+    assert np.array_equal(m.tri_nodes.ravel()[slot], owner)
+    assert "cohesion" not in scene.effects and "contact" not in scene.effects

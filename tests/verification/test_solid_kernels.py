@@ -63,6 +63,38 @@ def test_patch_uniform_strain_gives_exact_uniform_stress(plane_stress):
     assert np.abs(fi).max() / (scale * 0.5) < 1e-10
 
 
+def test_continuous_mesh_corner_forces_gather_to_the_fdem_sums():
+    """Shared-node (model.continuous) forces, written per corner and gathered through the CSR index, equal the
+    FDEM forces summed over each vertex's duplicates (1e-12 relative), and balance at the interior vertex."""
+    from fdem.model import csr_from_pairs
+    X0, vert, tn, Dinv, area = small_mesh()
+    F = np.array([[1.0 + 2e-4, 0.7e-4], [-0.3e-4, 1.0 - 1e-4]])
+    rng = np.random.default_rng(3)
+    P = np.zeros((9, 2))
+    P[vert] = X0
+    shared = vert.reshape(-1, 3)
+    xp = P @ F.T + 1e-5 * rng.standard_normal(P.shape)   # a non-uniform deformation
+    f, s, lam, mu = forces_and_stress(xp[vert], X0, tn, Dinv, area)
+    nt = len(shared)
+    corner = np.zeros((3 * nt, 2))
+    s2 = np.zeros((nt, 3))
+    elastic.triangle_corner_forces(xp, np.zeros_like(xp), shared, Dinv, np.full(nt, lam), np.full(nt, mu),
+                                   np.zeros(nt), np.zeros((nt, 3)), corner, s2, np.zeros(nt))
+    ptr, slot = csr_from_pairs(shared.ravel(), 9)
+    fv = np.zeros((9, 2))
+    joints.gather_slots(ptr, slot, corner, fv)
+    expect = np.zeros((9, 2))
+    np.add.at(expect, vert, f)
+    assert np.abs(fv - expect).max() / np.abs(expect).max() < 1e-12
+    assert np.array_equal(s2, s)
+    x = P @ F.T
+    elastic.triangle_corner_forces(x, np.zeros_like(x), shared, Dinv, np.full(nt, lam), np.full(nt, mu),
+                                   np.zeros(nt), np.zeros((nt, 3)), corner, s2, np.zeros(nt))
+    fv[:] = 0.0
+    joints.gather_slots(ptr, slot, corner, fv)
+    assert np.abs(fv[4]).max() / np.abs(fv).max() < 1e-10
+
+
 def test_rigid_rotation_by_90_degrees_gives_no_stress():
     """Objectivity: x = R X + c with R a 90 degree rotation gives zero stress (1e-9 relative to E)."""
     X0, vert, tn, Dinv, area = small_mesh()

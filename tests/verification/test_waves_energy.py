@@ -12,11 +12,13 @@ from verification.cases.wave_speed import E, NU, RHO, front_time, strip
 from verification.cases.wave_speed import measured_speed as _measured_speed
 
 
-@pytest.mark.parametrize("plane", ["strain", "stress"])
-def test_p_wave_speed_in_a_laterally_confined_strip(plane):
+@pytest.mark.parametrize("plane,joints", [("strain", True), ("stress", True), ("strain", False)])
+def test_p_wave_speed_in_a_laterally_confined_strip(plane, joints):
     """Uniaxial-strain step wave: the half-amplitude point of the front moves at c_p within 2% (pf = 1000 E,
-    so the joints' compliance, about 0.05% in speed, is far below the tolerance)."""
-    sim = fdem.Simulation(strip(1000.0, plane))
+    so the joints' compliance, about 0.05% in speed, is far below the tolerance); also on the same mesh without
+    joints (model.continuous), where only the CST lattice's dispersion remains."""
+    sim = fdem.Simulation(strip(1000.0, plane, joints=joints))
+    assert sim.has("cohesion") == joints
     c = p_wave_speed(E, NU, RHO, plane)
     t1 = front_time(sim, 0.5, 0.1, 2.0 / c)
     t2 = front_time(sim, 1.5, 0.1, 2.0 / c)

@@ -12,7 +12,9 @@ ABOUT = ("A 2 m x 0.05 m strip (E = 30 GPa, nu = 0.25, rho = 2700, plane strain)
          "end driven at 0.1 m/s: a uniaxial-strain step wave. The speed is timed between x = 0.5 m and 1.5 m at half "
          "the step amplitude. `fdem` has unbreakable joints on every internal edge with pf = 1000 E; "
          "`fdem pf/E = r` (r = 1, 10, 100) shows the artificial compliance of the joints (speed below c_p sqrt(pf/(E + pf)) for one "
-         "joint in series per cell). The error is the measured speed over c_p minus one.")
+         "joint in series per cell). `CST without joints` is the same mesh with `model.continuous = true`: the "
+         "triangles share their nodes, a plain finite-element lattice, which isolates the CST's own dispersion. The "
+         "error is the measured speed over c_p minus one.")
 TOLERANCE = {"c_p": 0.02}
 REASON = {"c_p": "the issue's 2%: the front of a CST lattice disperses, and the half-amplitude point moves at c_p up to "
                  "O(h) dispersion; pf = 1000 E adds about 0.05% of compliance"}
@@ -22,6 +24,8 @@ E, NU, RHO = 30e9, 0.25, 2700.0
 def tasks(quick):
     hs = (0.05, 0.025, 0.0125) if quick else (0.05, 0.025, 0.0125, 0.00625)
     out = [{"method": "fdem", "resolution": f"h = {h} m", "h": h, "joints": True, "pf_over_E": 1000.0,
+             "target": h == 0.025} for h in hs]
+    out += [{"method": "CST without joints", "resolution": f"h = {h} m", "h": h, "joints": False, "pf_over_E": 1000.0,
              "target": h == 0.025} for h in hs]
     if not quick:
         out += [{"method": f"fdem pf/E = {r:g}", "resolution": "h = 0.025 m", "h": None, "joints": True, "pf_over_E": r,
@@ -37,7 +41,7 @@ def strip(pf_over_E, plane="strain", steps=100, v0=0.1, damping=0.0, velocity_bc
                      "rectangles": [{"name": "s", "corner": [0.0, 0.0], "size": [length, 0.05], "material": "rock"}]},
         "materials": {"rock": {"density": RHO, "youngs_modulus": E, "poisson_ratio": NU, "pf": pf_over_E * E,
                                "breakable": False, "damping_ratio": damping}},
-        "model": {"plane": plane, "joints": "nowhere"},
+        "model": {"plane": plane, "joints": "nowhere", "continuous": not joints},
         "mechanical_bc": [{"boundary": "top", "type": "fixed", "components": ["y"]},
                           {"boundary": "bottom", "type": "fixed", "components": ["y"]}],
         "time": {"dt": "auto", "safety": safety, "steps": steps},
