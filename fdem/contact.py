@@ -1,8 +1,10 @@
-"""The contact effect: which triangles can touch, the broad phase each step, pair forces and the gather.
+"""The contact effect: which triangles can touch, the broad phase, pair forces and the gather.
 
 Contact is active only where it can occur: triangles with a vertex on a pre-set crack or a broken
 joint, and the outer boundary triangles when the scene holds more than one body. Pairs bonded by an
-intact joint never enter it.
+intact joint never enter it. The broad phase is a Verlet list: boxes grown by a margin, rebuilt only
+when some node has moved half the margin since the last build, or when joints break; in between the
+same pairs, their slip, parameters and gather index are reused (pairs that do not touch give zero force).
 """
 from __future__ import annotations
 
@@ -34,7 +36,9 @@ class Contact(Effect):
                 other = m.edge_tris[e, 1] if m.edge_tris[e, 0] == t else m.edge_tris[e, 0]
                 self.neighbors[t, k] = other
                 self.neighbor_joint[t, k] = m.edge_joint[e] if m.edge_joint is not None else -1
-        self.cell = 1.01 * float(np.max(np.ptp(m.node_x0[m.tri_nodes], axis=1)))
+        # Verlet margin: a quarter of the smallest triangle altitude (decision, docs/physics.md)
+        self.margin = 0.25 * float(m.tri_h.min())
+        self.cell = 1.01 * float(np.max(np.ptp(m.node_x0[m.tri_nodes], axis=1))) + self.margin
         # bodies: triangles connected through internal edges
         A, B = m.edge_tris[m.edge_internal, 0], m.edge_tris[m.edge_internal, 1]
         g = coo_matrix((np.ones(len(A)), (A, B)), shape=(nt, nt))
@@ -56,12 +60,16 @@ class Contact(Effect):
         self.slip = np.zeros((0, 2))
         self.node_force = np.zeros((m.n_nodes, 2))
         self.max_pairs = 0
+        self.builds = 0          # broad-phase builds (the Verlet list's rebuilds)
+        self.stale = True        # the list must be rebuilt before the next use
+        self.x_build = None
         self.friction_dissipated = 0.0
         self.work = 0.0          # work done on the solid by contact forces (J/m)
         self._v_old = None
 
     def activate_joints(self, sim, js):
         m = sim.model
+        self.stale = True        # new active triangles, and pairs no longer bonded
         for j in js:
             for v in m.edge_vertices[m.joint_edge[j]]:
                 self.active[self.vertex_tris[v]] = True
@@ -78,7 +86,27 @@ class Contact(Effect):
         if not self.active.any():
             self.pairs = self.pairs[:0]
             return
-        pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell)
+        if self.stale or ck.max_displacement(sim.node_x, self.x_build) > 0.5 * self.margin:
+            self.build(sim)
+        pairs = self.pairs
+        if len(pairs) == 0:
+            return
+        force, summary, lost = self.force, self.summary, self.lost
+        ck.pair_forces(sim.node_x, m.tri_nodes, pairs, self.pair_pn, force, summary)
+        ck.pair_friction(sim.node_x, sim.node_v, m.tri_nodes, pairs, summary, self.pair_pt, self.pair_mu, self.slip,
+                         sim.dt, force, lost)
+        self.friction_dissipated += float(lost.sum())
+        self.node_force[:] = 0.0
+        gather_slots(self.ptr, self.slots, force.reshape(-1, 2), self.node_force)
+        sim.node_f += self.node_force
+        self._v_old = sim.node_v.copy()
+
+    def build(self, sim):
+        """Rebuild the Verlet pair list (sorted by key, so the gather order does not depend on the build) and
+        everything that hangs on it; the slip of pairs that persist is carried over."""
+        m = sim.model
+        pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell,
+                               self.margin)
         keys = pairs[:, 0] * m.n_triangles + pairs[:, 1]
         order = np.argsort(keys, kind="stable")
         pairs, keys = pairs[order], keys[order]
@@ -86,23 +114,17 @@ class Contact(Effect):
         ck.carry_slip(self.keys, self.slip, keys, slip)
         self.pairs, self.keys, self.slip = pairs, keys, slip
         self.max_pairs = max(self.max_pairs, len(pairs))
-        if len(pairs) == 0:
-            return
         a, b = pairs[:, 0], pairs[:, 1]
-        pn = 0.5 * (self.pn_tri[a] + self.pn_tri[b])
-        pt = 0.5 * (self.pt_tri[a] + self.pt_tri[b])
-        mu = np.minimum(self.mu_tri[a], self.mu_tri[b])
-        force = np.zeros((len(pairs), 6, 2))
-        summary = np.zeros((len(pairs), 6))
-        ck.pair_forces(sim.node_x, m.tri_nodes, pairs, pn, force, summary)
-        lost = np.zeros(len(pairs))
-        ck.pair_friction(sim.node_x, sim.node_v, m.tri_nodes, pairs, summary, pt, mu, self.slip, sim.dt, force, lost)
-        self.friction_dissipated += float(lost.sum())
-        ptr, slots = ck.slot_csr(pairs, m.tri_nodes, m.n_nodes)
-        self.node_force[:] = 0.0
-        gather_slots(ptr, slots, force.reshape(-1, 2), self.node_force)
-        sim.node_f += self.node_force
-        self._v_old = sim.node_v.copy()
+        self.pair_pn = 0.5 * (self.pn_tri[a] + self.pn_tri[b])
+        self.pair_pt = 0.5 * (self.pt_tri[a] + self.pt_tri[b])
+        self.pair_mu = np.minimum(self.mu_tri[a], self.mu_tri[b])
+        self.force = np.zeros((len(pairs), 6, 2))
+        self.summary = np.zeros((len(pairs), 6))
+        self.lost = np.zeros(len(pairs))
+        self.ptr, self.slots = ck.slot_csr(pairs, m.tri_nodes, m.n_nodes)
+        self.x_build = sim.node_x.copy()
+        self.stale = False
+        self.builds += 1
 
     def after_step(self, sim):
         """Accumulate the work of this step's contact forces, f . (v_old + v_new) dt / 2."""

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .errors import NumericalError
+from .errors import NumericalError, SceneError
 from .kernels import elastic, fluid, integrate, joints, network
 from .model import boundary_faces, boundary_nodes, csr_from_pairs
 
@@ -125,6 +125,11 @@ class Cohesion(Effect):
         self.damage = np.zeros((nj, 2))
         self.damage[self.broken] = 1.0
         self.state = np.zeros((nj, 2, 4))
+        self.offset = self.in_situ_offsets(sim)
+        self.offset_in_kernel = self.offset if self.offset.any() else np.zeros((0, 2))
+        self.state[:, :, 0] = self.offset[:, 0:1]
+        self.state[:, :, 1] = self.offset[:, 1:2]
+        self.state[:, :, 2:] = self.in_situ_traction[:, None, :]
         self.work = np.zeros(nj)
         self.soft_work = np.zeros(nj)
         self.newly = np.zeros(nj, dtype=np.bool_)
@@ -134,10 +139,47 @@ class Cohesion(Effect):
         self.report_softening = sim.scene["fluid"]["enter_joints"] == "softening" if "fluid_flow" in sim.enabled else False
         self.softening_reported = self.broken.copy()
 
+    def in_situ_offsets(self, sim):
+        """(nj, 2) m: the normal and tangential penalty displacements h sigma0.n / pf under which each joint carries
+        the in-situ stress sigma0 at the start, as the triangles do: the pre-stressed model starts in equilibrium
+        instead of releasing the joints' share of the pre-stress as waves (docs/physics.md)."""
+        m = sim.model
+        s0 = sim.scene["in_situ_stress"]
+        sig = np.array([[s0["sxx"], s0["sxy"]], [s0["sxy"], s0["syy"]]])
+        if not sig.any():
+            self.in_situ_traction = np.zeros((m.n_joints, 2))
+            return np.zeros((m.n_joints, 2))
+        x = m.node_x0
+        t = 0.5 * (x[m.joint_nodes[:, 1]] + x[m.joint_nodes[:, 3]] - x[m.joint_nodes[:, 0]] - x[m.joint_nodes[:, 2]])
+        t /= np.linalg.norm(t, axis=1)[:, None]
+        n = np.column_stack([t[:, 1], -t[:, 0]])       # outward from triangle A, as in the kernel
+        trac = n @ sig                                  # sigma0 . n (sigma0 symmetric)
+        sig_n, tau = (trac * n).sum(axis=1), (trac * t).sum(axis=1)
+        self.in_situ_traction = np.column_stack([sig_n, tau])
+        h, pf = self.h, self.pf
+        o_off, s_off = sig_n * h / pf, tau * h / pf     # the linear law of unbreakable joints and of compression
+        brk = m.joint_breakable & ~self.broken
+        fs = self.c - np.minimum(sig_n, 0.0) * self.tanphi
+        bad = brk & ((sig_n >= self.ft) | (np.abs(tau) >= fs))
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            raise SceneError(sim.scene.path, "in_situ_stress", f"sxx={s0['sxx']:g}, syy={s0['syy']:g}, sxy={s0['sxy']:g}",
+                             f"a stress within the joints' strength: on joint {j} it gives a normal traction of "
+                             f"{sig_n[j]:.4g} Pa and a shear of {tau[j]:.4g} Pa against ft = {self.ft[j]:.4g} Pa and a "
+                             f"shear strength of {fs[j]:.4g} Pa")
+        # breakable joints: invert the pre-peak laws sig = ft (2x - x^2), tau = fs (2y - y^2)
+        ten = brk & (sig_n > 0)
+        op = 2.0 * self.ft * h / pf
+        o_off[ten] = op[ten] * (1.0 - np.sqrt(1.0 - sig_n[ten] / self.ft[ten]))
+        sp = 2.0 * fs * h / pf
+        y = 1.0 - np.sqrt(1.0 - np.abs(tau[brk]) / fs[brk])
+        s_off[brk] = np.sign(tau[brk]) * sp[brk] * y
+        return np.column_stack([o_off, s_off])
+
     def solid_forces(self, sim):
         m = sim.model
         nb = joints.joint_forces(sim.node_x, m.joint_nodes, self.h, self.ft, self.c, self.tanphi, self.pf, self.dopen,
-                                 self.dslip, m.joint_breakable, self.broken, self.damage, self.state, self.work,
+                                 self.dslip, self.offset_in_kernel, m.joint_breakable, self.broken, self.damage, self.state, self.work,
                                  self.soft_work, self.newly, self.force)
         joints.gather_slots(m.node_joint_ptr, m.node_joint_slot, self.force.reshape(-1, 2), sim.node_f)
         if nb:
@@ -306,6 +348,11 @@ class FluidFlow(Effect):
         free = self.in_network & (self.bc_kind != 1)
         self.s[free] = s0
         self.e[free] = (s0 - 1.0) * self.V[free]
+        p0 = sim.scene["fluid"]["initial_pressure"]
+        if p0 > 0.0:
+            # a saturated network at p0: the excess e = V p0 / Kw that the pressure law p = Kw e / V inverts
+            self.e[free] = self.V[free] * p0 / self.Kw_node[free]
+            self.p[free] = p0
         self.fill_boundary_nodes()
 
     # -- boundaries ---------------------------------------------------------------------------------------

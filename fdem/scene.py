@@ -97,6 +97,9 @@ SECTIONS = {
                    "network solve per step, no fluid step limit (docs/physics.md); 'steady': a direct steady network solve (rigid scenes)"),
         "initial_saturation": ("float", 0.0, (lambda v: 0 <= v <= 1, "a number in [0, 1]"), "-",
                                "saturation of the network's crack elements at the start (1: filled at p = 0, as Example 2 assumes)"),
+        "initial_pressure": ("float", 0.0, (_nonneg, "a number >= 0"), "Pa",
+                             "pressure of the fluid in the network at the start (with initial_saturation = 1): e.g. the "
+                             "confining stress, so that a seed crack starts open to it, in equilibrium (docs/propagation.md)"),
         "subcycles": ("int", 0, (_nonneg, "an integer >= 0"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),
         "enter_joints": ("str", "broken", (lambda v: v in ("broken", "softening"), "'broken' or 'softening'"), "-",
                          "when a joint becomes a crack element for the fluid: 'broken' (D = 1, Yan et al. 2016) or "
@@ -349,6 +352,9 @@ def _check_semantics(file, raw, data):
             raise SceneError(file, "fluid.ares", fl["ares"], f"a value <= a0 = {fl['a0']}")
         if fl["amax"] < fl["a0"]:
             raise SceneError(file, "fluid.amax", fl["amax"], f"a value >= a0 = {fl['a0']}")
+        if fl["initial_pressure"] > 0 and fl["initial_saturation"] != 1.0:
+            raise SceneError(file, "fluid.initial_pressure", fl["initial_pressure"],
+                             f"0 unless fluid.initial_saturation = 1 (it is {fl['initial_saturation']}): only a full node holds a pressure")
         if fl["scheme"] == "steady" and not data["model"]["rigid"]:
             raise SceneError(file, "fluid.scheme", "steady", "'explicit' unless model.rigid = true (the steady solve has no solid)")
     if t["steps"] is None and t["end_time"] is None:

@@ -1,7 +1,8 @@
 """Run the tasks of CASE that docs/verification/results.json lacks (all of them for a case it does not have yet)
 and merge them in (then re-render):
     .venv/bin/python scripts/add_runs.py [--rerun] CASE [CASE ...]
-(--rerun: drop the runs the file has for these cases and run all their tasks again.) For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
+(--rerun: drop the runs the file has for these cases and run all their tasks again; runs of tasks the case no
+longer has are dropped either way.) For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
 import json
 import os
 import sys
@@ -23,8 +24,11 @@ for name in names:
         res["cases"].append(case)
     if rerun:
         case["runs"] = []
+    wanted = cases.load(name).tasks(False)
+    keys = {(t["method"], t["resolution"]) for t in wanted}
+    case["runs"] = [r for r in case["runs"] if (r["method"], r["resolution"]) in keys]   # the case as it now is
     have = {(r["method"], r["resolution"]) for r in case["runs"]}
-    jobs += [("case", name, t) for t in cases.load(name).tasks(False) if (t["method"], t["resolution"]) not in have]
+    jobs += [("case", name, t) for t in wanted if (t["method"], t["resolution"]) not in have]
 print(f"{len(jobs)} new tasks")
 with ProcessPoolExecutor(max_workers=os.cpu_count()) as pool:
     new = list(pool.map(execute, *zip(*jobs))) if jobs else []

@@ -13,20 +13,22 @@ from numba import njit, prange
 
 
 @njit(cache=True)
-def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonded, cell):
-    """Candidate pairs (k,2) of active triangles whose bounding boxes overlap, excluding pairs bonded by intact joints."""
+def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonded, cell, margin=0.0):
+    """Candidate pairs (k,2) of active triangles whose bounding boxes, each grown by margin / 2 on every side,
+    overlap, excluding pairs bonded by intact joints. cell must be at least the largest grown box."""
     nt = tri_nodes.shape[0]
     xmin, ymin = np.inf, np.inf
     xmax, ymax = -np.inf, -np.inf
     bb = np.empty((nt, 4))
+    half = 0.5 * margin
     for t in range(nt):
         if not tri_active[t]:
             continue
         a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-        bb[t, 0] = min(node_x[a, 0], node_x[b, 0], node_x[c, 0])
-        bb[t, 1] = min(node_x[a, 1], node_x[b, 1], node_x[c, 1])
-        bb[t, 2] = max(node_x[a, 0], node_x[b, 0], node_x[c, 0])
-        bb[t, 3] = max(node_x[a, 1], node_x[b, 1], node_x[c, 1])
+        bb[t, 0] = min(node_x[a, 0], node_x[b, 0], node_x[c, 0]) - half
+        bb[t, 1] = min(node_x[a, 1], node_x[b, 1], node_x[c, 1]) - half
+        bb[t, 2] = max(node_x[a, 0], node_x[b, 0], node_x[c, 0]) + half
+        bb[t, 3] = max(node_x[a, 1], node_x[b, 1], node_x[c, 1]) + half
         xmin = min(xmin, bb[t, 0])
         ymin = min(ymin, bb[t, 1])
         xmax = max(xmax, bb[t, 2])
@@ -186,6 +188,21 @@ def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot, summ, sign):
             summ[5] += (s1 - s0) * L
 
 
+@njit(cache=True, inline="always")
+def _boxes_overlap(node_x, tri_nodes, c, t):
+    """Whether the bounding boxes of triangles c and t overlap (touching counts) at the current positions."""
+    a0, a1, a2 = tri_nodes[c, 0], tri_nodes[c, 1], tri_nodes[c, 2]
+    b0, b1, b2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+    for d in range(2):
+        lo_c = min(node_x[a0, d], node_x[a1, d], node_x[a2, d])
+        hi_c = max(node_x[a0, d], node_x[a1, d], node_x[a2, d])
+        lo_t = min(node_x[b0, d], node_x[b1, d], node_x[b2, d])
+        hi_t = max(node_x[b0, d], node_x[b1, d], node_x[b2, d])
+        if lo_t > hi_c or lo_c > hi_t:
+            return False
+    return True
+
+
 @njit(parallel=True, cache=True)
 def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force, pair_summary):
     """Normal slot forces (npairs, 6, 2) N/m: slots 0-2 the nodes of pairs[:,0], 3-5 those of pairs[:,1].
@@ -198,6 +215,8 @@ def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force, pair_summary):
             pair_force[p, s, 1] = 0.0
             pair_summary[p, s] = 0.0
         c, t = pairs[p, 0], pairs[p, 1]
+        if not _boxes_overlap(node_x, tri_nodes, c, t):
+            continue        # a Verlet-list pair not touching now: exactly zero force, at the cost of a box test
         _one_way(node_x, tri_nodes, c, t, pair_pn[p], pair_force[p], 0, 3, pair_summary[p], 1.0)
         _one_way(node_x, tri_nodes, t, c, pair_pn[p], pair_force[p], 3, 0, pair_summary[p], -1.0)
         if pair_summary[p, 2] > 0.0:
@@ -276,6 +295,18 @@ def pair_friction(node_x, node_v, tri_nodes, pairs, pair_summary, pair_pt, pair_
         pair_force[p, 4, 1] -= b2 * fty
         pair_force[p, 5, 0] -= b3 * ftx
         pair_force[p, 5, 1] -= b3 * fty
+
+
+@njit(parallel=True, cache=True)
+def max_displacement(node_x, node_x_ref):
+    """Largest |x - x_ref| over the nodes (nn,2), m: how far anything has moved since the pair list was built."""
+    n = node_x.shape[0]
+    d2 = np.zeros(n)
+    for i in prange(n):
+        dx = node_x[i, 0] - node_x_ref[i, 0]
+        dy = node_x[i, 1] - node_x_ref[i, 1]
+        d2[i] = dx * dx + dy * dy
+    return math.sqrt(d2.max()) if n else 0.0
 
 
 @njit(cache=True)

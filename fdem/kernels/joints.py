@@ -39,15 +39,18 @@ def softening_integral(n=200001):
 
 @njit(parallel=True, cache=True)
 def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, joint_pf, joint_dopen, joint_dslip,
-                 joint_breakable, joint_broken, joint_damage, joint_state, joint_work, joint_soft_work,
+                 joint_offset, joint_breakable, joint_broken, joint_damage, joint_state, joint_work, joint_soft_work,
                  joint_newly_broken, joint_force):
     """Per-joint slot forces (nj,4,2) N/m; updates damage (nj,2), state (nj,2,4)=[o,s,sig,tau], work (nj,) J/m
-    and the work done on the softening branch (nj,) J/m (the energy dissipated in fracture).
+    and the work done on the softening branch (nj,) J/m (the energy dissipated in fracture). joint_offset (nj,2) m
+    (or an empty array for none) is added to the measured opening and slip: the penalty displacement that carries the in-situ traction, so that
+    a pre-stressed model starts in equilibrium and its strength applies to the total traction.
 
     Returns the number of joints that broke in this call; those are flagged in joint_newly_broken.
     """
     nj = joint_nodes.shape[0]
     nbroke = 0
+    has_offset = joint_offset.shape[0] > 0    # an empty array: no in-situ stress, and no loads spent on it
     for j in prange(nj):
         joint_newly_broken[j] = False
         for s in range(4):
@@ -72,6 +75,9 @@ def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, 
             dy = node_x[mb, 1] - node_x[na, 1]
             o = dx * nx + dy * ny
             sl = dx * tx + dy * ty
+            if has_offset:
+                o += joint_offset[j, 0]
+                sl += joint_offset[j, 1]
             if not joint_breakable[j]:
                 sig = pf * o / h
                 tau = pf * sl / h

@@ -91,3 +91,33 @@ def test_block_above_the_friction_angle_accelerates_as_coulomb_says():
     th, ph = math.radians(40.0), math.radians(30.0)
     expect = 9.81 * (math.sin(th) - math.cos(th) * math.tan(ph))
     assert a == pytest.approx(expect, rel=0.02)
+
+
+def test_verlet_list_gives_the_same_run_as_a_broad_phase_every_step():
+    """The Verlet pair list (rebuilt when a node has moved half the margin, or joints break) changes nothing:
+    pairs that do not touch add exact zeros, and the list is sorted by key, so positions after the collision of
+    two blocks with friction match, bit for bit, a run that rebuilds a margin-free list every step; and it is
+    rebuilt far less often than every step."""
+    def collision():
+        return parse_scene({
+            "geometry": {"mesh_size": 0.05,
+                         "rectangles": [{"name": "a", "corner": [0.0, 0.0], "size": [0.2, 0.1], "material": "left"},
+                                        {"name": "b", "corner": [0.21, 0.02], "size": [0.2, 0.1], "material": "right"}]},
+            "materials": {"left": material(phi_f=20.0), "right": material(phi_f=20.0)},
+            "model": {"joints": "nowhere"},
+            "initial_velocity": [{"material": "left", "value": [2.0, 0.3]}, {"material": "right", "value": [-2.0, 0.0]}],
+            "time": {"dt": "auto", "safety": 0.3, "end_time": 0.008},
+        }, "<collision>")
+    verlet = fdem.Simulation(collision())
+    verlet.run()
+    every = fdem.Simulation(collision())
+    c = every.effect("contact")
+    c.margin = 0.0
+    for _ in range(every.n_steps):
+        c.stale = True
+        every.step()
+    assert c.builds == every.n_steps
+    assert verlet.effect("contact").max_pairs > 0 and verlet.effect("contact").friction_dissipated > 0
+    assert verlet.effect("contact").builds < every.n_steps / 5
+    assert np.array_equal(verlet.node_x, every.node_x)
+    assert np.array_equal(verlet.node_v, every.node_v)

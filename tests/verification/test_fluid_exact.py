@@ -35,8 +35,10 @@ check_dt = false
 """
 
 
-def injection_scene(tmp_path, s0, Q, steps, dt="\"auto\""):
+def injection_scene(tmp_path, s0, Q, steps, dt="\"auto\"", p0=0.0):
     extra = f"""
+initial_pressure = {p0}
+
 [[hydraulic_bc]]
 boundary = "crack"
 type = "injection"
@@ -45,15 +47,18 @@ rate = {Q}
     return scene_from_text(tmp_path, CRACK.format(h=0.05, L=0.05, s0=s0, extra=extra, dt=dt, steps=steps))
 
 
-def test_rigid_node_constant_inflow_pressure_is_linear(tmp_path):
-    """p(t) = Kw Q t / V for a filled rigid crack: the mass form makes this exact (1e-12 relative)."""
+@pytest.mark.parametrize("p0", [0.0, 3e6])
+def test_rigid_node_constant_inflow_pressure_is_linear(tmp_path, p0):
+    """p(t) = p0 + Kw Q t / V for a filled rigid crack (fluid.initial_pressure = p0): the mass form makes this
+    exact (1e-12 relative)."""
     Q = 1e-9
-    sim = fdem.Simulation(injection_scene(tmp_path, 1.0, Q, 50))
+    sim = fdem.Simulation(injection_scene(tmp_path, 1.0, Q, 50, p0=p0))
     fl = sim.effect("fluid_flow")
     V = fl.V.sum()
+    assert fl.p == pytest.approx(np.full_like(fl.p, p0), rel=1e-15)
     for _ in range(5):
         sim.run(steps=10)
-        expect = fl.Kw * Q * sim.time / V
+        expect = p0 + fl.Kw * Q * sim.time / V
         assert fl.p == pytest.approx(np.full_like(fl.p, expect), rel=1e-12)
     assert abs(fl.mass_balance()[1]) < 1e-12
 

@@ -119,3 +119,17 @@ def test_m_vertex_series_holds_the_injected_volume():
         assert volume == pytest.approx(Q0 * t, rel=5e-3)
         assert an.kgd_m_inlet_opening(t, Ep, mu, Q0) == pytest.approx(w[0], rel=1e-12)
         assert an.kgd_m_inlet_pressure(t, Ep, mu, Q0) > 0
+
+
+def test_cohesive_tip_lag_is_where_the_lefm_opening_reaches_the_softening_opening():
+    """The closed form equals the root of (K'/E') r^(1/2) = GI / (z_mean ft) with K' from GI (1e-12 relative),
+    uses the kernel's own z integral, and is about 1.7 l_cz whatever the material."""
+    Ep, GI, ft = an.plane_strain_modulus(10e9, 0.25), 93.75, 3e6
+    z = joints.softening_integral()
+    Kp = an.k_prime(an.toughness_from_GI(GI, Ep))
+    r = (GI / (z * ft) * Ep / Kp) ** 2
+    assert an.cohesive_tip_lag(Ep, GI, ft, z) == pytest.approx(r, rel=1e-12)
+    for E_, G_, f_ in ((10e9, 93.75, 3e6), (30e9, 10.0, 5e6), (10e9, 0.9375, 0.3e6)):
+        E2 = an.plane_strain_modulus(E_, 0.25)
+        ratio = an.cohesive_tip_lag(E2, G_, f_) / an.cohesive_zone_length(E2, G_, f_)
+        assert ratio == pytest.approx(1.68, abs=0.01)

@@ -145,7 +145,7 @@ def test_joint_damage_is_irreversible():
     op = 2 * ft * 0.1 / pf
     dopen = 10.0 / (SOFTENING_INTEGRAL * ft)
     args = (h, np.array([ft]), np.array([2e6]), np.array([0.0]), np.array([pf]), np.array([dopen]), np.array([1.0]),
-            np.array([True]), broken, damage, state, work, soft, newly, force)
+            np.zeros((1, 2)), np.array([True]), broken, damage, state, work, soft, newly, force)
     x[2:, 1] = -(op + 0.3 * dopen)
     joints.joint_forces(x, jn, *args)
     d1 = damage.copy()

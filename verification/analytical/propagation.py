@@ -33,6 +33,15 @@ def cohesive_zone_length(Ep, GI, ft):
     return math.pi / 8.0 * Ep * GI / ft ** 2
 
 
+def cohesive_tip_lag(Ep, GI, ft, z_mean=0.38631):
+    """Estimate of how far the tip at D = 1 lies behind the LEFM tip, m: the distance at which the LEFM near-tip
+    opening w(r) = (K' / E') r^(1/2) (Rice 1968) reaches the softening opening GI / (z_mean ft) of the joints'
+    law (z_mean = the integral of Munjiza's z(D)); with K'^2 = (32 / pi) GI E' it is pi E' GI / (32 z_mean^2 ft^2),
+    about 1.7 l_cz. It does not depend on the crack length or the mesh: the relative error of a D = 1 tip is
+    about this over the length."""
+    return math.pi * Ep * GI / (32.0 * z_mean ** 2 * ft ** 2)
+
+
 # --- KGD, toughness-dominated (K-vertex; Spence & Sharp 1985, Garagash 2006) -----------------------------
 def kgd_k_half_length(t, Ep, Kp, Q0):
     """l(t) = 0.932388 (E' Q0 t / K')^(2/3), m."""

@@ -27,8 +27,9 @@ QUICK = False     # some 10 minutes at 20 elements across the radius: full repor
 
 
 def tasks(quick):
-    # the 120-gon rim (2.6 mm sides) sets the mesh for any mesh_size above 2.6 mm: 5 mm gives about 19
-    # elements across the radius and 2.5 mm about 38 (values.elements_across_radius), so only two sizes
+    # the 120-gon rim (2.6 mm sides) sets the mesh for any mesh_size above 2.6 mm: 7, 5 and 3.5 mm all give the
+    # same mesh of about 19 elements across the radius (measured), 2.5 mm about 38; so only two distinct sizes
+    # (finer ones cost 15+ minutes here: docs/verification.md)
     return [{"method": "fdem", "resolution": f"mesh_size = {h * 1e3:g} mm", "h": h, "target": h == 0.0025,
              "cost": 100.0 * (0.0025 / h) ** 3} for h in (0.005, 0.0025)]
 

@@ -13,15 +13,15 @@ import time
 import numpy as np
 
 from . import fdem_record
-from .kgd_toughness import E, NU, GI, FT, scene
+from .kgd_toughness import E, NU, GI, FT, lag_constants, scene, tip_lag
 
 NAME = "griffith_volume"
 TITLE = "Griffith crack by volume: p(V), a(V) and GI x 2 da"
 A0, Q0 = 0.44, 1.2e-2
 SCENE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "griffith_volume.toml")
 ABOUT = ("Pre-set crack of half-length a0 = 0.44 m (10 l_cz) in a fixed 16 m square of the KGD rock (E = 10 GPa, "
-         "nu = 0.25, GI = 93.75 J/m^2, ft = 3 MPa), fluid of viscosity 1e-6 Pa s injected at its centre at 1.2e-2 m^2/s "
-         "(uniform pressure; the crack grows at about 1/40 of the Rayleigh speed), implicit fluid step, fluid entering "
+         "nu = 0.25, GI = 93.75 J/m^2, ft = 3 MPa), fluid of viscosity 1e-8 Pa s injected at its centre at 1.2e-2 m^2/s "
+         "(pressure uniform to 0.2%; the crack grows at about 1/40 of the Rayleigh speed), implicit fluid step, fluid entering "
          "softening joints, the fracture confined to y = 0. p(V) and a(V) against Griffith: E' V / (2 pi a0^2) before "
          "V_c = (4 pi GI a0^3 / E')^(1/2), (2 E' GI^2 / (pi V))^(1/3) and (E' V^2 / (4 pi GI))^(1/3) after.")
 TOLERANCE = {"p_before": 0.03, "p_peak": 0.03, "p_after": 0.03, "a_after": 0.03, "a_energy": 0.03, "energy": 0.02}
@@ -30,10 +30,11 @@ REASON = {q: "the issue's 3% on p(V) and a(V) once h <= l_cz / 5 and a0 >= 10 l_
 REASON["energy"] = "the issue's 2% on the energy dissipated, GI x 2 da"
 
 
-QUICK_REASON = ("CI regression bounds for this coarse, short run: about 1.5 x the errors it gave when they were set "
-                "(docs/propagation.md); the issue's targets are judged on the full report's finest mesh")
-# set from the quick run (+0.071, +0.059, +0.048, -0.153, -0.015, -0.047), x 1.5 (a_energy: at least 3%)
-QUICK_BOUNDS = {"p_before": 0.11, "p_peak": 0.09, "p_after": 0.075, "a_after": 0.23, "a_energy": 0.03, "energy": 0.071}
+QUICK_REASON = ("the issue's 3% / 2% for p(V), the energy length and the energy; for the D = 1 tip, whose lag behind the "
+                "LEFM tip is a fixed length of about 1.7 l_cz (docs/propagation.md), a CI regression bound of 1.5 x "
+                "the error this short run gave when it was set")
+# the D = 1 tip at a = 0.6 m: -0.153 when set (mu = 1e-8 Pa s), x 1.5
+QUICK_BOUNDS = dict(TOLERANCE, a_after=0.23)
 
 
 def tasks(quick):
@@ -78,7 +79,10 @@ def run(task):
            "a_after": series["a"][-1] / a_end - 1.0,
            "a_energy": series["a_energy"][-1] / a_end - 1.0,
            "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - A0)) - 1.0}
-    rec = fdem_record(sim, err, series=series, V_c=Vc, p_c=pc, l_cz=an.cohesive_zone_length(Ep, GI, FT),
+    grown = [i for i, v in enumerate(V) if v > Vc]
+    values = {"tip_lag_m": tip_lag([series["a_energy"][i] for i in grown], [series["a"][i] for i in grown]),
+              "tip_lag_estimate_m": an.cohesive_tip_lag(*lag_constants(sim))}
+    rec = fdem_record(sim, err, series=series, values=values, V_c=Vc, p_c=pc, l_cz=an.cohesive_zone_length(Ep, GI, FT),
                       mass_balance_error=float(fl.mass_balance()[1]),
                       damping_dissipated=float(sim.monitors().get("damping_dissipated", 0.0)))
     rec["wall_s"] = float(sim.stepping_s) if sim.stepping_s else wall

@@ -45,7 +45,8 @@ def drive_joint(direction, total, steps, ft=1e6, c=2e6, pf=1e10, GI=10.0, GII=40
         x_old = x.copy()
         x[2:] += d * total / steps
         f_prev = force.copy()
-        joints.joint_forces(x, jn, h, ftv, cv, np.array([0.0]), pfv, dopen, dslip, np.array([True]), broken, damage, state,
+        joints.joint_forces(x, jn, h, ftv, cv, np.array([0.0]), pfv, dopen, dslip, np.zeros((1, 2)), np.array([True]),
+                            broken, damage, state,
                             work, soft, newly, force)
         # work done by the driver against the joint force on B (trapezoid in the force)
         W -= 0.5 * ((force[0, 2:] + f_prev[0, 2:]) * (x[2:] - x_old[2:])).sum()

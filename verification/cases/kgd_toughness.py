@@ -98,11 +98,28 @@ def sample(sim, a0, GI_, samples=60):
     return series
 
 
+def tip_lag(energy_length, half_length):
+    """Mean of (energy length - D = 1 half-length) over the last third of the samples, m: how far the D = 1 tip
+    lags the length the dissipated energy says the crack has (analytical estimate: propagation.cohesive_tip_lag)."""
+    n = len(half_length)
+    return float(np.mean(np.subtract(energy_length, half_length)[-max(n // 3, 1):])) if n else float("nan")
+
+
+def lag_constants(sim):
+    """(E', GI, ft) of the breakable path material of a propagation scene."""
+    from verification.analytical.propagation import plane_strain_modulus
+    m = sim.scene["materials"]["path"]
+    return plane_strain_modulus(m["youngs_modulus"], m["poisson_ratio"]), m["GI"], m["tensile_strength"]
+
+
 def kgd_record(sim, err, series, K_dimless, l_cz, regime):
     """fdem_record plus what every KGD run reports: toughness, regime, fluid scheme, energies, mass balance."""
     fl = sim.effect("fluid_flow")
     row = sim.monitors()
-    rec = fdem_record(sim, err, series=series, values={"dimensionless_toughness": K_dimless}, l_cz=l_cz, regime=regime,
+    from verification.analytical.propagation import cohesive_tip_lag
+    values = {"dimensionless_toughness": K_dimless, "tip_lag_m": tip_lag(series["energy_length"], series["half_length"]),
+              "tip_lag_estimate_m": cohesive_tip_lag(*lag_constants(sim))}
+    rec = fdem_record(sim, err, series=series, values=values, l_cz=l_cz, regime=regime,
                       fluid_scheme=sim.fluid_scheme, active_set_passes_max=fl.active_set_iterations,
                       coupling_limited_nodes_max=fl.limited_nodes, mass_balance_error=float(fl.mass_balance()[1]),
                       damping_dissipated=float(row.get("damping_dissipated", 0.0)),

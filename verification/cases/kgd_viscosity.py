@@ -3,7 +3,9 @@ l(t) = 0.6152 (E' Q0^3 t^4 / mu')^(1/6); the inlet opening and pressure against 
 (verification/analytical/propagation.py), reported.
 
 The scene is examples/kgd_viscosity.toml with the path mesh h. Errors are relative at t = 0.05 s (analytical
-l = 0.82 m): `half_length` (tip at D = 1), `inlet_opening`, `inlet_pressure` (net pressure at the inlet).
+l = 0.82 m): `half_length` (tip at D = 1), `inlet_opening`, `inlet_pressure` (net pressure at the inlet: the fluid pressure less
+the confining stress sigma_0 = 10 MPa that the scene sets so that the fluid lag, which the M-vertex leaves out, is
+negligible).
 """
 import os
 
@@ -16,8 +18,9 @@ TITLE = "KGD, viscosity-dominated: half-length against the M-vertex, inlet openi
 GI, FT, MU, A0, T_END = 0.9375, 0.3e6, 1e-3, 0.12, 0.05
 SCENE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "kgd_viscosity.toml")
 ABOUT = ("The KGD rock with K_Ic = 0.1 MPa m^0.5 (GI = 0.9375 J/m^2) and ft = 0.3 MPa (l_cz = 0.044 m, resolved), "
-         "water of 1e-3 Pa s at Q0 = 1e-2 m^2/s (dimensionless toughness 0.09), a seed of half-length 0.12 m, implicit "
-         "fluid step, fluid entering softening joints, fracture confined to y = 0. Errors at t = 0.05 s against the "
+         "water of 1e-3 Pa s at Q0 = 1e-2 m^2/s (dimensionless toughness 0.09), a seed of half-length 0.12 m, a "
+         "confining stress of 10 MPa (the M-vertex has no fluid lag; the pressures are net of it), implicit fluid "
+         "step, fluid entering softening joints, fracture confined to y = 0. Errors at t = 0.05 s against the "
          "M-vertex (zero toughness, no lag): l(t) is judged; w(0, t) and p(0, t) from the self-similar series are "
          "reported. docs/propagation.md.")
 TOLERANCE = {"half_length": 0.05}
@@ -31,13 +34,11 @@ def constants():
     return Ep, an.dimensionless_toughness(Kp, Ep, MU, Q0), an.cohesive_zone_length(Ep, GI, FT)
 
 
-QUICK = False    # its half-length is far outside the tolerance (docs/propagation.md): full report only
-
-
 def tasks(quick):
     if quick:
+        # CI: the coarsest mesh to t = 0.02 s (l = 0.42 m, about a minute), judged against the issue's 5%
         return [{"method": "fdem", "resolution": "h = 4 cm on the path, to t = 0.02 s", "h": 0.04, "target": True,
-                 "end_time": 0.02, "cost": 40.0}]
+                 "end_time": 0.02, "cost": 60.0}]
     return [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
              "cost": 400.0 * (0.02 / h) ** 2} for h in (0.04, 0.03, 0.02)]
 
@@ -48,6 +49,8 @@ def run(task):
     Ep, K_dimless, l_cz = constants()
     sim = Simulation(scene(task["h"], end_time=task.get("end_time", T_END), path=SCENE))
     series = sample(sim, A0, GI)
+    sigma0 = -sim.scene["in_situ_stress"]["syy"]      # the confining stress the crack opens against
+    series["inlet_pressure"] = [p - sigma0 for p in series["inlet_pressure"]]
     t = sim.time
     ref = {"half_length": an.kgd_m_half_length(t, Ep, MU, Q0), "inlet_opening": an.kgd_m_inlet_opening(t, Ep, MU, Q0),
            "inlet_pressure": an.kgd_m_inlet_pressure(t, Ep, MU, Q0)}
