@@ -444,9 +444,9 @@ def _effects(file, raw, data):
         if not continuous:
             inferred.append("cohesion")
         g = data["geometry"]
-        if continuous:
-            pass
-        elif g["cracks"] or data["model"]["joints"] != "nowhere" or len(g["rectangles"]) + len(g["polygons"]) > 1 or g["mesh_file"]:
+        can_touch = g["cracks"] or data["model"]["joints"] != "nowhere" or len(g["rectangles"]) + len(g["polygons"]) > 1 \
+            or g["mesh_file"]
+        if can_touch and not continuous:
             inferred.append("contact")
         if any(v != 0 for v in data["model"]["gravity"]):
             inferred.append("gravity")

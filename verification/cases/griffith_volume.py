@@ -42,15 +42,41 @@ def tasks(quick):
         # CI: the coarsest mesh to t = 0.014 s (past the peak, a = 0.6 m), judged against regression bounds
         return [{"method": "fdem", "resolution": "h = 2.2 cm on the path, to t = 0.014 s", "h": 0.022, "target": True,
                  "end_time": 0.014, "cost": 80.0, "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON}]
-    return [{"method": "fdem", "resolution": f"h = {h * 100:.3g} cm on the path", "h": h, "target": h == 0.011,
-             "cost": 100.0 * (0.022 / h) ** 2} for h in (0.022, 0.0147, 0.011)]
+    out = [{"method": "fdem", "resolution": f"h = {h * 100:.3g} cm on the path", "h": h, "target": h == 0.011,
+            "cost": 100.0 * (0.022 / h) ** 2} for h in (0.022, 0.0147, 0.011)]
+    # the D = 1 tip lags by a fixed length (about 2 l_cz): a long run, to a = 2.5 m in a plate three times as
+    # large, shows its relative error falling as that length over a (not a target: one mesh, the coarsest)
+    out.append({"method": "fdem to a = 2.5 m", "resolution": "h = 2.2 cm on the path, 48 m plate, 6 m path", "h": 0.022,
+                "target": False, "end_time": LONG_END, "scale": 3.0, "path_scale": 2.0, "cost": 1500.0})
+    return out
+
+
+LONG_END = 0.109      # s: V = Q0 t = 1.31e-3 m^2, where the Griffith a(V) is 2.5 m
+
+
+def scaled_scene(task):
+    """The scene of the task: its path mesh and end time; task["scale"] multiplies the plate and the far-field mesh
+    size, task["path_scale"] the length of the path strips (the seed and the path mesh unchanged)."""
+    sc = scene(task["h"], end_time=task.get("end_time"), path=SCENE)
+    k = task.get("scale")
+    if k:
+        g = sc.data["geometry"]
+        g["mesh_size"] *= k
+        for r in g["rectangles"]:
+            if r["name"] == "rock":
+                r["corner"] = [c * k for c in r["corner"]]
+                r["size"] = [c * k for c in r["size"]]
+            else:
+                r["corner"][0] *= task["path_scale"]
+                r["size"][0] *= task["path_scale"]
+    return sc
 
 
 def run(task):
     from fdem.simulation import Simulation
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
-    sim = Simulation(scene(task["h"], end_time=task.get("end_time"), path=SCENE))
+    sim = Simulation(scaled_scene(task))
     fl = sim.effect("fluid_flow")
     n = sim.n_steps
     series = {"V": [], "p": [], "a": [], "a_energy": [], "dissipated": []}
