@@ -143,11 +143,13 @@ def run(task):
     return kgd_record(sim, err, series, K_dimless, l_cz, "K-vertex (toughness-dominated, K >= 4)")
 
 
-def log_panels(runs, t, refs, label, title, path, energy_length=False):
+def log_panels(runs, t, refs, label, title, path, energy_length=False, extra=None):
     """l(t), w(0, t) and p(t) of each run on log axes against the reference curves refs = [(quantity, values at t,
-    axis label)], written to path."""
+    axis label)], written to path; extra(ax), if given, draws a fourth panel."""
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig, axes = plt.subplots(1, 4 if extra else 3, figsize=(17 if extra else 13, 4))
+    if extra:
+        extra(axes[3])
     for ax, (q, ref, lab) in zip(axes, refs):
         ax.loglog(t, ref, "k-", lw=1.5, label=label)
         for r in runs:

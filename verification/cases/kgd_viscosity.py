@@ -55,7 +55,22 @@ def run(task):
     ref = {"half_length": an.kgd_m_half_length(t, Ep, MU, Q0), "inlet_opening": an.kgd_m_inlet_opening(t, Ep, MU, Q0),
            "inlet_pressure": an.kgd_m_inlet_pressure(t, Ep, MU, Q0)}
     err = {q: series[q][-1] / ref[q] - 1.0 for q in ref}
-    return kgd_record(sim, err, series, K_dimless, l_cz, "M-vertex (viscosity-dominated, K <= 1)")
+    rec = kgd_record(sim, err, series, K_dimless, l_cz, "M-vertex (viscosity-dominated, K <= 1)")
+    rec["profile"] = opening_profile(sim)
+    return rec
+
+
+def opening_profile(sim):
+    """The opening along the fracture plane at the end of the run: {"t", "x" (m), "w" (m)}, from the mean normal
+    gap of every joint on y = 0 (closed joints give about zero)."""
+    from fdem.kernels.joints import joint_openings
+    m = sim.model
+    un, _ = joint_openings(sim.node_x, m.joint_nodes)
+    x0 = m.node_x0
+    mid = 0.5 * (x0[m.joint_nodes[:, 0]] + x0[m.joint_nodes[:, 1]])
+    on = np.flatnonzero(np.abs(mid[:, 1]) < 1e-9)
+    order = on[np.argsort(mid[on, 0])]
+    return {"t": float(sim.time), "x": mid[order, 0].tolist(), "w": np.maximum(un[order], 0.0).tolist()}
 
 
 def figure(runs, path):
@@ -68,4 +83,21 @@ def figure(runs, path):
     refs = (("half_length", [an.kgd_m_half_length(x, Ep, MU, Q0) for x in t], "half-length l (m)"),
             ("inlet_opening", [an.kgd_m_inlet_opening(x, Ep, MU, Q0) for x in t], "inlet opening w(0) (m)"),
             ("inlet_pressure", [an.kgd_m_inlet_pressure(x, Ep, MU, Q0) for x in t], "inlet net pressure p (Pa)"))
-    log_panels(fr, t, refs, "M-vertex", "KGD, viscosity-dominated: FDEM against the M-vertex solution", path)
+    def profile(ax):
+        prof = [r for r in fr if r.get("profile")]
+        if not prof:
+            return
+        tp = prof[0]["profile"]["t"]
+        lm = an.kgd_m_half_length(tp, Ep, MU, Q0)
+        xi = np.linspace(0.0, 0.999, 200)
+        ax.plot(xi * lm, an.kgd_m_opening(xi, tp, Ep, MU, Q0), "k-", lw=1.5, label=f"M-vertex, t = {tp:.3g} s")
+        for r in prof:
+            x, w = np.asarray(r["profile"]["x"]), np.asarray(r["profile"]["w"])
+            ax.plot(np.abs(x), w, ".", ms=2, label=r["resolution"])
+        ax.set_xlabel("|x| along the fracture (m)")
+        ax.set_ylabel("opening w (m)")
+        ax.set_xlim(0.0, 1.3 * lm)
+        ax.legend(fontsize=6)
+
+    log_panels(fr, t, refs, "M-vertex", "KGD, viscosity-dominated: FDEM against the M-vertex solution", path,
+               extra=profile)
