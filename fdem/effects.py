@@ -125,7 +125,7 @@ class Cohesion(Effect):
         self.damage = np.zeros((nj, 2))
         self.damage[self.broken] = 1.0
         self.state = np.zeros((nj, 2, 4))
-        self.offset = self.in_situ_offsets(sim)
+        self.offset, self.in_situ_traction = self.in_situ_offsets(sim)
         self.offset_in_kernel = self.offset if self.offset.any() else np.zeros((0, 2))
         self.state[:, :, 0] = self.offset[:, 0:1]
         self.state[:, :, 1] = self.offset[:, 1:2]
@@ -140,22 +140,21 @@ class Cohesion(Effect):
         self.softening_reported = self.broken.copy()
 
     def in_situ_offsets(self, sim):
-        """(nj, 2) m: the normal and tangential penalty displacements h sigma0.n / pf under which each joint carries
-        the in-situ stress sigma0 at the start, as the triangles do: the pre-stressed model starts in equilibrium
-        instead of releasing the joints' share of the pre-stress as waves (docs/physics.md)."""
+        """(offsets (nj, 2) m, tractions (nj, 2) Pa): the normal and tangential penalty displacements under which
+        each joint carries the in-situ traction sigma0 . n (normal, shear) at the start, as the triangles carry
+        sigma0: the pre-stressed model starts in equilibrium instead of releasing the joints' share of the
+        pre-stress as waves (docs/physics.md)."""
         m = sim.model
         s0 = sim.scene["in_situ_stress"]
         sig = np.array([[s0["sxx"], s0["sxy"]], [s0["sxy"], s0["syy"]]])
         if not sig.any():
-            self.in_situ_traction = np.zeros((m.n_joints, 2))
-            return np.zeros((m.n_joints, 2))
+            return np.zeros((m.n_joints, 2)), np.zeros((m.n_joints, 2))
         x = m.node_x0
         t = 0.5 * (x[m.joint_nodes[:, 1]] + x[m.joint_nodes[:, 3]] - x[m.joint_nodes[:, 0]] - x[m.joint_nodes[:, 2]])
         t /= np.linalg.norm(t, axis=1)[:, None]
         n = np.column_stack([t[:, 1], -t[:, 0]])       # outward from triangle A, as in the kernel
         trac = n @ sig                                  # sigma0 . n (sigma0 symmetric)
         sig_n, tau = (trac * n).sum(axis=1), (trac * t).sum(axis=1)
-        self.in_situ_traction = np.column_stack([sig_n, tau])
         h, pf = self.h, self.pf
         o_off, s_off = sig_n * h / pf, tau * h / pf     # the linear law of unbreakable joints and of compression
         brk = m.joint_breakable & ~self.broken
@@ -174,13 +173,13 @@ class Cohesion(Effect):
         sp = 2.0 * fs * h / pf
         y = 1.0 - np.sqrt(1.0 - np.abs(tau[brk]) / fs[brk])
         s_off[brk] = np.sign(tau[brk]) * sp[brk] * y
-        return np.column_stack([o_off, s_off])
+        return np.column_stack([o_off, s_off]), np.column_stack([sig_n, tau])
 
     def solid_forces(self, sim):
         m = sim.model
         nb = joints.joint_forces(sim.node_x, m.joint_nodes, self.h, self.ft, self.c, self.tanphi, self.pf, self.dopen,
-                                 self.dslip, self.offset_in_kernel, m.joint_breakable, self.broken, self.damage, self.state, self.work,
-                                 self.soft_work, self.newly, self.force)
+                                 self.dslip, self.offset_in_kernel, m.joint_breakable, self.broken, self.damage,
+                                 self.state, self.work, self.soft_work, self.newly, self.force)
         joints.gather_slots(m.node_joint_ptr, m.node_joint_slot, self.force.reshape(-1, 2), sim.node_f)
         if nb:
             js = np.flatnonzero(self.newly)
