@@ -1,9 +1,9 @@
 """The FDEM discretisation of a mesh, held as a struct of NumPy arrays.
 
 Every triangle owns 3 nodes (node 3t+k is corner k of triangle t), unless `model.continuous` makes the
-triangles share one node per vertex (a plain CST finite-element mesh, for comparison: no joints). A 4-node joint sits on every
-internal mesh edge of a deformable scene; joints inside breakable material may break, pre-set cracks
-are joints that start broken. Fluid nodes are mesh vertices on crack-capable edges (shared by all
+triangles share one node per vertex (a plain CST finite-element mesh, for comparison: no joints).
+A 4-node joint sits on every internal mesh edge of a deformable scene; joints inside breakable
+material may break, pre-set cracks are joints that start broken. Fluid nodes are mesh vertices on crack-capable edges (shared by all
 the solid nodes of that vertex). CSR indices give race-free per-node gathers.
 """
 from __future__ import annotations

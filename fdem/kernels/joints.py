@@ -43,8 +43,9 @@ def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, 
                  joint_newly_broken, joint_force):
     """Per-joint slot forces (nj,4,2) N/m; updates damage (nj,2), state (nj,2,4)=[o,s,sig,tau], work (nj,) J/m
     and the work done on the softening branch (nj,) J/m (the energy dissipated in fracture). joint_offset (nj,2) m
-    (or an empty array for none) is added to the measured opening and slip: the penalty displacement that carries the in-situ traction, so that
-    a pre-stressed model starts in equilibrium and its strength applies to the total traction.
+    (or an empty array for none) is added to the measured opening and slip: the penalty displacement that carries
+    the in-situ traction, so that a pre-stressed model starts in equilibrium and its strength applies to the total
+    traction.
 
     Returns the number of joints that broke in this call; those are flagged in joint_newly_broken.
     """
