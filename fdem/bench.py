@@ -46,33 +46,19 @@ def time_scene(name, h, fragmenting, threads, steps):
         sim.joints_broken(js)
         # shake the pieces so that contact is busy
         sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
-    parts = {"triangles": 0.0, "joints": 0.0, "contact": 0.0, "node_update": 0.0}
     t0 = time.perf_counter()
     sim.step()
     jit_s = time.perf_counter() - t0
-    el, co = sim.effect("elasticity"), sim.effect("contact") if sim.has("contact") else None
-    from .kernels import integrate
+    co = sim.effect("contact") if sim.has("contact") else None
+    sim.kernel_seconds = {}
+    t0 = time.perf_counter()
     for _ in range(steps):
-        a = time.perf_counter()
-        sim.node_f[:] = 0.0
-        sim.node_fext[:] = 0.0
-        el.solid_forces(sim)
-        b = time.perf_counter()
-        coh.solid_forces(sim)
-        c = time.perf_counter()
-        if co is not None:
-            co.solid_forces(sim)
-        d = time.perf_counter()
-        sim.node_f += sim.node_fext
-        _ = integrate.central_difference(sim.node_x, sim.node_v, sim.node_f, sim.node_fext, sim.model.node_mass,
-                                     sim.node_fixed, sim.node_vfix, sim.dt, sim.damping_c)
-        integrate.find_bad_node(sim.node_x, sim.node_v, sim.vmax)
-        e = time.perf_counter()
-        parts["triangles"] += b - a
-        parts["joints"] += c - b
-        parts["contact"] += d - c
-        parts["node_update"] += e - d
-    wall = sum(parts.values())
+        sim.step()
+    wall = time.perf_counter() - t0
+    # the step's own clock, mapped to the kernel names of the issue (the clock calls are inside the wall time)
+    ks = sim.kernel_seconds
+    parts = {"triangles": ks.get("elasticity", 0.0), "joints": ks.get("cohesion", 0.0), "contact": ks.get("contact", 0.0),
+             "node_update": ks.get("node_update", 0.0) + ks.get("fluid_and_loads", 0.0)}
     nt, nj = sim.model.n_triangles, sim.model.n_joints
     ne = nt + nj
     return {"scene": name, "triangles": nt, "joints": nj, "threads": threads, "steps": steps, "wall_s": wall,

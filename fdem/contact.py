@@ -73,6 +73,7 @@ class Contact(Effect):
         for j in js:
             for v in m.edge_vertices[m.joint_edge[j]]:
                 self.active[self.vertex_tris[v]] = True
+        self.any_active = bool(self.active.any())
 
     def bonded(self, sim):
         coh = sim.effect("cohesion") if sim.has("cohesion") else None
@@ -83,7 +84,7 @@ class Contact(Effect):
     def solid_forces(self, sim):
         m = sim.model
         self._v_old = None
-        if not self.active.any():
+        if not self.any_active:
             self.pairs = self.pairs[:0]
             return
         if self.stale or ck.max_displacement(sim.node_x, self.x_build) > 0.5 * self.margin:

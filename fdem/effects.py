@@ -112,28 +112,25 @@ class Cohesion(Effect):
         self.c = _material_array(sim, "cohesion", "joint")
         self.tanphi = np.tan(np.radians(_material_array(sim, "friction_angle", "joint")))
         self.pf = _material_array(sim, "pf", "joint")
-        GI = _material_array(sim, "GI", "joint")
-        GII = _material_array(sim, "GII", "joint")
-        zint = SOFTENING_INTEGRAL
-        op = 2 * self.ft * self.h / self.pf
-        sp = 2 * self.c * self.h / self.pf
-        # GI and GII are the energies of the softening branch only (Y-Geo's convention, DESIGN 7):
+        # the kernel reads the law per material (a table that stays in cache), the per-joint arrays above are for
+        # the Python side; GI and GII are the energies of the softening branch only (Y-Geo's convention, DESIGN 7):
         # f (r - peak) int z = G; the pre-peak penalty energy (2/3) f peak is elastic and not counted
-        self.dopen = GI / (zint * self.ft)
-        self.dslip = GII / (zint * self.c)
+        mats = [sim.scene["materials"][n] for n in sim.mesh.material_names]
+        col = lambda key: np.array([mt[key] for mt in mats], dtype=np.float64)
+        self.law = joints.material_law(col("pf"), col("tensile_strength"), col("cohesion"),
+                                       np.tan(np.radians(col("friction_angle"))), col("GI"), col("GII"))
+        self.joint_law = np.asarray(m.joint_material, dtype=np.int32)
+        self.nodes = m.joint_nodes.astype(np.int32)        # half the index traffic of the model's int64 copy
+        self.node_force = np.zeros((m.n_nodes, 2, 2))   # each node's two joint slots, summed by the node update
         self.broken = m.joint_preset.copy()
         self.damage = np.zeros((nj, 2))
         self.damage[self.broken] = 1.0
-        self.state = np.zeros((nj, 2, 4))
         self.offset, self.in_situ_traction = self.in_situ_offsets(sim)
         self.offset_in_kernel = self.offset if self.offset.any() else np.zeros((0, 2))
-        self.state[:, :, 0] = self.offset[:, 0:1]
-        self.state[:, :, 1] = self.offset[:, 1:2]
-        self.state[:, :, 2:] = self.in_situ_traction[:, None, :]
+        self.state = np.repeat(self.offset[:, None, :], 2, axis=1)    # (nj, 2, 2): opening and slip of each end
         self.work = np.zeros(nj)
         self.soft_work = np.zeros(nj)
         self.newly = np.zeros(nj, dtype=np.bool_)
-        self.force = np.zeros((nj, 4, 2))
         self.events = []   # (step, joint, mode, x, y)
         # with fluid.enter_joints = "softening", joints join the fluid network once past their peak
         self.report_softening = sim.scene["fluid"]["enter_joints"] == "softening" if "fluid_flow" in sim.enabled else False
@@ -177,10 +174,9 @@ class Cohesion(Effect):
 
     def solid_forces(self, sim):
         m = sim.model
-        nb = joints.joint_forces(sim.node_x, m.joint_nodes, self.h, self.ft, self.c, self.tanphi, self.pf, self.dopen,
-                                 self.dslip, self.offset_in_kernel, m.joint_breakable, self.broken, self.damage,
-                                 self.state, self.work, self.soft_work, self.newly, self.force)
-        joints.gather_slots(m.node_joint_ptr, m.node_joint_slot, self.force.reshape(-1, 2), sim.node_f)
+        nb = joints.joint_forces(sim.node_x, self.nodes, self.h, self.joint_law, self.law, self.offset_in_kernel,
+                                 m.joint_breakable, self.broken, self.damage, self.state, self.work, self.soft_work,
+                                 self.newly, self.node_force)
         if nb:
             js = np.flatnonzero(self.newly)
             for j in js:
@@ -252,9 +248,12 @@ class Loads(Effect):
         self.face_rate = np.concatenate(rate) if rate else np.zeros(0)
         self.face_pressure = self.face_pressure0.copy()
         self.ramped = bool(np.any(self.face_rate != 0))
+        self.has_traction = bool(self.traction.any())
+        self.writes_fext = self.has_traction or len(self.face_nodes) > 0
 
     def solid_forces(self, sim):
-        sim.node_fext += self.traction
+        if self.has_traction:
+            sim.node_fext += self.traction
         if self.ramped:
             # the same convention as the hydraulic ramp: the value at step n is value + rate n
             self.face_pressure[:] = self.face_pressure0 + self.face_rate * sim.step_count
@@ -597,11 +596,22 @@ class Coupling(Effect):
     name = "coupling"
 
     def __init__(self, sim):
-        self.fl = sim.effect("fluid_flow")
+        self.fl = f = sim.effect("fluid_flow")
+        m = sim.model
+        # the fluid nodes at the vertices of each crack's joint nodes n0 and n1 (the face's own ends)
+        self.fluid_n0, self.fluid_n1 = f.crack_f0.copy(), f.crack_f1.copy()
+        if m.joint_nodes is None:
+            return
+        j = np.maximum(f.crack_joint, 0)
+        self.fluid_n0 = f.vertex_to_fluid[m.node_vertex[m.joint_nodes[j, 0]]]
+        self.fluid_n1 = f.vertex_to_fluid[m.node_vertex[m.joint_nodes[j, 1]]]
+        on_joint = f.crack_joint >= 0
+        self.fluid_n0[~on_joint] = f.crack_f0[~on_joint]
+        self.fluid_n1[~on_joint] = f.crack_f1[~on_joint]
 
     def coupling_forces(self, sim):
         f = self.fl
-        fluid.crack_pressure_forces(sim.node_x, sim.model.joint_nodes, f.crack_joint, f.crack_f0, f.crack_f1,
+        fluid.crack_pressure_forces(sim.node_x, sim.model.joint_nodes, f.crack_joint, self.fluid_n0, self.fluid_n1,
                                     f.crack_in_network, f.p, sim.node_fext)
 
 

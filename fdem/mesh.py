@@ -12,6 +12,8 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from .errors import SceneError
 
@@ -41,7 +43,32 @@ def build_mesh(scene) -> Mesh:
     check_quality(mesh, scene.path)
     if not g["mesh_file"]:
         _name_edges(mesh, scene)
+    _order_triangles(mesh)
     return mesh
+
+
+def _order_triangles(mesh: Mesh):
+    """Number the triangles by reverse Cuthill-McKee on their edge adjacency (scipy.sparse.csgraph), in place.
+
+    gmsh's numbering is close to random in space; the kernels then miss the cache on nearly every neighbour they
+    read once the mesh outgrows it (a 40k-triangle block: the two triangles of a joint were a median 4,000 indices
+    apart). Neighbours numbered close together keep the joint and triangle sweeps in cache. Edge sets name vertex
+    pairs, so they are unchanged; the order is deterministic.
+    """
+    tris = mesh.triangles
+    nt = len(tris)
+    if nt < 2:
+        return
+    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    owner = np.tile(np.arange(nt), 3)
+    key = edges[:, 0] * (int(tris.max()) + 1) + edges[:, 1]
+    order = np.argsort(key, kind="stable")
+    same = key[order][1:] == key[order][:-1]
+    a, b = owner[order][:-1][same], owner[order][1:][same]
+    adj = coo_matrix((np.ones(2 * len(a)), (np.concatenate([a, b]), np.concatenate([b, a]))), shape=(nt, nt)).tocsr()
+    perm = reverse_cuthill_mckee(adj, symmetric_mode=True)
+    mesh.triangles = tris[perm]
+    mesh.tri_material = mesh.tri_material[perm]
 
 
 # --- structured grid ---------------------------------------------------------------------------------

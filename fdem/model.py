@@ -49,8 +49,6 @@ class Model:
     joint_preset: np.ndarray = None    # (nj,) bool: starts broken
     joint_material: np.ndarray = None  # (nj,) material index (of triangle A)
     joint_length0: np.ndarray = None   # (nj,) m
-    node_joint_ptr: np.ndarray = None  # (nn+1,) CSR over joint slots j*4+s touching each node
-    node_joint_slot: np.ndarray = None  # (4 nj,) flat slot indices
     edge_joint: np.ndarray = None      # (ne,) joint index on each edge, -1 for none
     # model.continuous: triangles share the nodes of their vertices (plain CST finite elements, no joints)
     continuous: bool = False
@@ -132,6 +130,9 @@ def build_model(mesh: Mesh, scene) -> Model:
         return model
 
     je = np.flatnonzero(edge_internal)
+    # joints in the order of their triangles (which the mesh numbers by locality), so the joint sweep reads the
+    # nodes nearly in sequence
+    je = je[np.argsort(np.minimum(edge_tris[je, 0], edge_tris[je, 1]), kind="stable")]
     A, B = edge_tris[je, 0], edge_tris[je, 1]
     kA, kB = edge_k[je, 0], edge_k[je, 1]
     n0, n1 = tri_nodes[A, kA], tri_nodes[A, (kA + 1) % 3]
@@ -147,16 +148,12 @@ def build_model(mesh: Mesh, scene) -> Model:
     joint_breakable = breakable_mat[mesh.tri_material[A]] & breakable_mat[mesh.tri_material[B]]
     edge_joint = -np.ones(ne, dtype=np.int64)
     edge_joint[je] = np.arange(len(je))
-    slots = np.arange(4 * len(je), dtype=np.int64)
-    ptr, order = csr_from_pairs(joint_nodes.ravel(), 3 * nt)
     model.joint_edge = je
     model.joint_nodes = joint_nodes
     model.joint_breakable = joint_breakable
     model.joint_preset = edge_preset[je].copy()
     model.joint_material = mesh.tri_material[A].copy()
     model.joint_length0 = np.linalg.norm(node_x0[n1] - node_x0[n0], axis=1)
-    model.node_joint_ptr = ptr
-    model.node_joint_slot = slots[order]
     model.edge_joint = edge_joint
     return model
 

@@ -42,6 +42,7 @@ class Simulation:
             self.node_x = m.node_x0.copy()
             self.node_v = np.zeros_like(self.node_x)
             self.node_f = np.zeros_like(self.node_x)
+            self._no_joint_force = np.zeros((0, 1, 2))
             self.node_fext = np.zeros_like(self.node_x)
             self.node_fixed = np.zeros(self.node_x.shape, dtype=np.bool_)
             self.node_vfix = np.zeros_like(self.node_x)
@@ -64,7 +65,13 @@ class Simulation:
                     cls = Contact
                 self._effects[name] = cls(self)
         self.vmax = float(self._effects["elasticity"].p_wave.max()) if self.solid else math.inf
+        # the FDEM triangle kernel sets node_f (each node is one triangle's), so only shared-node meshes clear it;
+        # node_fext is cleared only where an effect writes it
+        self._clear_node_f = m.continuous or "elasticity" not in self._effects
+        self._fext_written = "gravity" in self._effects or "coupling" in self._effects or \
+            ("loads" in self._effects and self._effects["loads"].writes_fext)
         self.quasi_static = scene["time"]["mode"] == "quasi_static"
+        self.kernel_seconds = None   # a dict to have step() add up the seconds of its parts (fdem bench)
         if self.quasi_static:
             self._scale_masses()
         self.dt_stable, self.dt_reason, self.dt_candidates = self._stable_dt()
@@ -200,41 +207,66 @@ class Simulation:
     # -- one step (Fig. 8) ---------------------------------------------------------------------------------
     def step(self):
         dt = self.dt
+        clock = self.kernel_seconds is not None     # fdem bench: seconds per part of the step
         if self.solid:
-            self.node_f[:] = 0.0
-            self.node_fext[:] = 0.0
+            t0 = time.perf_counter() if clock else 0.0
+            if self._clear_node_f:
+                self.node_f[:] = 0.0
+            if self._fext_written:
+                self.node_fext[:] = 0.0
             for name in ("elasticity", "cohesion", "gravity", "loads"):
                 if name in self._effects:
                     self._effects[name].solid_forces(self)
+                    if clock and name in ("elasticity", "cohesion"):
+                        t0 = self._clock(name, t0)
             if "fluid_flow" in self._effects:
                 self._effects["fluid_flow"].fluid_advance(self, dt)
             if "coupling" in self._effects:
                 self._effects["coupling"].coupling_forces(self)
+            if clock:
+                t0 = self._clock("fluid_and_loads", t0)
             if "contact" in self._effects:
                 self._effects["contact"].solid_forces(self)
-            self.node_f += self.node_fext
-            work, damped = integrate.central_difference(self.node_x, self.node_v, self.node_f, self.node_fext,
-                                                        self.model.node_mass, self.node_fixed, self.node_vfix, dt,
-                                                        self.damping_c)
+                if clock:
+                    t0 = self._clock("contact", t0)
+            joint_force = self._effects["cohesion"].node_force if "cohesion" in self._effects else self._no_joint_force
+            work, damped, speed2 = integrate.central_difference(self.node_x, self.node_v, self.node_f, joint_force,
+                                                                self.node_fext, self.model.node_mass, self.node_fixed,
+                                                                self.node_vfix, dt, self.damping_c)
             self.work_external += work
             if "damping" in self._effects:
                 self._effects["damping"].after_step(self, damped)
+            if clock:
+                t0 = self._clock("node_update", t0)
             if "contact" in self._effects:
                 self._effects["contact"].after_step(self)
+                if clock:
+                    t0 = self._clock("contact", t0)
             if self.quasi_static and self.step_count % 10 == 0:
                 self._adapt_damping()
-            bad = integrate.find_bad_node(self.node_x, self.node_v, self.vmax)
-            if bad >= 0:
-                self._solid_diagnostic(bad)
+            if not (speed2 <= self.vmax * self.vmax and math.isfinite(work)):
+                bad = integrate.find_bad_node(self.node_x, self.node_v, self.vmax)
+                if bad < 0 and not math.isfinite(work):    # a held node's reaction: its force is not finite
+                    bad = int(np.argmin(np.isfinite(self.node_f).all(axis=1)))
+                if bad >= 0:
+                    self._solid_diagnostic(bad)
+            if clock:
+                self._clock("node_update", t0)       # the guard and the quasi-static damping
         else:
             self._effects["fluid_flow"].fluid_advance(self, dt)
         self.step_count += 1
         self.time += dt
 
+    def _clock(self, part, t0):
+        t1 = time.perf_counter()
+        self.kernel_seconds[part] = self.kernel_seconds.get(part, 0.0) + t1 - t0
+        return t1
+
     def _solid_diagnostic(self, n):
         x, v = self.node_x[n], self.node_v[n]
         tri = n // 3
         what = "non-finite position or velocity" if not (np.isfinite(x).all() and np.isfinite(v).all()) else \
+            "a non-finite force at a held component" if not np.isfinite(self.node_f[n]).all() else \
             f"speed {np.hypot(*v):.4g} m/s above the P-wave speed {self.vmax:.4g} m/s"
         causes = []
         if self.dt > self.dt_stable:

@@ -98,19 +98,20 @@ def _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tr
 @njit(parallel=True, cache=True)
 def triangle_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_area0, tri_lam, tri_mu, tri_visc, tri_sigma0,
                     node_f, tri_stress, tri_visc_power):
-    """Add elastic + viscous nodal forces (nn,2) N/m; write Cauchy stress (nt,3) [sxx, syy, sxy] Pa and the
-    power dissipated by the viscous stress (nt,) W/m (written only where tri_visc > 0). Each triangle owns its
-    three nodes (the FDEM mesh), so the scatter is race-free."""
+    """Set the elastic + viscous nodal forces node_f (nn,2) N/m (set, not added: each triangle owns its three
+    nodes in the FDEM mesh, so this also clears node_f for the step, and the scatter is race-free); write Cauchy
+    stress (nt,3) [sxx, syy, sxy] Pa and the power dissipated by the viscous stress (nt,) W/m (written only where
+    tri_visc > 0)."""
     for t in prange(tri_nodes.shape[0]):
         f1x, f1y, f2x, f2y = _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tri_mu,
                                                      tri_visc, tri_sigma0, tri_stress, tri_visc_power)
         i0, i1, i2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-        node_f[i1, 0] += f1x
-        node_f[i1, 1] += f1y
-        node_f[i2, 0] += f2x
-        node_f[i2, 1] += f2y
-        node_f[i0, 0] -= f1x + f2x
-        node_f[i0, 1] -= f1y + f2y
+        node_f[i1, 0] = f1x
+        node_f[i1, 1] = f1y
+        node_f[i2, 0] = f2x
+        node_f[i2, 1] = f2y
+        node_f[i0, 0] = -(f1x + f2x)
+        node_f[i0, 1] = -(f1y + f2y)
 
 
 @njit(parallel=True, cache=True)

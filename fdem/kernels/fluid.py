@@ -151,13 +151,18 @@ def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_a
 
 
 @njit(cache=True)
-def crack_pressure_forces(node_x, joint_nodes, crack_joint, crack_f0, crack_f1, crack_in_network, fluid_p, node_f):
-    """Fluid pressure on both faces of each in-network crack as consistent nodal forces (Eq. 11); serial."""
+def crack_pressure_forces(node_x, joint_nodes, crack_joint, crack_fluid_n0, crack_fluid_n1, crack_in_network, fluid_p,
+                          node_f):
+    """Fluid pressure on both faces of each in-network crack as consistent nodal forces (Eq. 11); serial.
+
+    crack_fluid_n0 / crack_fluid_n1 (nc,) are the fluid nodes at the vertices of the crack's joint nodes n0 and n1
+    (not the crack's own end order, which follows the edge's sorted vertices), so that a pressure varying along
+    the crack is laid on the face the right way round."""
     for c in range(crack_joint.shape[0]):
         j = crack_joint[c]
         if j < 0 or not crack_in_network[c]:
             continue
-        pa, pb = fluid_p[crack_f0[c]], fluid_p[crack_f1[c]]
+        pa, pb = fluid_p[crack_fluid_n0[c]], fluid_p[crack_fluid_n1[c]]
         if pa == 0.0 and pb == 0.0:
             continue
         n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]

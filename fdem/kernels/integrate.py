@@ -4,34 +4,54 @@ from numba import njit, prange
 
 
 @njit(parallel=True, cache=True)
-def central_difference(node_x, node_v, node_f, node_fext, node_mass, node_fixed, node_vfix, dt, damping_c):
+def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node_mass, node_fixed, node_vfix, dt,
+                       damping_c):
     """Advance v (to t+dt/2) and x (to t+dt), (nn,2); node_fixed (nn,2) holds v = node_vfix there; force -c m v.
 
-    node_f is the total force, node_fext its external part. Returns the work (J/m) done in this step by the
-    external forces and by the reactions at held components, f . (x_{n+1} - x_{n-1}) / 2, and the work
-    dissipated by the mass damping, c m v_mid^2 dt.
+    The total force is node_f (internal forces gathered so far) + the node's two joint slots node_joint_force
+    (nn,2,2) (an empty array where there are no joints) + node_fext (the external part); it is left in node_f.
+    Returns the work (J/m) done in this step by the external forces and by the reactions at held components,
+    f . (x_{n+1} - x_{n-1}) / 2, the work dissipated by the mass damping, c m v_mid^2 dt, and the sum over nodes
+    of the squared new speed (m2/s2): not finite if any velocity is not, and at least the largest squared speed,
+    so that the guard needs find_bad_node only when it exceeds the bound.
     """
     a = 0.5 * damping_c * dt
+    c_old = (1.0 - a) / (1.0 + a)
+    c_f = dt / (1.0 + a)
+    inv_dt = 1.0 / dt
     work = 0.0
     damped = 0.0
+    speed2 = 0.0
+    joints = node_joint_force.shape[0] > 0
     for i in prange(node_x.shape[0]):
         m = node_mass[i]
         inv_m = 1.0 / m
         w = 0.0
+        dmp = 0.0
+        s2 = 0.0
         for d in range(2):
+            fe = node_fext[i, d]
+            f = node_f[i, d] + fe
+            if joints:
+                f += node_joint_force[i, 0, d] + node_joint_force[i, 1, d]
+            node_f[i, d] = f
             v_old = node_v[i, d]
             if node_fixed[i, d]:
                 v_new = node_vfix[i, d]
-                reaction = m * (v_new - v_old) / dt - node_f[i, d]
-                w += 0.5 * dt * (node_fext[i, d] + reaction) * (v_old + v_new)
+                fe += m * (v_new - v_old) * inv_dt - f    # the reaction works too
             else:
-                v_new = ((1.0 - a) * v_old + dt * node_f[i, d] * inv_m) / (1.0 + a)
-                w += 0.5 * dt * node_fext[i, d] * (v_old + v_new)
-                damped += damping_c * m * dt * (0.5 * (v_old + v_new)) ** 2
+                v_new = c_old * v_old + c_f * f * inv_m
+            v_mid = 0.5 * (v_old + v_new)
+            w += fe * v_mid
+            if not node_fixed[i, d]:
+                dmp += v_mid * v_mid
             node_v[i, d] = v_new
             node_x[i, d] += dt * v_new
+            s2 += v_new * v_new
         work += w
-    return work, damped
+        damped += m * dmp
+        speed2 += s2
+    return dt * work, damping_c * dt * damped, speed2
 
 
 @njit(cache=True)

@@ -37,15 +37,92 @@ def softening_integral(n=200001):
     return float(np.trapz(z, D))
 
 
-@njit(parallel=True, cache=True)
-def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, joint_pf, joint_dopen, joint_dslip,
-                 joint_offset, joint_breakable, joint_broken, joint_damage, joint_state, joint_work, joint_soft_work,
-                 joint_newly_broken, joint_force):
-    """Per-joint slot forces (nj,4,2) N/m; updates damage (nj,2), state (nj,2,4)=[o,s,sig,tau], work (nj,) J/m
-    and the work done on the softening branch (nj,) J/m (the energy dissipated in fracture). joint_offset (nj,2) m
-    (or an empty array for none) is added to the measured opening and slip: the penalty displacement that carries
-    the in-situ traction, so that a pre-stressed model starts in equilibrium and its strength applies to the total
-    traction.
+# Columns of the per-material law table that joint_forces reads (material_law builds it).
+# Which of its node's two joint slots each of a joint's nodes (n0, n1, m0, m1) writes: see joint_forces.
+SLOT_OF = (0, 1, 1, 0)
+LAW_PF, LAW_INV_PF, LAW_FT, LAW_HALF_INV_FT, LAW_C, LAW_HALF_INV_C, LAW_TANPHI, LAW_INV_DOPEN, LAW_INV_DSLIP = range(9)
+
+
+def material_law(pf, ft, c, tanphi, GI, GII):
+    """Per-material law table (nm, 9) for joint_forces from arrays (nm,) of pf Pa, ft Pa, c Pa, tan(phi), GI J/m2
+    and GII J/m2: [pf, 1/pf, ft, 1/(2 ft), c, 1/(2 c), tan phi, 1/dopen, 1/dslip] with the residual opening
+    dopen = GI / (ft int z) and slip dslip = GII / (c int z) (the energy of the softening branch, docs/physics.md).
+    The reciprocals are kept so that the kernel divides twice per joint instead of some fifteen times."""
+    pf, ft, c, tanphi, GI, GII = (np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (pf, ft, c, tanphi, GI, GII))
+    zint = softening_integral()
+    with np.errstate(divide="ignore"):
+        return np.column_stack([pf, 1.0 / pf, ft, 0.5 / ft, c, 0.5 / c, tanphi, zint * ft / GI, zint * c / GII])
+
+
+@njit(inline="always")
+def _peak_slip(o, k_n, c, tanphi, h_inv_pf, sp_t, inv_sp_t):
+    """(shear strength fs Pa, peak slip sp m, 1/sp) at opening o: compression (o < 0) raises the strength."""
+    if o < 0.0:
+        fs = c - k_n * o * tanphi
+        return fs, 2.0 * fs * h_inv_pf, 0.5 * k_n / fs
+    return c, sp_t, inv_sp_t
+
+
+@njit(inline="always")
+def _traction(o, sl, D, breakable, k_n, ft, c, tanphi, h_inv_pf, inv_op, sp_t, inv_sp_t):
+    """(sigma, tau) Pa at opening o and slip sl (m) with damage D: the linear penalty law of unbreakable joints and
+    of compression, else Munjiza's pre-peak curves f (2x - x^2) scaled by the softening multiplier z(D)."""
+    if not breakable:
+        return k_n * o, k_n * sl
+    z = softening_z(D) if D > 0.0 else 1.0
+    if o < 0.0:
+        sig = k_n * o
+    else:
+        x = o * inv_op
+        sig = ft * (2.0 * x - x * x) * z if x < 1.0 else ft * z
+    fs, sp, inv_sp = _peak_slip(o, k_n, c, tanphi, h_inv_pf, sp_t, inv_sp_t)
+    y = abs(sl) * inv_sp
+    tau = fs * (2.0 * y - y * y) * z if y < 1.0 else fs * z
+    return sig, (-tau if sl < 0.0 else tau)
+
+
+@njit(inline="always")
+def _joint_end(dx, dy, tx, ty, inv_L, L, o_off, s_off, D_old, o_old, s_old, breakable, k_n, ft, c, tanphi, h_inv_pf,
+               op, inv_op, sp_t, inv_sp_t, inv_dopen, inv_dslip):
+    """One end of a joint: (opening m, slip m, damage, sigma Pa, tau Pa, work of the step J/m) from the relative
+    position (dx, dy) m of B's node to A's, the chord (tx, ty) of length L, and the end's state at the start."""
+    o = (dx * ty - dy * tx) * inv_L + o_off
+    sl = (dx * tx + dy * ty) * inv_L + s_off
+    D = D_old
+    if breakable:
+        # damage grows with the distance past both peaks; compression does not damage
+        fs, sp, inv_sp = _peak_slip(o, k_n, c, tanphi, h_inv_pf, sp_t, inv_sp_t)
+        do = o - op
+        ds = abs(sl) - sp
+        if do > 0.0 or ds > 0.0:
+            ro = do * inv_dopen if do > 0.0 else 0.0
+            rs = ds * inv_dslip if ds > 0.0 else 0.0
+            d = math.sqrt(ro * ro + rs * rs)
+            if d > D:
+                D = d if d < 1.0 else 1.0
+    sig, tau = _traction(o, sl, D, breakable, k_n, ft, c, tanphi, h_inv_pf, inv_op, sp_t, inv_sp_t)
+    sig_old, tau_old = _traction(o_old, s_old, D_old, breakable, k_n, ft, c, tanphi, h_inv_pf, inv_op, sp_t, inv_sp_t)
+    dw = 0.25 * L * ((sig + sig_old) * (o - o_old) + (tau + tau_old) * (sl - s_old))
+    return o, sl, D, sig, tau, dw
+
+
+@njit(parallel=True, cache=True, fastmath={"contract", "arcp"})
+def joint_forces(node_x, joint_nodes, joint_h, joint_material, material_law, joint_offset, joint_breakable, joint_broken,
+                 joint_damage, joint_state, joint_work, joint_soft_work, joint_newly_broken, node_joint_force):
+    """Joint forces written to each node's own two joint slots, node_joint_force (nn, 2, 2) N/m: slot 0 for the
+    joint on the triangle edge that starts at the node (counter-clockwise), slot 1 for the edge that ends there.
+    n0 and m1 start their edge, n1 and m0 end it (SLOT_OF), so no two joints write the same slot: race-free
+    without a gather. Updates damage (nj,2), state (nj,2,2) = [opening, slip] m of each end, work (nj,) J/m and
+    the work done on the softening branch (nj,) J/m (the energy dissipated in fracture). material_law (nm, 9) is
+    the table of material_law() indexed by joint_material (nj,); joint_h (nj,) m the joint's initial length.
+    joint_offset (nj,2) m (or an empty array for none) is added to the measured opening and slip: the penalty
+    displacement that carries the in-situ traction, so that a pre-stressed model starts in equilibrium and its
+    strength applies to the total traction. Broken joints write zeros.
+
+    The work is trapezoidal in the increments of opening and slip; the tractions at the start of the step are
+    those of the law at the stored opening and slip with the damage of the start of the step, computed again
+    rather than stored (a quarter less memory traffic per joint; the same values). fastmath allows only fused
+    multiply-adds and reciprocals: no assumption that values are finite.
 
     Returns the number of joints that broke in this call; those are flagged in joint_newly_broken.
     """
@@ -54,100 +131,79 @@ def joint_forces(node_x, joint_nodes, joint_h, joint_ft, joint_c, joint_tanphi, 
     has_offset = joint_offset.shape[0] > 0    # an empty array: no in-situ stress, and no loads spent on it
     for j in prange(nj):
         joint_newly_broken[j] = False
-        for s in range(4):
-            joint_force[j, s, 0] = 0.0
-            joint_force[j, s, 1] = 0.0
         if joint_broken[j]:
+            for q in range(4):
+                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 0] = 0.0
+                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 1] = 0.0
             continue
         n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+        # chord of the joint's mid-line: length L times the unit tangent t; L n = (ty, -tx)
         tx = 0.5 * (node_x[n1, 0] + node_x[m1, 0] - node_x[n0, 0] - node_x[m0, 0])
         ty = 0.5 * (node_x[n1, 1] + node_x[m1, 1] - node_x[n0, 1] - node_x[m0, 1])
         L = math.sqrt(tx * tx + ty * ty)
-        tx /= L
-        ty /= L
-        nx, ny = ty, -tx
+        inv_L = 1.0 / L
+        law = joint_material[j]
         h = joint_h[j]
-        ft, pf = joint_ft[j], joint_pf[j]
-        op = 2.0 * ft * h / pf
-        for k in range(2):
-            na = n0 if k == 0 else n1
-            mb = m0 if k == 0 else m1
-            dx = node_x[mb, 0] - node_x[na, 0]
-            dy = node_x[mb, 1] - node_x[na, 1]
-            o = dx * nx + dy * ny
-            sl = dx * tx + dy * ty
-            if has_offset:
-                o += joint_offset[j, 0]
-                sl += joint_offset[j, 1]
-            if not joint_breakable[j]:
-                sig = pf * o / h
-                tau = pf * sl / h
-            else:
-                # normal stress first: compression does not damage and feeds the shear strength
-                if o < 0.0:
-                    sig_c = pf * o / h
-                else:
-                    sig_c = 0.0
-                fs = joint_c[j] - sig_c * joint_tanphi[j]
-                sp = 2.0 * fs * h / pf
-                do = o - op
-                if do < 0.0:
-                    do = 0.0
-                ds = abs(sl) - sp
-                if ds < 0.0:
-                    ds = 0.0
-                d = math.sqrt((do / joint_dopen[j]) ** 2 + (ds / joint_dslip[j]) ** 2)
-                D = joint_damage[j, k]
-                if d > D:
-                    D = d
-                if D > 1.0:
-                    D = 1.0
-                joint_damage[j, k] = D
-                z = softening_z(D)
-                if o < 0.0:
-                    sig = sig_c
-                else:
-                    x = o / op
-                    if x < 1.0:
-                        sig = ft * (2.0 * x - x * x) * z
-                    else:
-                        sig = ft * z
-                y = abs(sl) / sp
-                if y < 1.0:
-                    tau = fs * (2.0 * y - y * y) * z
-                else:
-                    tau = fs * z
-                if sl < 0.0:
-                    tau = -tau
-            # work done on the joint (trapezoidal in the increments): J/m
-            o_old, s_old = joint_state[j, k, 0], joint_state[j, k, 1]
-            sig_old, tau_old = joint_state[j, k, 2], joint_state[j, k, 3]
-            dw = 0.5 * L * 0.5 * ((sig + sig_old) * (o - o_old) + (tau + tau_old) * (sl - s_old))
-            joint_work[j] += dw
-            if joint_damage[j, k] > 0.0:
-                joint_soft_work[j] += dw
-            joint_state[j, k, 0] = o
-            joint_state[j, k, 1] = sl
-            joint_state[j, k, 2] = sig
-            joint_state[j, k, 3] = tau
-            # traction on B is -(sig n + tau t); on A the opposite; end-point quadrature weight L/2
-            fx = 0.5 * L * (sig * nx + tau * tx)
-            fy = 0.5 * L * (sig * ny + tau * ty)
-            sa = 0 if k == 0 else 1
-            sb = 2 if k == 0 else 3
-            joint_force[j, sa, 0] = fx
-            joint_force[j, sa, 1] = fy
-            joint_force[j, sb, 0] = -fx
-            joint_force[j, sb, 1] = -fy
-        if joint_breakable[j] and joint_damage[j, 0] >= 1.0 and joint_damage[j, 1] >= 1.0:
+        k_n = material_law[law, LAW_PF] / h         # penalty stiffness per unit area, Pa/m
+        breakable = joint_breakable[j]
+        ft = c = h_inv_pf = op = inv_op = sp_t = inv_sp_t = tanphi = inv_dopen = inv_dslip = 0.0
+        if breakable:
+            ft = material_law[law, LAW_FT]
+            c = material_law[law, LAW_C]
+            h_inv_pf = h * material_law[law, LAW_INV_PF]
+            op = 2.0 * ft * h_inv_pf                # peak opening, m
+            inv_op = k_n * material_law[law, LAW_HALF_INV_FT]
+            sp_t = 2.0 * c * h_inv_pf               # peak slip without compression, m
+            inv_sp_t = k_n * material_law[law, LAW_HALF_INV_C]
+            tanphi = material_law[law, LAW_TANPHI]
+            inv_dopen = material_law[law, LAW_INV_DOPEN]
+            inv_dslip = material_law[law, LAW_INV_DSLIP]
+        # every load first, every store last: the arrays may alias as far as the compiler knows, so a store in
+        # between would force it to load again what it already holds
+        x_n0, y_n0, x_n1, y_n1 = node_x[n0, 0], node_x[n0, 1], node_x[n1, 0], node_x[n1, 1]
+        x_m0, y_m0, x_m1, y_m1 = node_x[m0, 0], node_x[m0, 1], node_x[m1, 0], node_x[m1, 1]
+        o_off = s_off = 0.0
+        if has_offset:
+            o_off, s_off = joint_offset[j, 0], joint_offset[j, 1]
+        D0_old, D1_old = joint_damage[j, 0], joint_damage[j, 1]
+        o0_old, s0_old, o1_old, s1_old = joint_state[j, 0, 0], joint_state[j, 0, 1], joint_state[j, 1, 0], joint_state[j, 1, 1]
+        o0, s0, D0, sig0, tau0, dw0 = _joint_end(x_m0 - x_n0, y_m0 - y_n0, tx, ty, inv_L, L, o_off, s_off, D0_old,
+                                                 o0_old, s0_old, breakable, k_n, ft, c, tanphi, h_inv_pf, op, inv_op,
+                                                 sp_t, inv_sp_t, inv_dopen, inv_dslip)
+        o1, s1, D1, sig1, tau1, dw1 = _joint_end(x_m1 - x_n1, y_m1 - y_n1, tx, ty, inv_L, L, o_off, s_off, D1_old,
+                                                 o1_old, s1_old, breakable, k_n, ft, c, tanphi, h_inv_pf, op, inv_op,
+                                                 sp_t, inv_sp_t, inv_dopen, inv_dslip)
+        joint_work[j] += dw0 + dw1
+        soft = (dw0 if D0 > 0.0 else 0.0) + (dw1 if D1 > 0.0 else 0.0)
+        if soft != 0.0:
+            joint_soft_work[j] += soft
+        if D0 != D0_old:
+            joint_damage[j, 0] = D0
+        if D1 != D1_old:
+            joint_damage[j, 1] = D1
+        joint_state[j, 0, 0] = o0
+        joint_state[j, 0, 1] = s0
+        joint_state[j, 1, 0] = o1
+        joint_state[j, 1, 1] = s1
+        # traction on B is -(sig n + tau t); on A the opposite; end-point quadrature weight L/2. n0 starts A's
+        # edge (slot 0) and m0 ends B's (slot 1); n1 ends A's edge and m1 starts B's
+        fx0, fy0 = 0.5 * (sig0 * ty + tau0 * tx), 0.5 * (tau0 * ty - sig0 * tx)
+        fx1, fy1 = 0.5 * (sig1 * ty + tau1 * tx), 0.5 * (tau1 * ty - sig1 * tx)
+        node_joint_force[n0, 0, 0] = fx0
+        node_joint_force[n0, 0, 1] = fy0
+        node_joint_force[m0, 1, 0] = -fx0
+        node_joint_force[m0, 1, 1] = -fy0
+        node_joint_force[n1, 1, 0] = fx1
+        node_joint_force[n1, 1, 1] = fy1
+        node_joint_force[m1, 0, 0] = -fx1
+        node_joint_force[m1, 0, 1] = -fy1
+        if breakable and D0 >= 1.0 and D1 >= 1.0:
             joint_broken[j] = True
             joint_newly_broken[j] = True
-            for s in range(4):
-                joint_force[j, s, 0] = 0.0
-                joint_force[j, s, 1] = 0.0
-    for j in range(nj):
-        if joint_newly_broken[j]:
             nbroke += 1
+            for q in range(4):
+                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 0] = 0.0
+                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 1] = 0.0
     return nbroke
 
 

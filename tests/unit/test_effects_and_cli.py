@@ -27,7 +27,7 @@ def test_rigid_seepage_scene_runs_no_solid_kernel_and_allocates_no_joints(name, 
         monkeypatch.setattr(mod, fn, forbidden)
     sim = fdem.Simulation(load_scene(os.path.join(EX, name)))
     assert list(sim._effects) == ["fluid_flow"]
-    assert sim.model.joint_nodes is None and sim.model.node_joint_ptr is None
+    assert sim.model.joint_nodes is None and not sim.has("cohesion")
     assert not hasattr(sim, "node_x") and not hasattr(sim, "node_v")
     sim.run(steps=5)
 

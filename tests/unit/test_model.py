@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from fdem.kernels.joints import gather_slots
+from fdem.kernels.joints import SLOT_OF, gather_slots
 from fdem.mesh import build_mesh, signed_areas
-from fdem.model import build_model
+from fdem.model import build_model, csr_from_pairs
 from tests.conftest import scene_from_text
 
 SCENE = """
@@ -93,14 +93,40 @@ def test_csr_gather_reproduces_scatter_exactly(built):
     slot_force = rng.standard_normal((4 * model.n_joints, 2))
     scatter = np.zeros((model.n_nodes, 2))
     np.add.at(scatter, model.joint_nodes.ravel(), slot_force)
+    ptr, order = csr_from_pairs(model.joint_nodes.ravel(), model.n_nodes)
     gathered = np.zeros((model.n_nodes, 2))
-    gather_slots(model.node_joint_ptr, model.node_joint_slot, slot_force, gathered)
+    gather_slots(ptr, order, slot_force, gathered)
     # same terms, summed in the same (slot) order: equal to the last bit
     assert np.allclose(gathered, scatter, rtol=0, atol=1e-13)
     order_scatter = np.zeros((model.n_nodes, 2))
-    for s in model.node_joint_slot:
+    for s in order:
         order_scatter[model.joint_nodes.ravel()[s]] += slot_force[s]
     assert np.array_equal(gathered, order_scatter)
+
+
+def test_each_joint_node_writes_its_own_slot(built):
+    """joint_forces writes node n's slot SLOT_OF[q] for joint node q without a gather: race-free only if no two
+    joints share a (node, slot), here on a mesh with two materials, a hole and a pre-set crack."""
+    _, _, model = built
+    pairs = np.column_stack([model.joint_nodes.ravel(), np.tile(SLOT_OF, model.n_joints)])
+    assert len(np.unique(pairs, axis=0)) == len(pairs)
+    # and the slot is the geometric one: 0 where the node starts its triangle's edge (counter-clockwise)
+    corner = model.joint_nodes % 3
+    nxt = (corner + 1) % 3
+    tri = model.joint_nodes // 3
+    starts_A = model.joint_nodes[:, 1] == 3 * tri[:, 0] + nxt[:, 0]
+    starts_B = model.joint_nodes[:, 2] == 3 * tri[:, 3] + nxt[:, 3]
+    assert starts_A.all() and starts_B.all()
+
+
+def test_triangles_and_joints_are_numbered_by_locality(built):
+    """The mesh numbers its triangles by reverse Cuthill-McKee and the model its joints by triangle, so that the
+    two triangles of a joint, and consecutive joints, are close in memory (the kernels' cache behaviour)."""
+    _, _, model = built
+    A, B = model.joint_nodes[:, 0] // 3, model.joint_nodes[:, 2] // 3
+    lo = np.minimum(A, B)
+    assert np.all(np.diff(lo) >= 0)
+    assert np.median(np.abs(A - B)) < 0.1 * model.n_triangles
 
 
 def test_named_edges_found(built):

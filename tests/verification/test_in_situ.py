@@ -4,8 +4,9 @@ import pytest
 
 import fdem
 from fdem.errors import SceneError
-from fdem.kernels import joints
+from fdem.effects import SOFTENING_INTEGRAL
 from tests.conftest import scene_from_text
+from verification.cases.joint_energy import OneJoint
 
 BLOCK = """
 [geometry]
@@ -63,23 +64,16 @@ def test_joint_under_in_situ_compression_opens_only_past_ft_in_total():
     """A joint whose offset carries sigma_n0 = -2 ft: pulling it apart first unloads the compression, and damage
     starts only where the total traction reaches ft: at the peak opening of the law less the offset."""
     L, ft, pf = 0.1, 1e6, 1e10
-    h = np.array([L])
-    x = np.array([[0.0, 0.0], [L, 0.0], [0.0, 0.0], [L, 0.0]])
-    jn = np.array([[0, 1, 2, 3]], dtype=np.int64)
     sig_n0 = -2.0 * ft
-    offset = np.array([[sig_n0 * L / pf, 0.0]])
+    offset = [sig_n0 * L / pf, 0.0]
     op = 2.0 * ft * L / pf
-    state = np.zeros((1, 2, 4))
-    damage = np.zeros((1, 2))
-    args = (h, np.array([ft]), np.array([2e6]), np.array([0.0]), np.array([pf]), np.array([1e-4]), np.array([1.0]),
-            offset, np.array([True]), np.zeros(1, dtype=np.bool_), damage, state, np.zeros(1), np.zeros(1),
-            np.zeros(1, dtype=np.bool_), np.zeros((1, 4, 2)))
-    joints.joint_forces(x, jn, *args)                      # at rest: the joint carries sigma_n0
-    assert abs(state[0, 0, 2] - sig_n0) < 1e-9 * ft
+    joint = OneJoint(L, ft, 2e6, pf, GI=1e-4 * SOFTENING_INTEGRAL * ft, GII=SOFTENING_INTEGRAL * 2e6, offset=offset)
+    joint.step()                                           # at rest: the joint carries sigma_n0
+    assert abs(joint.tractions()[0, 0] - sig_n0) < 1e-9 * ft
     # the normal of triangle A points to -y here (t = +x, n = (t_y, -t_x)): opening moves B along -y
-    x[2:, 1] = -(op - offset[0, 0]) * 0.999
-    joints.joint_forces(x, jn, *args)
-    assert damage.max() == 0.0
-    x[2:, 1] = -(op - offset[0, 0]) - 0.01 * 1e-4
-    joints.joint_forces(x, jn, *args)
-    assert damage.max() > 0.0
+    joint.x[2:, 1] = -(op - offset[0]) * 0.999
+    joint.step()
+    assert joint.damage.max() == 0.0
+    joint.x[2:, 1] = -(op - offset[0]) - 0.01 * 1e-4
+    joint.step()
+    assert joint.damage.max() > 0.0

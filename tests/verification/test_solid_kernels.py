@@ -6,7 +6,7 @@ import pytest
 
 from fdem.effects import SOFTENING_INTEGRAL
 from fdem.kernels import elastic, joints
-from verification.cases.joint_energy import drive_joint
+from verification.cases.joint_energy import OneJoint, drive_joint
 
 
 def small_mesh():
@@ -106,11 +106,6 @@ def test_rigid_rotation_by_90_degrees_gives_no_stress():
     assert np.abs(f).max() / 30e9 < 1e-9
 
 
-def _one_joint(L=0.1):
-    x = np.array([[0.0, 0.0], [L, 0.0], [0.0, 0.0], [L, 0.0]])
-    return x, np.array([[0, 1, 2, 3]], dtype=np.int64)
-
-
 _drive_joint = drive_joint   # the verification case's driver (verification/cases/joint_energy.py)
 
 
@@ -133,25 +128,16 @@ def test_single_joint_sheared_dissipates_GII_L():
 
 def test_joint_damage_is_irreversible():
     """Unloading after partial softening keeps the damage: reloading follows the weakened curve."""
-    x, jn = _one_joint()
-    h = np.array([0.1])
     ft, pf = 1e6, 1e10
-    kw = dict()
-    damage = np.zeros((1, 2))
-    state = np.zeros((1, 2, 4))
-    work, soft = np.zeros(1), np.zeros(1)
-    broken, newly = np.zeros(1, dtype=np.bool_), np.zeros(1, dtype=np.bool_)
-    force = np.zeros((1, 4, 2))
     op = 2 * ft * 0.1 / pf
     dopen = 10.0 / (SOFTENING_INTEGRAL * ft)
-    args = (h, np.array([ft]), np.array([2e6]), np.array([0.0]), np.array([pf]), np.array([dopen]), np.array([1.0]),
-            np.zeros((1, 2)), np.array([True]), broken, damage, state, work, soft, newly, force)
-    x[2:, 1] = -(op + 0.3 * dopen)
-    joints.joint_forces(x, jn, *args)
-    d1 = damage.copy()
+    joint = OneJoint(0.1, ft, 2e6, pf, GI=10.0, GII=SOFTENING_INTEGRAL * 2e6)
+    joint.x[2:, 1] = -(op + 0.3 * dopen)
+    joint.step()
+    d1 = joint.damage.copy()
     assert 0.25 < d1[0, 0] < 0.35
-    x[2:, 1] = -0.5 * op
-    joints.joint_forces(x, jn, *args)
-    assert np.array_equal(damage, d1)
-    sig = -force[0, 2, 1] / 0.05
+    joint.x[2:, 1] = -0.5 * op
+    joint.step()
+    assert np.array_equal(joint.damage, d1)
+    sig = joint.tractions()[0, 0]
     assert sig < ft * (2 * 0.5 - 0.25) * 0.999   # below the undamaged curve at the same opening

@@ -25,34 +25,55 @@ def tasks(quick):
     return out
 
 
+class OneJoint:
+    """The arrays of `joints.joint_forces` for one joint of length L whose four nodes are apart: A's n0, n1 are
+    nodes 0, 1 and B's m0, m1 nodes 2, 3 (B's nodes start at A's positions, t = +x, n = -y)."""
+
+    def __init__(self, L=L_JOINT, ft=1e6, c=2e6, pf=1e10, GI=10.0, GII=40.0, tanphi=0.0, offset=None):
+        from fdem.kernels import joints
+        self.kernel = joints.joint_forces
+        self.x = np.array([[0.0, 0.0], [L, 0.0], [0.0, 0.0], [L, 0.0]])
+        self.nodes = np.array([[0, 1, 2, 3]], dtype=np.int32)
+        self.h = np.array([L])
+        self.law = joints.material_law(pf, ft, c, tanphi, GI, GII)
+        self.offset = np.zeros((0, 2)) if offset is None else np.asarray(offset, float).reshape(1, 2)
+        start = np.zeros((1, 2)) if offset is None else self.offset
+        self.state = np.repeat(start[:, None, :], 2, axis=1)       # (1, 2, 2): opening and slip of each end
+        self.damage = np.zeros((1, 2))
+        self.work, self.soft = np.zeros(1), np.zeros(1)
+        self.broken, self.newly = np.zeros(1, dtype=np.bool_), np.zeros(1, dtype=np.bool_)
+        self.node_force = np.zeros((4, 2, 2))
+
+    def step(self):
+        """One call of the kernel at the current positions self.x; returns the forces on the nodes (4, 2) N/m."""
+        self.kernel(self.x, self.nodes, self.h, np.zeros(1, dtype=np.int32), self.law, self.offset,
+                    np.array([True]), self.broken, self.damage, self.state, self.work, self.soft, self.newly,
+                    self.node_force)
+        return self.node_force.sum(axis=1)
+
+    def tractions(self):
+        """(sigma, tau) Pa at each end, (2, 2), from the forces on B's nodes (m0 is node 2, m1 node 3)."""
+        f = self.node_force.sum(axis=1)[2:] / (-0.5 * self.h[0])     # sig n + tau t, with n = -y, t = +x
+        return np.column_stack([-f[:, 1], f[:, 0]])
+
+
 def drive_joint(direction, total, steps, ft=1e6, c=2e6, pf=1e10, GI=10.0, GII=40.0, L=L_JOINT):
     """Move B's nodes along `direction` (opening along n = -y, slip along t = +x) in `steps` equal increments;
     returns (driver work J/m, softening work J/m, broken, joint state)."""
-    from fdem.effects import SOFTENING_INTEGRAL
-    from fdem.kernels import joints
-    x = np.array([[0.0, 0.0], [L, 0.0], [0.0, 0.0], [L, 0.0]])
-    jn = np.array([[0, 1, 2, 3]], dtype=np.int64)
-    h = np.array([L])
-    ftv, cv, pfv = np.array([ft]), np.array([c]), np.array([pf])
-    dopen, dslip = np.array([GI / (SOFTENING_INTEGRAL * ft)]), np.array([GII / (SOFTENING_INTEGRAL * c)])
-    damage, state = np.zeros((1, 2)), np.zeros((1, 2, 4))
-    work, soft = np.zeros(1), np.zeros(1)
-    broken, newly = np.zeros(1, dtype=np.bool_), np.zeros(1, dtype=np.bool_)
-    force = np.zeros((1, 4, 2))
+    joint = OneJoint(L, ft, c, pf, GI, GII)
+    force = np.zeros((4, 2))
     W = 0.0
     d = np.asarray(direction, float)
     for _ in range(steps):
-        x_old = x.copy()
-        x[2:] += d * total / steps
-        f_prev = force.copy()
-        joints.joint_forces(x, jn, h, ftv, cv, np.array([0.0]), pfv, dopen, dslip, np.zeros((1, 2)), np.array([True]),
-                            broken, damage, state,
-                            work, soft, newly, force)
+        x_old = joint.x.copy()
+        joint.x[2:] += d * total / steps
+        f_prev = force
+        force = joint.step()
         # work done by the driver against the joint force on B (trapezoid in the force)
-        W -= 0.5 * ((force[0, 2:] + f_prev[0, 2:]) * (x[2:] - x_old[2:])).sum()
-        if broken[0]:
+        W -= 0.5 * ((force[2:] + f_prev[2:]) * (joint.x[2:] - x_old[2:])).sum()
+        if joint.broken[0]:
             break
-    return W, soft[0], bool(broken[0]), state
+    return W, joint.soft[0], bool(joint.broken[0]), joint.state
 
 
 def run(task):
