@@ -1,6 +1,6 @@
 """The Brazilian disc: indirect tensile strength 2P/(pi D t) from the peak load against the joints' ft.
 
-A disc of diameter D = 0.1 m (a 120-gon), loaded slowly between two rough platens: the nodes of a 10 deg
+A disc of diameter D = 0.1 m (a polygon of sides about the mesh size, a vertex at the top and the bottom), loaded slowly between two rough platens: the nodes of a 10 deg
 arc at the top move down at a constant speed and those of the bottom arc are held. The load P is the
 reaction of the top arc (per unit thickness, t = 1 m); the split runs through the centre.
 """
@@ -14,7 +14,10 @@ NAME = "brazilian_disc"
 TITLE = "Brazilian disc: indirect tensile strength against ft"
 ABOUT = ("D = 0.1 m, E = 30 GPa, nu = 0.25, ft = 5 MPa, c = 20 MPa, GI = 10 J/m^2, GII = 50 J/m^2, pf = pn = 10 E; "
          "the top 10 deg arc moves down at 0.02 m/s, which takes some 200 P-wave transits of the disc to reach the peak "
-         "(slow loading). The rim matters: on a 72-gon, whose 10 deg arc holds three vertices, the strength is 70% higher. `sigma_t` is 2 P_max / (pi D) over ft minus one.")
+         "(slow loading). The rim is a polygon of sides about the mesh size with a vertex under each platen, so it "
+         "refines with the mesh (the 10 deg arc holds 1, 3, 3 and 7 vertices at 5, 3.5, 2.5 and 1.3 mm), and the rim "
+         "matters (a 72-gon with three vertices in the arc gave a strength 70% higher). `sigma_t` is "
+         "2 P_max / (pi D) over ft minus one.")
 TOLERANCE = {"sigma_t": 0.15}
 REASON = {"sigma_t": "the issue's 15% with at least 20 elements across the radius (the target has about 38; at about 19 "
                      "it is +26%): the 2P/(pi D t) formula assumes a "
@@ -27,11 +30,18 @@ QUICK = False     # some 10 minutes at 20 elements across the radius: full repor
 
 
 def tasks(quick):
-    # the 120-gon rim (2.6 mm sides) sets the mesh for any mesh_size above 2.6 mm: 7, 5 and 3.5 mm all give the
-    # same mesh of about 19 elements across the radius (measured), 2.5 mm about 38; so only two distinct sizes
-    # (finer ones cost 15+ minutes here: docs/verification.md)
-    return [{"method": "fdem", "resolution": f"mesh_size = {h * 1e3:g} mm", "h": h, "target": h == 0.0025,
-             "cost": 100.0 * (0.0025 / h) ** 3} for h in (0.005, 0.0025)]
+    # the rim is a polygon of sides at most h, so the rim refines with the mesh (a fixed 120-gon, 2.6 mm sides,
+    # used to set the mesh for any mesh_size above 2.6 mm, and its sides were split in two at 2.5 mm: 7, 5 and
+    # 3.5 mm gave one mesh, "2.5 mm" was 1.3 mm at the rim); the target, 1.3 mm, has about 38 elements across the
+    # radius; finer ones cost 15+ minutes here (docs/verification.md)
+    return [{"method": "fdem", "resolution": f"mesh_size = {h * 1e3:g} mm", "h": h, "target": h == 0.0013,
+             "cost": 400.0 * (0.0013 / h) ** 3} for h in (0.005, 0.0035, 0.0025, 0.0013)]
+
+
+def rim_sides(h):
+    """Sides of the rim polygon for mesh size h: the even number whose sides are just below h (gmsh would split
+    a longer side, so the rim, not h, would set the mesh), so that a vertex sits under each platen."""
+    return max(2 * int(math.ceil(math.pi * D / h / 2.0)), 24)
 
 
 def elements_across_radius(sim):
@@ -44,7 +54,9 @@ def elements_across_radius(sim):
 def disc_scene(h, speed):
     from fdem.scene import parse_scene
     R = D / 2
-    rim = [[R * math.cos(2 * math.pi * i / 120), R * math.sin(2 * math.pi * i / 120)] for i in range(120)]
+    n = rim_sides(h)
+    rim = [[R * math.cos(math.pi / 2 + 2 * math.pi * i / n), R * math.sin(math.pi / 2 + 2 * math.pi * i / n)]
+           for i in range(n)]
     a = R * math.sin(math.radians(5.0)) + 1e-9
     return parse_scene({
         "geometry": {"mesh_size": h, "polygons": [{"name": "disc", "points": rim, "material": "rock"}]},
