@@ -133,6 +133,11 @@ def _one_way(node_x, tri_nodes, c, t, pn, out, oc, ot, summ, sign):
         if L == 0.0:
             continue
         nx, ny = ey / L, -ex / L   # outward normal of the contactor's CCW edge
+        # an edge wholly outside one of the target's edge lines is inside none of its sub-triangles
+        if (((X1 - X0) * (ay - Y0) - (Y1 - Y0) * (ax - X0) < 0.0 and (X1 - X0) * (by - Y0) - (Y1 - Y0) * (bx - X0) < 0.0)
+                or ((X2 - X1) * (ay - Y1) - (Y2 - Y1) * (ax - X1) < 0.0 and (X2 - X1) * (by - Y1) - (Y2 - Y1) * (bx - X1) < 0.0)
+                or ((X0 - X2) * (ay - Y2) - (Y0 - Y2) * (ax - X2) < 0.0 and (X0 - X2) * (by - Y2) - (Y0 - Y2) * (bx - X2) < 0.0)):
+            continue
         for k in range(3):
             # sub-triangle k: target edge P_k -> P_k+1 and the centroid
             if k == 0:
@@ -203,6 +208,25 @@ def _boxes_overlap(node_x, tri_nodes, c, t):
     return True
 
 
+@njit(cache=True, inline="always")
+def _separated(node_x, tri_nodes, c, t):
+    """Whether the line of some edge of c (counter-clockwise) has all of t's vertices on or beyond its outer side:
+    the closed triangles then meet at most on that line, where the target potential is zero, so the pair gives
+    no force. Touching neighbours across a broken joint or at a shared vertex are the common case."""
+    b0, b1, b2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+    for e in range(3):
+        a = tri_nodes[c, e]
+        b = tri_nodes[c, (e + 1) % 3]
+        ax, ay = node_x[a, 0], node_x[a, 1]
+        ex, ey = node_x[b, 0] - ax, node_x[b, 1] - ay
+        # left of a->b is inside c: a vertex q of t is outside or on the line when cross(e, q - a) <= 0
+        if (ex * (node_x[b0, 1] - ay) - ey * (node_x[b0, 0] - ax) <= 0.0
+                and ex * (node_x[b1, 1] - ay) - ey * (node_x[b1, 0] - ax) <= 0.0
+                and ex * (node_x[b2, 1] - ay) - ey * (node_x[b2, 0] - ax) <= 0.0):
+            return True
+    return False
+
+
 @njit(parallel=True, cache=True)
 def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force, pair_summary):
     """Normal slot forces (npairs, 6, 2) N/m: slots 0-2 the nodes of pairs[:,0], 3-5 those of pairs[:,1].
@@ -217,6 +241,8 @@ def pair_forces(node_x, tri_nodes, pairs, pair_pn, pair_force, pair_summary):
         c, t = pairs[p, 0], pairs[p, 1]
         if not _boxes_overlap(node_x, tri_nodes, c, t):
             continue        # a Verlet-list pair not touching now: exactly zero force, at the cost of a box test
+        if _separated(node_x, tri_nodes, c, t) or _separated(node_x, tri_nodes, t, c):
+            continue        # boxes overlap but an edge line separates them: zero force, 18 cross products
         _one_way(node_x, tri_nodes, c, t, pair_pn[p], pair_force[p], 0, 3, pair_summary[p], 1.0)
         _one_way(node_x, tri_nodes, t, c, pair_pn[p], pair_force[p], 3, 0, pair_summary[p], -1.0)
         if pair_summary[p, 2] > 0.0:

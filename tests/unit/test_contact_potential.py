@@ -1,0 +1,86 @@
+"""The pair force of the potential contact (Munjiza & Andrews 2000) against a direct quadrature of its integral.
+
+The target's potential is phi = 3 min(barycentric coordinates) inside it (1 at the centroid, 0 on the edges, linear
+on each edge-centroid sub-triangle) and 0 outside; the normal force magnitude of a pair is pn times the integral of
+the other triangle's phi along the edges of each. The kernel clips each edge against the sub-triangles and skips
+pairs and edges that cannot contribute (separating edge lines, edges outside an edge line); the quadrature does
+neither, so a skip that dropped a real contribution fails here.
+"""
+import numpy as np
+
+from fdem.kernels import contact as ck
+
+
+def _phi(tri, q):
+    """3 min(barycentric coordinates of q in tri), 0 outside."""
+    (x0, y0), (x1, y1), (x2, y2) = tri
+    area2 = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    l1 = ((x2 - x1) * (q[:, 1] - y1) - (y2 - y1) * (q[:, 0] - x1)) / area2
+    l2 = ((x0 - x2) * (q[:, 1] - y2) - (y0 - y2) * (q[:, 0] - x2)) / area2
+    lmin = np.minimum(np.minimum(l1, l2), 1.0 - l1 - l2)
+    return np.maximum(3.0 * lmin, 0.0)
+
+
+def _quadrature(c, t):
+    """Integral of phi_t along the edges of c, exact: phi is linear between the points where an edge crosses the
+    target's edge lines (phi = 0) or the lines from its vertices through its centroid (where the smallest
+    barycentric coordinate changes), so the trapezoid rule on those break points integrates it exactly."""
+    total = 0.0
+    g = t.mean(axis=0)
+    lines = [(t[k], t[(k + 1) % 3]) for k in range(3)] + [(t[k], g) for k in range(3)]
+    for e in range(3):
+        a, b = c[e], c[(e + 1) % 3]
+        d = b - a
+        s = [0.0, 1.0]
+        for p, q in lines:
+            n = np.array([q[1] - p[1], p[0] - q[0]])        # a normal of the line p-q
+            den = n @ d
+            if den != 0.0:
+                u = n @ (p - a) / den
+                if 0.0 < u < 1.0:
+                    s.append(u)
+        s = np.unique(s)
+        phi = _phi(t, a[None, :] + s[:, None] * d[None, :])
+        total += np.sum(0.5 * (phi[1:] + phi[:-1]) * np.diff(s)) * np.linalg.norm(d)
+    return total
+
+
+def _kernel_magnitude(c, t, pn=1.0):
+    x = np.vstack([c, t]).astype(float)
+    tri_nodes = np.array([[0, 1, 2], [3, 4, 5]])
+    pairs = np.array([[0, 1]])
+    force, summary = np.zeros((1, 6, 2)), np.zeros((1, 6))
+    ck.pair_forces(x, tri_nodes, pairs, np.array([pn]), force, summary)
+    return summary[0, 2], force
+
+
+def test_random_overlapping_pairs_match_the_quadrature():
+    rng = np.random.default_rng(3)
+    checked = 0
+    for _ in range(300):
+        c = rng.random((3, 2))
+        t = rng.random((3, 2)) * 0.8 + rng.normal(0, 0.2, 2)
+        for tri in (c, t):                                  # counter-clockwise, not degenerate
+            if (tri[1, 0] - tri[0, 0]) * (tri[2, 1] - tri[0, 1]) - (tri[2, 0] - tri[0, 0]) * (tri[1, 1] - tri[0, 1]) < 0:
+                tri[[1, 2]] = tri[[2, 1]]
+        ref = _quadrature(c, t) + _quadrature(t, c)
+        got, force = _kernel_magnitude(c, t)
+        assert abs(got - ref) <= 1e-12 * max(ref, 1e-3), (got, ref)
+        assert np.abs(force.sum(axis=(0, 1))).max() < 1e-12 * max(got, 1.0)   # action = reaction
+        checked += ref > 0
+    assert checked > 100
+
+
+def test_neighbours_that_only_touch_give_exactly_zero():
+    """Two triangles sharing an edge, or only a vertex, without overlap: the separating edge line skips them."""
+    a = np.array([[0.0, 0.0], [1.0, 0.0], [0.3, 0.8]])
+    b = np.array([[1.0, 0.0], [0.0, 0.0], [0.6, -0.7]])    # across the edge (0,0)-(1,0), counter-clockwise
+    v = np.array([[1.0, 0.0], [2.0, 0.1], [1.6, 0.9]])     # at the vertex (1, 0) only
+    for other in (b, v):
+        got, force = _kernel_magnitude(a, other)
+        assert got == 0.0 and not force.any()
+    # pushed into each other by a little, the force is there and matches the quadrature
+    b_in = b + [0.0, 0.01]
+    got, _ = _kernel_magnitude(a, b_in)
+    ref = _quadrature(a, b_in) + _quadrature(b_in, a)
+    assert got > 0 and abs(got - ref) <= 1e-12 * ref
