@@ -19,8 +19,8 @@ ABOUT = ("D = 0.1 m, E = 30 GPa, nu = 0.25, ft = 5 MPa, c = 20 MPa, GI = 10 J/m^
          "matters (a 72-gon with three vertices in the arc gave a strength 70% higher). `sigma_t` is "
          "2 P_max / (pi D) over ft minus one.")
 TOLERANCE = {"sigma_t": 0.15}
-REASON = {"sigma_t": "the issue's 15% with at least 20 elements across the radius (the target has about 38; at about 19 "
-                     "it is +26%): the 2P/(pi D t) formula assumes a "
+REASON = {"sigma_t": "the issue's 15% with at least 20 elements across the radius (the target has 39; at 20 it is "
+                     "+23%): the 2P/(pi D t) formula assumes a "
                      "point load on an elastic disc, and the arc load and the cohesive zone (l_cz ~ 5 mm) shift it"}
 D, E, NU, FT = 0.1, 30e9, 0.25, 5e6
 SPEED = 0.02      # m/s: the platen moves some 1.5e-4 m to the peak, about 200 P-wave transits of the disc

@@ -43,7 +43,7 @@ def tasks(quick):
         return [{"method": "fdem", "resolution": "h = 2.2 cm on the path, to t = 0.014 s", "h": 0.022, "target": True,
                  "end_time": 0.014, "cost": 80.0, "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON}]
     out = [{"method": "fdem", "resolution": f"h = {h * 100:.3g} cm on the path", "h": h, "target": h == 0.011,
-            "cost": 100.0 * (0.022 / h) ** 2} for h in (0.022, 0.0147, 0.011)]
+            "cost": 100.0 * (0.022 / h) ** 2} for h in (0.44 / 15, 0.022, 0.0147, 0.011)]
     # the D = 1 tip lags by a fixed length (about 2 l_cz): a long run, to a = 2.5 m in a plate three times as
     # large, shows its relative error falling as that length over a (not a target: one mesh, the coarsest)
     out.append({"method": "fdem to a = 2.5 m", "resolution": "h = 2.2 cm on the path, 48 m plate, 6 m path", "h": 0.022,

@@ -55,7 +55,7 @@ def tasks(quick):
                  "damping": 0.1, "cost": 200.0, "tolerance": QUICK_BOUNDS,
                  "tolerance_reason": QUICK_REASON}]
     out = [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
-            "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.03, 0.02)]
+            "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.0375, 0.03, 0.02)]
     out.append({"method": "fdem damping/2", "resolution": "h = 2 cm on the path", "h": 0.02, "target": False,
                 "damping": 0.05, "cost": 300.0})
     return out

@@ -40,7 +40,7 @@ def tasks(quick):
         return [{"method": "fdem", "resolution": "h = 4 cm on the path, to t = 0.02 s", "h": 0.04, "target": True,
                  "end_time": 0.02, "cost": 60.0}]
     return [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
-             "cost": 400.0 * (0.02 / h) ** 2} for h in (0.04, 0.03, 0.02)]
+             "cost": 400.0 * (0.02 / h) ** 2} for h in (0.04, 0.03, 0.025, 0.02)]
 
 
 def run(task):
