@@ -28,25 +28,30 @@ CENTRE, RADIUS, CRACK = 0.1, 0.01, 0.02
 
 
 def tasks_for(ang, quick):
-    sizes = (0.006,) if quick else (0.008, 0.006)
-    out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm, 50 MPa/s", "h": h, "angle": ang,
-            "rate_Pa_per_s": 5e7, "target": h == 0.006, "cost": 30.0 * (0.006 / h) ** 3} for h in sizes]
+    # the mesh h with the pre-set cracks and the borehole wall at h / 2, and the implicit fluid step (no
+    # sub-cycles: the explicit fluid needed over 1000 per step below 2 mm, which made fine meshes unaffordable)
+    sizes = (0.006,) if quick else (0.006, 0.004, 0.003)
+    out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, 50 MPa/s", "h": h,
+            "angle": ang, "rate_Pa_per_s": 5e7, "target": h == 0.003, "cost": 120.0 * (0.003 / h) ** 3}
+           for h in sizes]
     if not quick:
-        # 5 MPa/s, ten times slower than the paper; the issue's <= 1 MPa/s needs some 2e6 steps here (docs/examples.md)
-        out.append({"method": "fdem slow ramp", "resolution": "h = 8 mm, 5 MPa/s", "h": 0.008, "angle": ang,
-                    "rate_Pa_per_s": 5e6, "target": False, "cost": 200.0})
+        # the issue's slow ramp, 1 MPa/s (50 times slower than the paper's), on the coarse mesh
+        out.append({"method": "fdem slow ramp", "resolution": "h = 8 mm, cracks 4 mm, 1 MPa/s", "h": 0.008,
+                    "angle": ang, "rate_Pa_per_s": 1e6, "target": False, "cost": 400.0})
     return out
 
 
 def scene_for(angle, h, rate_Pa_per_s):
-    """The example scene at mesh size h (m) with the borehole pressure rising at rate_Pa_per_s."""
+    """The example scene at mesh size h (m), the borehole wall and the pre-set cracks at h / 2, the implicit fluid
+    step, and the borehole pressure rising at rate_Pa_per_s."""
     from fdem.scene import load_scene
     scene = load_scene(os.path.join(HERE, f"example4_plaster_{angle}deg.toml"))
     g = scene.data["geometry"]
     g["mesh_size"] = h
     g["holes"][0]["mesh_size"] = h / 2
     for c in g["cracks"]:
-        c["mesh_size"] = None
+        c["mesh_size"] = h / 2
+    scene.data["fluid"]["scheme"] = "implicit"
     if rate_Pa_per_s < 4.9e7:
         # the slow ramp: the largest stable step rather than the paper's 1e-7 s
         scene.data["time"]["dt"] = "auto"
