@@ -125,7 +125,7 @@ class Cohesion(Effect):
         self.broken = m.joint_preset.copy()
         self.damage = np.zeros((nj, 2))
         self.damage[self.broken] = 1.0
-        self.offset, self.in_situ_traction = self.in_situ_offsets(sim)
+        self.offset, _ = self.in_situ_offsets(sim)
         self.offset_in_kernel = self.offset if self.offset.any() else np.zeros((0, 2))
         self.state = np.repeat(self.offset[:, None, :], 2, axis=1)    # (nj, 2, 2): opening and slip of each end
         self.work = np.zeros(nj)
@@ -615,7 +615,6 @@ class Coupling(Effect):
                                     f.crack_in_network, f.p, sim.node_fext)
 
 
-SOFTENING_INTEGRAL = joints.softening_integral()
 
 EFFECT_CLASSES = {"elasticity": Elasticity, "damping": Damping, "cohesion": Cohesion, "gravity": Gravity,
                   "loads": Loads, "fluid_flow": FluidFlow, "coupling": Coupling}

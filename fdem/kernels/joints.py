@@ -38,6 +38,8 @@ def softening_integral(n=200001):
 
 
 # Columns of the per-material law table that joint_forces reads (material_law builds it).
+SOFTENING_INTEGRAL = softening_integral()     # int_0^1 z(D) dD
+
 # Which of its node's two joint slots each of a joint's nodes (n0, n1, m0, m1) writes: see joint_forces.
 SLOT_OF = (0, 1, 1, 0)
 LAW_PF, LAW_INV_PF, LAW_FT, LAW_HALF_INV_FT, LAW_C, LAW_HALF_INV_C, LAW_TANPHI, LAW_INV_DOPEN, LAW_INV_DSLIP = range(9)
@@ -49,7 +51,7 @@ def material_law(pf, ft, c, tanphi, GI, GII):
     dopen = GI / (ft int z) and slip dslip = GII / (c int z) (the energy of the softening branch, docs/physics.md).
     The reciprocals are kept so that the kernel divides twice per joint instead of some fifteen times."""
     pf, ft, c, tanphi, GI, GII = (np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (pf, ft, c, tanphi, GI, GII))
-    zint = softening_integral()
+    zint = SOFTENING_INTEGRAL
     with np.errstate(divide="ignore"):
         return np.column_stack([pf, 1.0 / pf, ft, 0.5 / ft, c, 0.5 / c, tanphi, zint * ft / GI, zint * c / GII])
 

@@ -4,7 +4,7 @@ import pytest
 
 import fdem
 from fdem.errors import SceneError
-from fdem.effects import SOFTENING_INTEGRAL
+from fdem.kernels.joints import SOFTENING_INTEGRAL
 from tests.conftest import scene_from_text
 from verification.cases.joint_energy import OneJoint
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from fdem.effects import SOFTENING_INTEGRAL
+from fdem.kernels.joints import SOFTENING_INTEGRAL
 from fdem.kernels import elastic, joints
 from verification.cases.joint_energy import OneJoint, drive_joint
 
