@@ -14,7 +14,6 @@ from scipy.sparse.csgraph import connected_components
 
 from .effects import Effect, _material_array
 from .kernels import contact as ck
-from .kernels.joints import gather_slots
 
 
 class Contact(Effect):
@@ -92,13 +91,9 @@ class Contact(Effect):
         pairs = self.pairs
         if len(pairs) == 0:
             return
-        force, summary, lost = self.force, self.summary, self.lost
-        ck.pair_forces(sim.node_x, m.tri_nodes, pairs, self.pair_pn, force, summary)
-        ck.pair_friction(sim.node_x, sim.node_v, m.tri_nodes, pairs, summary, self.pair_pt, self.pair_mu, self.slip,
-                         sim.dt, force, lost)
-        self.friction_dissipated += float(lost.sum())
-        self.node_force[:] = 0.0
-        gather_slots(self.ptr, self.slots, force.reshape(-1, 2), self.node_force)
+        self.friction_dissipated += ck.pair_forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn, self.pair_pt,
+                                                   self.pair_mu, self.slip, sim.dt, self.force, self.summary, self.touch)
+        ck.gather_pairs(self.tri_ptr, self.tri_entry, self.touch, self.force, m.tri_nodes, self.node_force)
         sim.node_f += self.node_force
         self._v_old = sim.node_v.copy()
 
@@ -121,8 +116,8 @@ class Contact(Effect):
         self.pair_mu = np.minimum(self.mu_tri[a], self.mu_tri[b])
         self.force = np.zeros((len(pairs), 6, 2))
         self.summary = np.zeros((len(pairs), 6))
-        self.lost = np.zeros(len(pairs))
-        self.ptr, self.slots = ck.slot_csr(pairs, m.tri_nodes, m.n_nodes)
+        self.touch = np.zeros(len(pairs), dtype=np.uint8)
+        self.tri_ptr, self.tri_entry = ck.pair_csr(pairs, m.n_triangles)
         self.x_build = sim.node_x.copy()
         self.stale = False
         self.builds += 1

@@ -2,7 +2,7 @@
 
 The target's potential is phi = 3 min(barycentric coordinates) inside it (1 at the centroid, 0 on the edges, linear
 on each edge-centroid sub-triangle) and 0 outside; the normal force magnitude of a pair is pn times the integral of
-the other triangle's phi along the edges of each. The kernel clips each edge against the sub-triangles and skips
+the other triangle's phi along the edges of each. The kernel integrates the piecewise-linear phi along each edge between its break points and skips
 pairs and edges that cannot contribute (separating edge lines, edges outside an edge line); the quadrature does
 neither, so a skip that dropped a real contribution fails here.
 """
@@ -49,9 +49,15 @@ def _kernel_magnitude(c, t, pn=1.0):
     x = np.vstack([c, t]).astype(float)
     tri_nodes = np.array([[0, 1, 2], [3, 4, 5]])
     pairs = np.array([[0, 1]])
-    force, summary = np.zeros((1, 6, 2)), np.zeros((1, 6))
-    ck.pair_forces(x, tri_nodes, pairs, np.array([pn]), force, summary)
-    return summary[0, 2], force
+    force, summary, touch = np.zeros((1, 6, 2)), np.zeros((1, 6)), np.zeros(1, dtype=np.uint8)
+    ck.pair_forces(x, np.zeros_like(x), tri_nodes, pairs, np.array([pn]), np.array([pn]), np.array([0.0]),
+                   np.zeros((1, 2)), 1e-6, force, summary, touch)
+    node_force = np.zeros_like(x)
+    ptr, entry = ck.pair_csr(pairs, 2)
+    ck.gather_pairs(ptr, entry, touch, force, tri_nodes, node_force)
+    if not touch[0]:
+        return 0.0, node_force
+    return summary[0, 2], node_force
 
 
 def test_random_overlapping_pairs_match_the_quadrature():
@@ -66,7 +72,7 @@ def test_random_overlapping_pairs_match_the_quadrature():
         ref = _quadrature(c, t) + _quadrature(t, c)
         got, force = _kernel_magnitude(c, t)
         assert abs(got - ref) <= 1e-12 * max(ref, 1e-3), (got, ref)
-        assert np.abs(force.sum(axis=(0, 1))).max() < 1e-12 * max(got, 1.0)   # action = reaction
+        assert np.abs(force.sum(axis=0)).max() < 1e-12 * max(got, 1.0)   # action = reaction
         checked += ref > 0
     assert checked > 100
 
