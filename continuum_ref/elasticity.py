@@ -214,6 +214,34 @@ def _j_integral(msh, uh, sigma, tip, direction, radii, face_measure, traction):
     return msh.comm.allreduce(dx.fem.assemble_scalar(dx.fem.form(form)), op=dx.MPI_SUM)
 
 
+def mode_mixity(uh, tip, direction, lengths, offset, Ep):
+    """(K_II / K_I, K_I) at a crack tip from the face displacement jumps behind it (plane strain near-tip fields:
+    the sliding and opening jumps are (8 / E') K_II,I sqrt(r / 2 pi)), each jump over sqrt(r) extrapolated
+    linearly in r to r = 0 from the distances `lengths` (m). `direction` points from the crack into the tip (unit),
+    the faces are sampled `offset` m either side; K_II > 0 when the face on the left of `direction` slides
+    forward. The K_I returned checks the estimate against the J-integral's.
+    """
+    e = np.asarray(direction, dtype=float)
+    nrm = np.array([-e[1], e[0]])
+    r = np.asarray(lengths, dtype=float)
+    behind = np.asarray(tip)[None, :] - r[:, None] * e[None, :]
+    up = dx.gather_points(dx.evaluate(uh, behind + offset * nrm)).reshape(len(r), 2)
+    down = dx.gather_points(dx.evaluate(uh, behind - offset * nrm)).reshape(len(r), 2)
+    jump = up - down
+    k_open = np.polyfit(r, (jump @ nrm) / np.sqrt(r), 1)[1]
+    k_slide = np.polyfit(r, (jump @ e) / np.sqrt(r), 1)[1]
+    return float(k_slide / k_open), float(Ep / 8.0 * math.sqrt(2.0 * math.pi) * k_open)
+
+
+def kink_angle_deg(mixity):
+    """Kink angle (deg, positive to the left of the crack's direction) of the maximum hoop stress criterion
+    (Erdogan & Sih 1963) for K_II / K_I = mixity: tan(theta / 2) = (1 - sqrt(1 + 8 m^2)) / (4 m)."""
+    m = float(mixity)
+    if m == 0.0:
+        return 0.0
+    return math.degrees(2.0 * math.atan((1.0 - math.sqrt(1.0 + 8.0 * m * m)) / (4.0 * m)))
+
+
 def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6, E=4e9, nu=0.3, width=0.2,
                      h_tip=None, degree=2, crack_pressure=True):
     """A square specimen (side `width`, outer edges free) with a borehole of `radius` at its centre and two
@@ -223,7 +251,9 @@ def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6
     zero-reaction symmetry (the load is self-equilibrated).
 
     Returns K_I (Pa m^0.5) at each tip by the domain J-integral, their mean, K_I / p (m^0.5) and the
-    initiation pressure for a toughness K_Ic via `initiation_pressure(K_Ic)` (linear in p).
+    initiation pressure for a toughness K_Ic via `initiation_pressure(K_Ic)` (linear in p); and, at each tip,
+    K_II / K_I from the face displacement jumps (`mode_mixity`) and the kink angle it implies (deg, positive
+    counter-clockwise from the crack direction; `kink_angle_deg`).
     """
     for name, v in (("radius", radius), ("crack_length", crack_length), ("E", E), ("pressure", pressure), ("width", width)):
         if not v > 0:
@@ -313,6 +343,14 @@ def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6
                         faces if crack_pressure else None, traction)
         K.append(float(np.sqrt(max(J, 0.0) * Ep)))
     Km = float(np.mean(K))
-    return {"K_I_tips": K, "K_I": Km, "K_I_over_p": Km / pressure, "wall_s": time.perf_counter() - t0, "fields": {"displacement": uh},
+    mix, kink, K_jump = [], [], []
+    for sgn in (1, -1):
+        tip = (c + sgn * reach * d[0], c + sgn * reach * d[1])
+        m, kj = mode_mixity(uh, tip, (sgn * d[0], sgn * d[1]), np.linspace(2, 8, 7) * ht, 0.02 * ht, Ep)
+        mix.append(m)
+        kink.append(kink_angle_deg(m))
+        K_jump.append(kj)
+    return {"K_I_tips": K, "K_I": Km, "K_I_over_p": Km / pressure, "K_II_over_K_I_tips": mix, "kink_angle_deg_tips": kink,
+            "K_I_from_jumps_tips": K_jump, "wall_s": time.perf_counter() - t0, "fields": {"displacement": uh},
             "dofs": V.dofmap.index_map.size_global * V.dofmap.index_map_bs,
             "initiation_pressure": lambda K_Ic: K_Ic / (Km / pressure)}

@@ -70,6 +70,20 @@ def test_notched_borehole_tends_to_sneddon_as_the_borehole_shrinks():
     k1, k2 = r["K_I_tips"]
     assert k1 == pytest.approx(k2, rel=1e-3)
     assert r["initiation_pressure"](2 * r["K_I_over_p"]) == pytest.approx(2.0)
+    # the face-jump estimate: its K_I within 3% of the J-integral's (measured -2.2%; the jumps are sampled 2-8
+    # elements behind the tip and extrapolated), and no mode II on a symmetric, pressurised crack
+    for kj, kJ, mix in zip(r["K_I_from_jumps_tips"], r["K_I_tips"], r["K_II_over_K_I_tips"]):
+        assert kj == pytest.approx(kJ, rel=0.03)
+        assert abs(mix) < 0.005
+
+
+def test_kink_angle_of_the_maximum_hoop_stress_criterion():
+    """Erdogan & Sih: no kink in mode I, -70.53 deg in pure mode II (K_II > 0), antisymmetric in K_II."""
+    from continuum_ref.elasticity import kink_angle_deg
+    assert kink_angle_deg(0.0) == 0.0
+    assert kink_angle_deg(1e9) == pytest.approx(-70.53, abs=0.01)
+    assert kink_angle_deg(-0.1) == pytest.approx(-kink_angle_deg(0.1))
+    assert kink_angle_deg(0.1) == pytest.approx(-11.0, abs=0.3)
 
 
 def test_notched_borehole_bad_geometry_is_named():

@@ -15,13 +15,16 @@ from . import fdem_record
 
 ABOUT = ("Table 2 parameters; a 0.2 m x 0.2 m section, borehole radius 10 mm, two 20 mm pre-set cracks from the wall "
          "(sizes the paper does not give, docs/examples.md), outer boundary free, pressure on the borehole wall and in "
-         "the network rising at a constant rate. `path_deviation_deg` is the largest angle between the pre-set "
-         "direction and the line from a pre-set tip to a broken joint 5-30 mm ahead of it (both tips); `not_split` "
+         "the network rising at a constant rate. `path_direction_deg` is the largest, over both tips, angle between the "
+         "pre-set direction and the line through the tip fitted to the broken joints 5-30 mm ahead of it (the "
+         "largest angle to any one of them is the value `path_pointwise_max_deg`); `not_split` "
          "is 0 once the intact joints leave the specimen in two pieces. Initiation and breakdown pressures are "
          "values, not errors: the paper reports initiation at step 35000 (0.175 MPa) and the split at 46000 "
          "(0.23 MPa) for Model I on its own (unstated) geometry.")
-TOLERANCE = {"path_deviation_deg": 10.0, "not_split": 0.0}
-REASON = {"path_deviation_deg": "the issue's +-10 deg over the first 3 cm (the paper: 'strictly along the pre-set direction')",
+TOLERANCE = {"path_direction_deg": 10.0, "not_split": 0.0}
+REASON = {"path_direction_deg": "the issue's +-10 deg over the first 3 cm (the paper: 'strictly along the pre-set "
+                                "direction'), for the direction of the path; the pointwise angle to joints 5 mm ahead "
+                                "measures the mesh's zigzag (up to atan(h / 10 mm)) and is reported beside it",
           "not_split": "the paper: the specimen is cut into two blocks"}
 HERE = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
 CENTRE, RADIUS, CRACK = 0.1, 0.01, 0.02
@@ -30,9 +33,10 @@ CENTRE, RADIUS, CRACK = 0.1, 0.01, 0.02
 def tasks_for(ang, quick):
     # the mesh h with the pre-set cracks and the borehole wall at h / 2, and the implicit fluid step (no
     # sub-cycles: the explicit fluid needed over 1000 per step below 2 mm, which made fine meshes unaffordable)
-    sizes = (0.006,) if quick else (0.006, 0.004, 0.003)
+    # (below 3 mm the paper's fixed dt = 1e-7 s is above the smallest elements' stable step: the automatic one)
+    sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025)
     out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, 50 MPa/s", "h": h,
-            "angle": ang, "rate_Pa_per_s": 5e7, "target": h == 0.003, "cost": 120.0 * (0.003 / h) ** 3}
+            "angle": ang, "rate_Pa_per_s": 5e7, "target": h == 0.0025, "cost": 120.0 * (0.003 / h) ** 3}
            for h in sizes]
     if not quick:
         # the issue's slow ramp, 1 MPa/s (50 times slower than the paper's), on the coarse mesh
@@ -52,8 +56,8 @@ def scene_for(angle, h, rate_Pa_per_s):
     for c in g["cracks"]:
         c["mesh_size"] = h / 2
     scene.data["fluid"]["scheme"] = "implicit"
-    if rate_Pa_per_s < 4.9e7:
-        # the slow ramp: the largest stable step rather than the paper's 1e-7 s
+    if rate_Pa_per_s < 4.9e7 or h < 0.003:
+        # the slow ramp, and meshes below 3 mm: the largest stable step rather than the paper's 1e-7 s
         scene.data["time"]["dt"] = "auto"
         scene.data["time"]["safety"] = 0.5      # 0.8 is caught unstable by the guard on this jointed mesh (docs/examples.md)
     return scene
@@ -74,26 +78,43 @@ def pieces(sim):
     return int((sizes >= 0.05 * n).sum())      # ignore loose fragments
 
 
-def path_deviation(sim, angle):
-    """Largest deviation (deg) from the pre-set direction of broken joints 5-30 mm ahead of either tip, and how many."""
-    m = sim.model
-    coh = sim.effect("cohesion")
-    new = coh.broken & ~m.joint_preset
-    ev = m.edge_vertices[m.joint_edge[new]]
-    mid = 0.5 * (sim.mesh.points[ev[:, 0]] + sim.mesh.points[ev[:, 1]])
+def path_measures(mid, angle):
+    """The path of the new fractures ahead of both pre-set tips, from the midpoints mid (k,2) m of the joints broken
+    beyond the pre-set cracks: a dict with
+
+    - `direction_deg`: the largest, over the two tips, angle between the pre-set direction and the line through the
+      tip fitted (least squares on the lateral offsets) to the midpoints 5-30 mm ahead: the path's direction over
+      its first 3 cm, the quantity judged against the issue's +-10 deg;
+    - `pointwise_max_deg`: the largest angle between the pre-set direction and the line from a tip to any of those
+      midpoints (the measure of the earlier sessions). A path made of mesh edges zigzags by up to about h / 2 about
+      its line, which at 5 mm ahead is atan(h / 10 mm), 17 deg at h = 3 mm, whatever the path's direction;
+    - `lateral_max_mm`: the largest lateral offset of those midpoints from the pre-set line; `count`: how many.
+    """
     t = math.radians(angle)
-    worst, count = 0.0, 0
+    out = {"direction_deg": 0.0, "pointwise_max_deg": 0.0, "lateral_max_mm": 0.0, "count": 0}
+    mid = np.asarray(mid, dtype=float).reshape(-1, 2)
     for sgn in (1, -1):
         d = np.array([sgn * math.cos(t), sgn * math.sin(t)])
         tip = np.array([CENTRE, CENTRE]) + (RADIUS + CRACK) * d
         rel = mid - tip
         dist = np.linalg.norm(rel, axis=1)
         ahead = (dist >= 0.005) & (dist <= 0.03) & (rel @ d > 0)
-        if ahead.any():
-            cosang = np.clip((rel[ahead] @ d) / dist[ahead], -1, 1)
-            worst = max(worst, float(np.degrees(np.arccos(cosang)).max()))
-            count += int(ahead.sum())
-    return worst, count
+        if not ahead.any():
+            continue
+        x, y = rel[ahead] @ d, rel[ahead] @ np.array([-d[1], d[0]])
+        out["direction_deg"] = max(out["direction_deg"], abs(math.degrees(math.atan(float((x * y).sum() / (x * x).sum())))))
+        out["pointwise_max_deg"] = max(out["pointwise_max_deg"], float(np.degrees(np.arctan2(np.abs(y), x)).max()))
+        out["lateral_max_mm"] = max(out["lateral_max_mm"], float(np.abs(y).max() * 1e3))
+        out["count"] += int(ahead.sum())
+    return out
+
+
+def new_broken_midpoints(sim):
+    """Midpoints (k,2) m of the joints broken beyond the pre-set cracks, in the reference configuration."""
+    m = sim.model
+    new = sim.effect("cohesion").broken & ~m.joint_preset
+    ev = m.edge_vertices[m.joint_edge[new]]
+    return 0.5 * (sim.mesh.points[ev[:, 0]] + sim.mesh.points[ev[:, 1]])
 
 
 def run(task):
@@ -118,16 +139,22 @@ def run(task):
         if p_init is not None and pieces(sim) >= 2:
             p_break = p
             break
-    dev, count = path_deviation(sim, task["angle"])
-    if count == 0:
-        dev = 90.0      # nothing grew ahead of the tips: the path check fails
-    rec = fdem_record(sim, {"path_deviation_deg": dev, "not_split": 0.0 if p_break else 1.0},
+    path = path_measures(new_broken_midpoints(sim), task["angle"])
+    rec = fdem_record(sim, path_errors(path, p_break is not None),
                       values={"initiation_MPa": p_init / 1e6 if p_init else None,
                               "breakdown_MPa": p_break / 1e6 if p_break else None,
-                              "ramp_MPa_per_s": rate / 1e6, "dt": sim.dt, "joints_ahead": count,
+                              "ramp_MPa_per_s": rate / 1e6, "dt": sim.dt, "joints_ahead": path["count"],
+                              "path_pointwise_max_deg": path["pointwise_max_deg"],
+                              "path_lateral_max_mm": path["lateral_max_mm"],
                               "fluid_subcycles_max": sim.effect("fluid_flow").subcycles_used})
     rec["broken_midpoints"] = _broken_midpoints(sim)
     return rec
+
+
+def path_errors(path, split):
+    """The judged quantities: the path direction (90 deg when nothing grew ahead of the tips, so the check fails)
+    and whether the specimen split."""
+    return {"path_direction_deg": path["direction_deg"] if path["count"] else 90.0, "not_split": 0.0 if split else 1.0}
 
 
 def _broken_midpoints(sim):

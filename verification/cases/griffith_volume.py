@@ -3,8 +3,8 @@ closed forms (verification/analytical/propagation.py), before and after the crac
 
 The scene is examples/griffith_volume.toml (a0 = 0.44 m = 10 l_cz, negligible viscosity so that the pressure is
 uniform) with the path mesh h. Errors are relative: `p_before` at V = V_c / 2, `p_peak` the largest inlet
-pressure against p_c = (E' GI / (pi a0))^(1/2), and at the end (V = Q0 t = 2.9e-4 m^2, analytical a = 0.91 m)
-`p_after`, `a_after` (tip at D = 1), `a_energy` (a0 + dissipated / (2 GI)) and `energy` (dissipated energy
+pressure (running median of three samples) against p_c = (E' GI / (pi a0))^(1/2), and at the end (V = Q0 t =
+2.9e-4 m^2, analytical a = 0.91 m) `p_after` (median of the last three samples), `a_after` (tip at D = 1), `a_energy` (a0 + dissipated / (2 GI)) and `energy` (dissipated energy
 against GI x 2 (a(V) - a0)).
 """
 import os
@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from . import fdem_record
-from .kgd_toughness import E, NU, GI, FT, lag_constants, scene, tip_lag
+from .kgd_toughness import E, NU, GI, FT, lag_constants, scale_domain, scene, tip_lag
 
 NAME = "griffith_volume"
 TITLE = "Griffith crack by volume: p(V), a(V) and GI x 2 da"
@@ -30,11 +30,12 @@ REASON = {q: "the issue's 3% on p(V) and a(V) once h <= l_cz / 5 and a0 >= 10 l_
 REASON["energy"] = "the issue's 2% on the energy dissipated, GI x 2 da"
 
 
-QUICK_REASON = ("the issue's 3% / 2% for p(V), the energy length and the energy; for the D = 1 tip, whose lag behind the "
-                "LEFM tip is a fixed length of about 1.7 l_cz (docs/propagation.md), a CI regression bound of 1.5 x "
-                "the error this short run gave when it was set")
-# the D = 1 tip at a = 0.6 m: -0.153 when set (mu = 1e-8 Pa s), x 1.5
-QUICK_BOUNDS = dict(TOLERANCE, a_after=0.23)
+QUICK_REASON = ("the issue's 3% / 2% for p(V) before the peak and after it, the energy length and the energy; for the "
+                "D = 1 tip, whose lag behind the LEFM tip is a fixed length of about 2 l_cz, and the peak, which the "
+                "cohesive zone lowers below LEFM's p_c (docs/propagation.md), CI regression bounds of 1.5 x the errors "
+                "this short run gave when they were set")
+# the D = 1 tip at a = 0.6 m: -0.153 when set (mu = 1e-8 Pa s); the peak (median of three samples): -0.043; x 1.5
+QUICK_BOUNDS = dict(TOLERANCE, a_after=0.23, p_peak=0.065)
 
 
 def tasks(quick):
@@ -42,8 +43,9 @@ def tasks(quick):
         # CI: the coarsest mesh to t = 0.014 s (past the peak, a = 0.6 m), judged against regression bounds
         return [{"method": "fdem", "resolution": "h = 2.2 cm on the path, to t = 0.014 s", "h": 0.022, "target": True,
                  "end_time": 0.014, "cost": 80.0, "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON}]
-    out = [{"method": "fdem", "resolution": f"h = {h * 100:.3g} cm on the path", "h": h, "target": h == 0.011,
-            "cost": 100.0 * (0.022 / h) ** 2} for h in (0.44 / 15, 0.022, 0.0147, 0.011)]
+    # the finest is the issue's resolved cohesive zone, h <= l_cz / 5 = 8.8 mm (a0 / h = 50: a vertex at the centre)
+    out = [{"method": "fdem", "resolution": f"h = {h * 100:.3g} cm on the path", "h": h, "target": h == 0.0088,
+            "cost": 100.0 * (0.022 / h) ** 2} for h in (0.44 / 15, 0.022, 0.0147, 0.011, 0.0088)]
     # the D = 1 tip lags by a fixed length (about 2 l_cz): a long run, to a = 2.5 m in a plate three times as
     # large, shows its relative error falling as that length over a (not a target: one mesh, the coarsest)
     out.append({"method": "fdem to a = 2.5 m", "resolution": "h = 2.2 cm on the path, 48 m plate, 6 m path", "h": 0.022,
@@ -58,18 +60,35 @@ def scaled_scene(task):
     """The scene of the task: its path mesh and end time; task["scale"] multiplies the plate and the far-field mesh
     size, task["path_scale"] the length of the path strips (the seed and the path mesh unchanged)."""
     sc = scene(task["h"], end_time=task.get("end_time"), path=SCENE)
-    k = task.get("scale")
-    if k:
-        g = sc.data["geometry"]
-        g["mesh_size"] *= k
-        for r in g["rectangles"]:
-            if r["name"] == "rock":
-                r["corner"] = [c * k for c in r["corner"]]
-                r["size"] = [c * k for c in r["size"]]
-            else:
-                r["corner"][0] *= task["path_scale"]
-                r["size"][0] *= task["path_scale"]
+    if task.get("scale"):
+        scale_domain(sc, task["scale"], task["path_scale"])
     return sc
+
+
+def _median3(x):
+    """Running median of three samples (the ends: of two): a sampled pressure carries spikes of a few percent
+    for a sample or two after a joint breaks and fluid enters it, which a largest or last sample would pick."""
+    x = np.asarray(x, dtype=float)
+    return np.array([np.median(x[max(0, i - 1):i + 2]) for i in range(len(x))])
+
+
+def griffith_errors(series, Ep):
+    """Relative errors of a run's series {V, p, a, a_energy, dissipated} against the Griffith closed forms:
+    p(V_c / 2), the peak (largest running median of three samples) against p_c, and at the end the pressure (median
+    of the last three samples, against the closed form at the middle one), a (D = 1 tip), the energy length and
+    the dissipated energy."""
+    from verification.analytical import propagation as an
+    V = np.asarray(series["V"])
+    Vc = an.griffith_critical_volume(A0, Ep, GI)
+    pc = an.griffith_pressure(Vc, A0, Ep, GI)
+    a_end = an.griffith_half_length(V[-1], A0, Ep, GI)
+    p_half = float(np.interp(0.5 * Vc, V, series["p"]))
+    return {"p_before": p_half / an.griffith_pressure(0.5 * Vc, A0, Ep, GI) - 1.0,
+            "p_peak": float(_median3(series["p"]).max()) / pc - 1.0,
+            "p_after": float(np.median(series["p"][-3:])) / an.griffith_pressure(V[-2], A0, Ep, GI) - 1.0,
+            "a_after": series["a"][-1] / a_end - 1.0,
+            "a_energy": series["a_energy"][-1] / a_end - 1.0,
+            "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - A0)) - 1.0}
 
 
 def run(task):
@@ -93,18 +112,10 @@ def run(task):
         series["a_energy"].append(A0 + row["fracture_dissipated"] / (2.0 * GI))
         series["dissipated"].append(row["fracture_dissipated"])
     wall = time.perf_counter() - t0
+    err = griffith_errors(series, Ep)
     V = np.asarray(series["V"])
     Vc = an.griffith_critical_volume(A0, Ep, GI)
     pc = an.griffith_pressure(Vc, A0, Ep, GI)
-    V_end = V[-1]
-    a_end = an.griffith_half_length(V_end, A0, Ep, GI)
-    p_half = float(np.interp(0.5 * Vc, V, series["p"]))
-    err = {"p_before": p_half / an.griffith_pressure(0.5 * Vc, A0, Ep, GI) - 1.0,
-           "p_peak": max(series["p"]) / pc - 1.0,
-           "p_after": series["p"][-1] / an.griffith_pressure(V_end, A0, Ep, GI) - 1.0,
-           "a_after": series["a"][-1] / a_end - 1.0,
-           "a_energy": series["a_energy"][-1] / a_end - 1.0,
-           "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - A0)) - 1.0}
     grown = [i for i, v in enumerate(V) if v > Vc]
     values = {"tip_lag_m": tip_lag([series["a_energy"][i] for i in grown], [series["a"][i] for i in grown]),
               "tip_lag_estimate_m": an.cohesive_tip_lag(*lag_constants(sim))}

@@ -5,7 +5,8 @@ The scene is examples/kgd_toughness.toml with the path mesh size h (a strip h th
 only breakable material). Errors are relative, at the end time t = 0.033 s, where the analytical l is 1 m
 (23 l_cz): `half_length` with the tip where D reaches 1 (the issue's definition), `energy_length`
 = a0 + (energy dissipated in fracture) / (2 GI), the LEFM-equivalent length that counts the cohesive zone,
-`inlet_opening` and `inlet_pressure` (the net pressure: no in-situ stress).
+`inlet_opening` and `inlet_pressure` (the net pressure: no in-situ stress), these two as the median of the last
+three samples (end_errors).
 """
 import os
 
@@ -22,7 +23,8 @@ ABOUT = ("Plane strain KGD from a seed of half-length a0 = 0.3 m in a fixed 16 m
          "3.99), Q0 = 1e-2 m^2/s, implicit fluid step, fluid entering joints once they soften. "
          "The fracture is confined to y = 0 (a breakable strip h thick each side). Errors at t = 0.033 s "
          "(analytical l = 1 m); `half_length` takes the tip where D = 1, `energy_length` is a0 + dissipated / (2 GI). "
-         "The `damping/2` row halves the viscous damping (0.1 -> 0.05 of critical). docs/propagation.md.")
+         "The `damping/2` row halves the viscous damping (0.1 -> 0.05 of critical); the `mu/10` and `mu/100` rows "
+         "lower the viscosity (dimensionless toughness 7.1 and 12.6). docs/propagation.md.")
 TOLERANCE = {"half_length": 0.05, "energy_length": 0.05, "inlet_opening": 0.05, "inlet_pressure": 0.05}
 REASON = {"half_length": "the issue's 5% (the level GEOS and PyFrac reach) for l >= 10 l_cz; the tip at D = 1 lags the "
                          "LEFM-equivalent tip by part of the cohesive zone, which ft = 3 MPa makes 0.1-0.15 m long here",
@@ -31,12 +33,12 @@ REASON = {"half_length": "the issue's 5% (the level GEOS and PyFrac reach) for l
 SCENE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "kgd_toughness.toml")
 
 
-def constants():
+def constants(mu=MU):
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
     K_Ic = an.toughness_from_GI(GI, Ep)
     Kp = an.k_prime(K_Ic)
-    return Ep, Kp, an.dimensionless_toughness(Kp, Ep, MU, Q0), an.cohesive_zone_length(Ep, GI, FT)
+    return Ep, Kp, an.dimensionless_toughness(Kp, Ep, mu, Q0), an.cohesive_zone_length(Ep, GI, FT)
 
 
 QUICK_REASON = ("CI regression bounds for this coarse, short run: about 1.5 x the largest errors it has given "
@@ -54,18 +56,33 @@ def tasks(quick):
         return [{"method": "fdem", "resolution": "h = 3 cm on the path", "h": 0.03, "target": True,
                  "damping": 0.1, "cost": 200.0, "tolerance": QUICK_BOUNDS,
                  "tolerance_reason": QUICK_REASON}]
-    out = [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
-            "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.0375, 0.03, 0.02)]
+    # the target is the issue's h <= 0.01 m along the path
+    out = [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.01,
+            "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.0375, 0.03, 0.02, 0.01)]
     out.append({"method": "fdem damping/2", "resolution": "h = 2 cm on the path", "h": 0.02, "target": False,
                 "damping": 0.05, "cost": 300.0})
+    # lower viscosities (the issue allows mu <= 2.8e-6 Pa s): how much of the inlet pressure's excess is viscous
+    for mu, label in ((2.8e-7, "mu/10"), (2.8e-8, "mu/100")):
+        out.append({"method": f"fdem {label}", "resolution": "h = 2 cm on the path", "h": 0.02, "target": False,
+                    "damping": 0.1, "viscosity": mu, "cost": 250.0})
+    # the D = 1 tip lags by a fixed length (about 2 l_cz): a long run, to l = 2.5 m in a plate twice as large, at
+    # the lower viscosity, shows what is left of each error at 57 l_cz (not a target: one mesh)
+    out.append({"method": "fdem mu/10 to l = 2.5 m", "resolution": "h = 2 cm on the path, 32 m plate, 6 m path",
+                "h": 0.02, "target": False, "damping": 0.1, "viscosity": 2.8e-7, "end_time": LONG_END, "scale": 2.0,
+                "path_scale": 2.0, "cost": 1300.0})
     return out
 
 
-def scene(h, damping=0.1, end_time=T_END, path=SCENE):
-    """The scene file at `path` with the path mesh (and strip thickness) h, the damping ratio and the end time
-    (None: the file's)."""
+LONG_END = 0.13       # s: the K-vertex l is 2.5 m
+
+
+def scene(h, damping=0.1, end_time=T_END, path=SCENE, viscosity=None):
+    """The scene file at `path` with the path mesh (and strip thickness) h, the damping ratio, the end time
+    (None: the file's) and the fluid viscosity (None: the file's)."""
     from fdem.scene import load_scene
     sc = load_scene(path)
+    if viscosity is not None:
+        sc.data["fluid"]["viscosity"] = viscosity
     g = sc.data["geometry"]
     for r in g["rectangles"]:
         if r["name"] == "path_top":
@@ -78,6 +95,21 @@ def scene(h, damping=0.1, end_time=T_END, path=SCENE):
         sc.data["time"]["end_time"] = end_time
         sc.data["time"]["steps"] = None
     sc.data["output"]["pictures"] = False
+    return sc
+
+
+def scale_domain(sc, scale, path_scale):
+    """Multiply the plate ("rock") and the far-field mesh size of scene sc by scale, and the length of the path
+    strips by path_scale (the seed and the path mesh unchanged): for long runs whose crack outgrows the plate."""
+    g = sc.data["geometry"]
+    g["mesh_size"] *= scale
+    for r in g["rectangles"]:
+        if r["name"] == "rock":
+            r["corner"] = [c * scale for c in r["corner"]]
+            r["size"] = [c * scale for c in r["size"]]
+        else:
+            r["corner"][0] *= path_scale
+            r["size"][0] *= path_scale
     return sc
 
 
@@ -99,6 +131,19 @@ def sample(sim, a0, GI_, samples=60):
         series["inlet_opening"].append(row["inlet_opening"])
         series["inlet_pressure"].append(row["inlet_pressure"])
     return series
+
+
+def end_errors(series, reference):
+    """Relative errors at the end of a run's series: the lengths (monotone) at the last sample, the inlet opening
+    and pressure as the median of the last three samples against the reference at the middle one (a sample taken
+    just as a joint breaks at the tip carries a spike of a few percent). reference(q, t) gives the closed form."""
+    t = series["t"]
+    err = {}
+    for q in ("half_length", "energy_length"):
+        err[q] = series[q][-1] / reference(q, t[-1]) - 1.0
+    for q in ("inlet_opening", "inlet_pressure"):
+        err[q] = float(np.median(series[q][-3:])) / reference(q, t[-2]) - 1.0
+    return err
 
 
 def tip_lag(energy_length, half_length):
@@ -132,17 +177,24 @@ def kgd_record(sim, err, series, K_dimless, l_cz, regime):
     return rec
 
 
+def k_vertex(q, t):
+    """The K-vertex closed form of quantity q (a series name) at time t."""
+    from verification.analytical import propagation as an
+    Ep, Kp, _, _ = constants()
+    if q in ("half_length", "energy_length"):
+        return an.kgd_k_half_length(t, Ep, Kp, Q0)
+    return {"inlet_opening": an.kgd_k_inlet_opening, "inlet_pressure": an.kgd_k_net_pressure}[q](t, Ep, Kp, Q0)
+
+
 def run(task):
     from fdem.simulation import Simulation
-    from verification.analytical import propagation as an
-    Ep, Kp, K_dimless, l_cz = constants()
-    sim = Simulation(scene(task["h"], task["damping"], task.get("end_time", T_END)))
+    Ep, Kp, K_dimless, l_cz = constants(task.get("viscosity", MU))
+    sc = scene(task["h"], task["damping"], task.get("end_time", T_END), viscosity=task.get("viscosity"))
+    if task.get("scale"):
+        scale_domain(sc, task["scale"], task["path_scale"])
+    sim = Simulation(sc)
     series = sample(sim, A0, GI)
-    t = sim.time
-    ref = {"half_length": an.kgd_k_half_length(t, Ep, Kp, Q0), "inlet_opening": an.kgd_k_inlet_opening(t, Ep, Kp, Q0),
-           "inlet_pressure": an.kgd_k_net_pressure(t, Ep, Kp, Q0)}
-    ref["energy_length"] = ref["half_length"]
-    err = {q: series[q][-1] / ref[q] - 1.0 for q in ref}
+    err = end_errors(series, k_vertex)
     return kgd_record(sim, err, series, K_dimless, l_cz, "K-vertex (toughness-dominated, K >= 4)")
 
 

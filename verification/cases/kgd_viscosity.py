@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 
-from .kgd_toughness import E, NU, Q0, kgd_record, log_panels, sample, scene
+from .kgd_toughness import E, NU, Q0, end_errors, kgd_record, log_panels, sample, scene
 
 NAME = "kgd_viscosity"
 TITLE = "KGD, viscosity-dominated: half-length against the M-vertex, inlet opening and pressure reported"
@@ -43,18 +43,24 @@ def tasks(quick):
              "cost": 400.0 * (0.02 / h) ** 2} for h in (0.04, 0.03, 0.025, 0.02)]
 
 
+def m_vertex(q, t):
+    """The M-vertex closed form of quantity q (a series name) at time t."""
+    from verification.analytical import propagation as an
+    Ep, _, _ = constants()
+    f = {"half_length": an.kgd_m_half_length, "energy_length": an.kgd_m_half_length,
+         "inlet_opening": an.kgd_m_inlet_opening, "inlet_pressure": an.kgd_m_inlet_pressure}[q]
+    return f(t, Ep, MU, Q0)
+
+
 def run(task):
     from fdem.simulation import Simulation
-    from verification.analytical import propagation as an
     Ep, K_dimless, l_cz = constants()
     sim = Simulation(scene(task["h"], end_time=task.get("end_time", T_END), path=SCENE))
     series = sample(sim, A0, GI)
     sigma0 = -sim.scene["in_situ_stress"]["syy"]      # the confining stress the crack opens against
     series["inlet_pressure"] = [p - sigma0 for p in series["inlet_pressure"]]
-    t = sim.time
-    ref = {"half_length": an.kgd_m_half_length(t, Ep, MU, Q0), "inlet_opening": an.kgd_m_inlet_opening(t, Ep, MU, Q0),
-           "inlet_pressure": an.kgd_m_inlet_pressure(t, Ep, MU, Q0)}
-    err = {q: series[q][-1] / ref[q] - 1.0 for q in ref}
+    err = end_errors(series, m_vertex)
+    del err["energy_length"]       # no energy length for the M-vertex: its dissipation is viscous
     rec = kgd_record(sim, err, series, K_dimless, l_cz, "M-vertex (viscosity-dominated, K <= 1)")
     rec["profile"] = opening_profile(sim)
     return rec
