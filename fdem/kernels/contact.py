@@ -212,6 +212,12 @@ def _cross(px, py, qx, qy, rx, ry):
     return (qx - px) * (ry - py) - (qy - py) * (rx - px)
 
 
+@njit(cache=True, inline="always")
+def _sides(px, py, qx, qy, ax, ay, bx, by, cx, cy):
+    """_cross of the line p -> q with each of the points a, b, c."""
+    return _cross(px, py, qx, qy, ax, ay), _cross(px, py, qx, qy, bx, by), _cross(px, py, qx, qy, cx, cy)
+
+
 @njit(cache=True, fastmath={"contract"})
 def _pair_normal(node_x, tri_nodes, c, t, pn, out, summ, p):
     """Normal force of the pair (c, t) (Munjiza & Andrews 2000): each triangle's potential on the other's edges.
@@ -228,22 +234,22 @@ def _pair_normal(node_x, tri_nodes, c, t, pn, out, summ, p):
         return False
     # twice the areas of c's vertices i with t's edges k (u_ik) and of t's with c's (v_ik), edge by edge so that the
     # separation test stops at the first separating line
-    u00, u10, u20 = _cross(B0x, B0y, B1x, B1y, A0x, A0y), _cross(B0x, B0y, B1x, B1y, A1x, A1y), _cross(B0x, B0y, B1x, B1y, A2x, A2y)
+    u00, u10, u20 = _sides(B0x, B0y, B1x, B1y, A0x, A0y, A1x, A1y, A2x, A2y)
     if u00 <= 0.0 and u10 <= 0.0 and u20 <= 0.0:
         return False
-    u01, u11, u21 = _cross(B1x, B1y, B2x, B2y, A0x, A0y), _cross(B1x, B1y, B2x, B2y, A1x, A1y), _cross(B1x, B1y, B2x, B2y, A2x, A2y)
+    u01, u11, u21 = _sides(B1x, B1y, B2x, B2y, A0x, A0y, A1x, A1y, A2x, A2y)
     if u01 <= 0.0 and u11 <= 0.0 and u21 <= 0.0:
         return False
-    u02, u12, u22 = _cross(B2x, B2y, B0x, B0y, A0x, A0y), _cross(B2x, B2y, B0x, B0y, A1x, A1y), _cross(B2x, B2y, B0x, B0y, A2x, A2y)
+    u02, u12, u22 = _sides(B2x, B2y, B0x, B0y, A0x, A0y, A1x, A1y, A2x, A2y)
     if u02 <= 0.0 and u12 <= 0.0 and u22 <= 0.0:
         return False
-    v00, v10, v20 = _cross(A0x, A0y, A1x, A1y, B0x, B0y), _cross(A0x, A0y, A1x, A1y, B1x, B1y), _cross(A0x, A0y, A1x, A1y, B2x, B2y)
+    v00, v10, v20 = _sides(A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y, B2x, B2y)
     if v00 <= 0.0 and v10 <= 0.0 and v20 <= 0.0:
         return False
-    v01, v11, v21 = _cross(A1x, A1y, A2x, A2y, B0x, B0y), _cross(A1x, A1y, A2x, A2y, B1x, B1y), _cross(A1x, A1y, A2x, A2y, B2x, B2y)
+    v01, v11, v21 = _sides(A1x, A1y, A2x, A2y, B0x, B0y, B1x, B1y, B2x, B2y)
     if v01 <= 0.0 and v11 <= 0.0 and v21 <= 0.0:
         return False
-    v02, v12, v22 = _cross(A2x, A2y, A0x, A0y, B0x, B0y), _cross(A2x, A2y, A0x, A0y, B1x, B1y), _cross(A2x, A2y, A0x, A0y, B2x, B2y)
+    v02, v12, v22 = _sides(A2x, A2y, A0x, A0y, B0x, B0y, B1x, B1y, B2x, B2y)
     if v02 <= 0.0 and v12 <= 0.0 and v22 <= 0.0:
         return False
     for s in range(6):

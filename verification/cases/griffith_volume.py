@@ -50,6 +50,10 @@ def tasks(quick):
     # large, shows its relative error falling as that length over a (not a target: one mesh, the coarsest)
     out.append({"method": "fdem to a = 2.5 m", "resolution": "h = 2.2 cm on the path, 48 m plate, 6 m path", "h": 0.022,
                 "target": False, "end_time": LONG_END, "scale": 3.0, "path_scale": 2.0, "cost": 1500.0})
+    # a seed twice as long (a0 = 20 l_cz): the cohesive peak's shortfall below p_c should shrink (not a target)
+    out.append({"method": "fdem a0 = 20 l_cz", "resolution": "h = 1.47 cm on the path, 32 m plate, 6 m path",
+                "h": 0.0147, "target": False, "a0": 0.88, "end_time": 0.069, "scale": 2.0, "path_scale": 2.0,
+                "cost": 1500.0})
     return out
 
 
@@ -62,6 +66,9 @@ def scaled_scene(task):
     sc = scene(task["h"], end_time=task.get("end_time"), path=SCENE)
     if task.get("scale"):
         scale_domain(sc, task["scale"], task["path_scale"])
+    if task.get("a0"):
+        (seed,) = sc.data["geometry"]["cracks"]
+        seed["start"], seed["end"] = [-task["a0"], 0.0], [task["a0"], 0.0]
     return sc
 
 
@@ -72,7 +79,7 @@ def _median3(x):
     return np.array([np.median(x[max(0, i - 1):i + 2]) for i in range(len(x))])
 
 
-def griffith_errors(series, Ep):
+def griffith_errors(series, Ep, A0=A0):
     """Relative errors of a run's series {V, p, a, a_energy, dissipated} against the Griffith closed forms:
     p(V_c / 2), the peak (largest running median of three samples) against p_c, and at the end the pressure (median
     of the last three samples, against the closed form at the middle one), a (D = 1 tip), the energy length and
@@ -95,6 +102,7 @@ def run(task):
     from fdem.simulation import Simulation
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
+    A0 = task.get("a0", globals()["A0"])
     sim = Simulation(scaled_scene(task))
     fl = sim.effect("fluid_flow")
     n = sim.n_steps
@@ -112,13 +120,13 @@ def run(task):
         series["a_energy"].append(A0 + row["fracture_dissipated"] / (2.0 * GI))
         series["dissipated"].append(row["fracture_dissipated"])
     wall = time.perf_counter() - t0
-    err = griffith_errors(series, Ep)
+    err = griffith_errors(series, Ep, A0)
     V = np.asarray(series["V"])
     Vc = an.griffith_critical_volume(A0, Ep, GI)
     pc = an.griffith_pressure(Vc, A0, Ep, GI)
     grown = [i for i, v in enumerate(V) if v > Vc]
     values = {"tip_lag_m": tip_lag([series["a_energy"][i] for i in grown], [series["a"][i] for i in grown]),
-              "tip_lag_estimate_m": an.cohesive_tip_lag(*lag_constants(sim))}
+              "tip_lag_estimate_m": an.cohesive_tip_lag(*lag_constants(sim)), "a0_m": A0}
     rec = fdem_record(sim, err, series=series, values=values, V_c=Vc, p_c=pc, l_cz=an.cohesive_zone_length(Ep, GI, FT),
                       mass_balance_error=float(fl.mass_balance()[1]),
                       damping_dissipated=float(sim.monitors().get("damping_dissipated", 0.0)))
@@ -130,7 +138,8 @@ def figure(runs, path):
     import matplotlib.pyplot as plt
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
-    fr = [r for r in runs if r.get("series")]
+    # the runs of the standard seed (the a0 = 20 l_cz run has its own closed forms: report.md's table)
+    fr = [r for r in runs if r.get("series") and r.get("values", {}).get("a0_m", A0) == A0]
     if not fr:
         return
     V = np.linspace(1e-7, max(max(r["series"]["V"]) for r in fr), 300)

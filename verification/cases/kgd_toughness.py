@@ -229,7 +229,7 @@ def figure(runs, path):
     fr = [r for r in runs if r.get("series")]
     if not fr:
         return
-    t = np.geomspace(1e-3, T_END, 100)
+    t = np.geomspace(1e-3, max(max(r["series"]["t"]) for r in fr), 100)
     refs = (("half_length", an.kgd_k_half_length(t, Ep, Kp, Q0), "half-length l (m)"),
             ("inlet_opening", an.kgd_k_inlet_opening(t, Ep, Kp, Q0), "inlet opening w(0) (m)"),
             ("inlet_pressure", an.kgd_k_net_pressure(t, Ep, Kp, Q0), "inlet net pressure p (Pa)"))
