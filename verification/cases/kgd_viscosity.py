@@ -54,7 +54,7 @@ def m_vertex(q, t):
 
 def run(task):
     from fdem.simulation import Simulation
-    Ep, K_dimless, l_cz = constants()
+    _, K_dimless, l_cz = constants()
     sim = Simulation(scene(task["h"], end_time=task.get("end_time", T_END), path=SCENE))
     series = sample(sim, A0, GI)
     sigma0 = -sim.scene["in_situ_stress"]["syy"]      # the confining stress the crack opens against
