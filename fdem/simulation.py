@@ -20,12 +20,15 @@ SOLID_EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loa
 
 
 class Simulation:
-    """Builds mesh, model and the enabled effects of a Scene; `run()` steps it; `fields()` gives arrays."""
+    """Builds mesh, model and the enabled effects of a Scene; `run()` steps it; `fields()` gives arrays.
 
-    def __init__(self, scene: Scene, check_dt=None):
+    `mesh` (an fdem.mesh.Mesh, optional) replaces the scene's own meshing, for a mesh made or changed in Python; its
+    edge sets must carry the boundary and crack names the scene refers to."""
+
+    def __init__(self, scene: Scene, check_dt=None, mesh=None):
         self.scene = scene
         t0 = time.perf_counter()
-        self.mesh = build_mesh(scene)
+        self.mesh = build_mesh(scene) if mesh is None else mesh
         self.model = build_model(self.mesh, scene)
         self.setup_s = 0.0
         self.enabled = list(scene.effects)

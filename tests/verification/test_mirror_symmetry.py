@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 import fdem
-from fdem import simulation as simulation_module
 from fdem.mesh import Mesh
 from verification.cases import _example4 as ex
 
@@ -44,12 +43,7 @@ def _run(sim):
 @pytest.fixture(scope="module")
 def runs():
     a = _run(fdem.Simulation(_scene()))
-    original = simulation_module.build_mesh
-    simulation_module.build_mesh = lambda scene: _mirrored(a.mesh)
-    try:
-        b = _run(fdem.Simulation(_scene()))
-    finally:
-        simulation_module.build_mesh = original
+    b = _run(fdem.Simulation(_scene(), mesh=_mirrored(a.mesh)))
     return a, b
 
 
