@@ -79,30 +79,30 @@ def _median3(x):
     return np.array([np.median(x[max(0, i - 1):i + 2]) for i in range(len(x))])
 
 
-def griffith_errors(series, Ep, A0=A0):
+def griffith_errors(series, Ep, a0=A0):
     """Relative errors of a run's series {V, p, a, a_energy, dissipated} against the Griffith closed forms:
     p(V_c / 2), the peak (largest running median of three samples) against p_c, and at the end the pressure (median
     of the last three samples, against the closed form at the middle one), a (D = 1 tip), the energy length and
     the dissipated energy."""
     from verification.analytical import propagation as an
     V = np.asarray(series["V"])
-    Vc = an.griffith_critical_volume(A0, Ep, GI)
-    pc = an.griffith_pressure(Vc, A0, Ep, GI)
-    a_end = an.griffith_half_length(V[-1], A0, Ep, GI)
+    Vc = an.griffith_critical_volume(a0, Ep, GI)
+    pc = an.griffith_pressure(Vc, a0, Ep, GI)
+    a_end = an.griffith_half_length(V[-1], a0, Ep, GI)
     p_half = float(np.interp(0.5 * Vc, V, series["p"]))
-    return {"p_before": p_half / an.griffith_pressure(0.5 * Vc, A0, Ep, GI) - 1.0,
+    return {"p_before": p_half / an.griffith_pressure(0.5 * Vc, a0, Ep, GI) - 1.0,
             "p_peak": float(_median3(series["p"]).max()) / pc - 1.0,
-            "p_after": float(np.median(series["p"][-3:])) / an.griffith_pressure(V[-2], A0, Ep, GI) - 1.0,
+            "p_after": float(np.median(series["p"][-3:])) / an.griffith_pressure(V[-2], a0, Ep, GI) - 1.0,
             "a_after": series["a"][-1] / a_end - 1.0,
             "a_energy": series["a_energy"][-1] / a_end - 1.0,
-            "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - A0)) - 1.0}
+            "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - a0)) - 1.0}
 
 
 def run(task):
     from fdem.simulation import Simulation
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
-    A0 = task.get("a0", globals()["A0"])
+    a0 = task.get("a0", A0)      # the seed half-length of this task (m)
     sim = Simulation(scaled_scene(task))
     fl = sim.effect("fluid_flow")
     n = sim.n_steps
@@ -117,16 +117,16 @@ def run(task):
         series["V"].append(fl.injected)
         series["p"].append(row["inlet_pressure"])
         series["a"].append(row["fracture_half_length"])
-        series["a_energy"].append(A0 + row["fracture_dissipated"] / (2.0 * GI))
+        series["a_energy"].append(a0 + row["fracture_dissipated"] / (2.0 * GI))
         series["dissipated"].append(row["fracture_dissipated"])
     wall = time.perf_counter() - t0
-    err = griffith_errors(series, Ep, A0)
+    err = griffith_errors(series, Ep, a0)
     V = np.asarray(series["V"])
-    Vc = an.griffith_critical_volume(A0, Ep, GI)
-    pc = an.griffith_pressure(Vc, A0, Ep, GI)
+    Vc = an.griffith_critical_volume(a0, Ep, GI)
+    pc = an.griffith_pressure(Vc, a0, Ep, GI)
     grown = [i for i, v in enumerate(V) if v > Vc]
     values = {"tip_lag_m": tip_lag([series["a_energy"][i] for i in grown], [series["a"][i] for i in grown]),
-              "tip_lag_estimate_m": an.cohesive_tip_lag(*lag_constants(sim)), "a0_m": A0}
+              "tip_lag_estimate_m": an.cohesive_tip_lag(*lag_constants(sim)), "a0_m": a0}
     rec = fdem_record(sim, err, series=series, values=values, V_c=Vc, p_c=pc, l_cz=an.cohesive_zone_length(Ep, GI, FT),
                       mass_balance_error=float(fl.mass_balance()[1]),
                       damping_dissipated=float(sim.monitors().get("damping_dissipated", 0.0)))
