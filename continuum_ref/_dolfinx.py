@@ -62,6 +62,39 @@ def solve_linear(a, L, bcs, options=None):
     return uh, reason
 
 
+class LinearSolver:
+    """One LU factorisation of the bilinear form a (with Dirichlet bcs), reused for many right-hand sides:
+    solve(L) returns the Function for the linear form L (a form object compiled once may be re-assembled with
+    new Constant values)."""
+
+    def __init__(self, a, bcs, V):
+        self.bcs, self.V = bcs, V
+        self.a = fem.form(a)
+        self.A = dolfinx.fem.petsc.assemble_matrix(self.a, bcs=bcs)
+        self.A.assemble()
+        self.ksp = PETSc.KSP().create(V.mesh.comm)
+        self.ksp.setOperators(self.A)
+        self.ksp.setType("preonly")
+        self.ksp.getPC().setType("lu")
+
+    def solve(self, L):
+        L = L if isinstance(L, fem.FormMetaClass) else fem.form(L)
+        b = dolfinx.fem.petsc.assemble_vector(L)
+        dolfinx.fem.petsc.apply_lifting(b, [self.a], bcs=[self.bcs])
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        dolfinx.fem.petsc.set_bc(b, self.bcs)
+        uh = fem.Function(self.V)
+        self.ksp.solve(b, uh.vector)
+        uh.x.scatter_forward()
+        b.destroy()
+        return uh, self.ksp.getConvergedReason()
+
+
+def functional_vector(L):
+    """The vector of a linear form's values on the basis functions (this rank's dofs): f(u) = vector @ u.x.array."""
+    return dolfinx.fem.petsc.assemble_vector(fem.form(L)).array.copy()
+
+
 def solve_vi(F, u, bcs, lower, upper=None, options=None):
     """Solve the variational inequality F(u; v) = 0 subject to lower <= u (<= upper) with PETSc SNES VI.
 
