@@ -75,7 +75,8 @@ def cohesive_law(w, ft, w_peak, w_res, law="evans_marathe"):
 
 def _influence(a0, E, nu, width, outer, window, n_seg, degree, radius=0.0, wall_pressure=False):
     """Influence coefficients of the quarter model, the opening points and the dof count: a (N+2,) and C (N+2, N)
-    hold the openings at the N+1 points and, last, the crack's volume (m^2), under unit face pressure and under a
+    hold the openings at the N+1 points, then the opening at the centre (x = radius) and the crack's volume (m^2),
+    under unit face pressure and under a
     unit closing traction on each segment.
     With radius > 0 the crack runs from a borehole wall at r = radius to a0 (the wall pressurised if
     wall_pressure)."""
@@ -135,13 +136,16 @@ def _influence(a0, E, nu, width, outer, window, n_seg, degree, radius=0.0, wall_
             raise SolverError(f"cohesive_crack: no dof at x = {x!r} on the ligament (nearest {d[k]:.3g} m away)")
         idx.append(v1_map[k])
     idx = np.array(idx)
+    # the opening at the crack's centre (or its mouth on the borehole wall)
+    d = np.hypot(coords[:, 0] - radius, coords[:, 1])
+    centre = v1_map[int(np.argmin(d))]
 
     # the whole crack's volume (m^2), 4 x the integral of u_y over the quarter's face and window: a linear
     # functional of the dofs
     vol = dx.functional_vector(4.0 * v[1] * ds((1, 2)))
 
     def openings(uh):
-        return np.concatenate([2.0 * uh.x.array[idx], [vol @ uh.x.array]])
+        return np.concatenate([2.0 * uh.x.array[idx], [2.0 * uh.x.array[centre], vol @ uh.x.array]])
 
     load = v[1] * ds(1)
     if radius > 0 and wall_pressure:
@@ -154,7 +158,7 @@ def _influence(a0, E, nu, width, outer, window, n_seg, degree, radius=0.0, wall_
     hi = dx.fem.Constant(msh, 0.0)
     X = ufl.SpatialCoordinate(msh)
     closing = dx.fem.form(-ufl.conditional(ufl.And(ufl.ge(X[0], lo), ufl.le(X[0], hi)), 1.0, 0.0) * v[1] * ds(2))
-    C = np.zeros((n_seg + 2, n_seg))
+    C = np.zeros((n_seg + 3, n_seg))
     for j in range(n_seg):
         lo.value, hi.value = a0 + j * seg, a0 + (j + 1) * seg
         uh, reason = solver.solve(closing)
@@ -166,25 +170,26 @@ def _influence(a0, E, nu, width, outer, window, n_seg, degree, radius=0.0, wall_
 
 def cohesive_crack(a0=0.44, E=10e9, nu=0.25, ft=3e6, GI=93.75, width=16.0, outer="fixed", window=None,
                    n_segments=None, zone_pressure=False, peak_opening=None, tip_opening_max=1.5, n_steps=150, degree=2,
-                   radius=0.0, wall_pressure=False, law="evans_marathe"):
+                   radius=0.0, wall_pressure=False, law="evans_marathe", stop_volume=None):
     """The pressurised cohesive crack (module docstring). Lengths in m, E, ft, pressures in Pa, GI in J/m^2.
 
     window: the ligament length ahead of the tip that may open (default 8 l_cz, l_cz = (pi/8) E' GI / ft^2);
     n_segments: its segments (default: segments of l_cz / 20); peak_opening: w_peak (m, default a thousandth of the
     softening opening: the rigid pre-peak limit of FDEM's pf -> infinity); tip_opening_max: the control runs to this
-    multiple of w_res; n_steps: its increments.
+    multiple of w_res, or until the crack's volume passes stop_volume (m^2, if given); n_steps: its increments.
 
     radius > 0: the crack runs from a borehole wall at that radius to a0 (the tip's distance from the centre),
     the wall pressurised too if wall_pressure. law: "evans_marathe" (FDEM's) or "dugdale" (ft held to w_res =
     GI / ft; its closed forms test the solver).
 
     Returns "path", arrays along the tip-opening control: "w_tip" (m, the opening at x = a0), "p" (Pa),
-    "volume" (m^2, the whole crack's), "advance" (m, from a0 to the farthest point at D = 1: the D = 1 tip) and
+    "volume" (m^2, the whole crack's), "w_centre" (m, the opening at the centre, or the mouth), "advance" (m, from a0 to the farthest point at D = 1: the D = 1 tip) and
     "zone_length" (m, from the D = 1 tip, or a0, to the farthest point past its peak); "p_at_tip_break" (p when
     the opening at a0 reaches w_res, the pre-set tip's D = 1), "zone_length_at_tip_break", "p_peak", "p_lefm"
     (Pa, Griffith's sqrt(E' GI / (pi a0)) of the infinite plate, for scale only), "l_cz", "w_peak", "w_res",
     "unloading" (the largest decrease of any opening along the path over w_res: 0 when loading is monotonic, as
-    the law assumes), "n_segments", "dofs" and "wall_s".
+    the law assumes), "n_segments", "segment" (its length, m), "x" (m, the tip and the segment mid-points) and
+    "w_last" (m, their openings at the end of the path), "dofs" and "wall_s".
     """
     for name, v in (("a0", a0), ("E", E), ("ft", ft), ("GI", GI), ("width", width)):
         if not v > 0:
@@ -211,7 +216,8 @@ def cohesive_crack(a0=0.44, E=10e9, nu=0.25, ft=3e6, GI=93.75, width=16.0, outer
     a_all, C_all, xp, dofs = _influence(a0, E, nu, width, outer, window, n_seg, degree, radius, wall_pressure)
 
     n = n_seg + 1
-    a_vec, C, a_vol, C_vol = a_all[:n], C_all[:n], a_all[n], C_all[n]
+    a_vec, C = a_all[:n], C_all[:n]
+    (a_centre, a_vol), (C_centre, C_vol) = a_all[n:], C_all[n:]
 
     def residual(w, p):
         sig, dsig = cohesive_law(w[1:], ft, w_peak, w_res, law)
@@ -220,7 +226,7 @@ def cohesive_crack(a0=0.44, E=10e9, nu=0.25, ft=3e6, GI=93.75, width=16.0, outer
 
     w = np.zeros(n)
     p = 0.0
-    path = {"w_tip": [0.0], "p": [0.0], "zone_length": [0.0], "advance": [0.0], "volume": [0.0]}
+    path = {"w_tip": [0.0], "p": [0.0], "zone_length": [0.0], "advance": [0.0], "volume": [0.0], "w_centre": [0.0]}
     sols = [(w.copy(), p)]
     p_break = zone_break = None
     worst_unloading = 0.0
@@ -275,13 +281,17 @@ def cohesive_crack(a0=0.44, E=10e9, nu=0.25, ft=3e6, GI=93.75, width=16.0, outer
         sig, _ = cohesive_law(w[1:], ft, w_peak, w_res, law)
         chi = (w[1:] > w_peak).astype(float) if zone_pressure else np.zeros(n_seg)
         path["volume"].append(float(p * a_vol + C_vol @ (sig - p * chi)))
+        path["w_centre"].append(float(p * a_centre + C_centre @ (sig - p * chi)))
         path["advance"].append(advance)
         if p_break is None and target >= w_res:
             # linear between this increment and the last, to the tip opening w_res
             f = (w_res - path["w_tip"][-2]) / (target - path["w_tip"][-2])
             p_break = path["p"][-2] + f * (path["p"][-1] - path["p"][-2])
             zone_break = zone
+        if stop_volume is not None and path["volume"][-1] >= stop_volume:
+            break
     out = {k: np.array(v) for k, v in path.items()}
     return {"path": out, "p_at_tip_break": p_break, "p_peak": float(out["p"].max()), "zone_length_at_tip_break": zone_break,
             "p_lefm": math.sqrt(Ep * GI / (math.pi * a0)), "l_cz": l_cz, "w_res": w_res, "w_peak": w_peak,
-            "unloading": worst_unloading, "n_segments": n_seg, "dofs": dofs, "wall_s": time.perf_counter() - t0}
+            "unloading": worst_unloading, "n_segments": n_seg, "segment": window / n_seg, "x": xp, "w_last": w.copy(),
+            "dofs": dofs, "wall_s": time.perf_counter() - t0}

@@ -1,7 +1,9 @@
 """Run the tasks of CASE that docs/verification/results.json lacks (all of them for a case it does not have yet)
 and merge them in (then re-render):
     .venv/bin/python scripts/add_runs.py [--rerun] [--from OTHER/results.json] CASE [CASE ...]
-(--rerun: drop the runs the file has for these cases and run all their tasks again; --from: first take these
+(--rerun: drop the runs the file has for these cases and run all their tasks again; --refresh: recompute the stored
+runs' errors with the case's refresh(record, task) from what each record holds, for a changed reference, without
+repeating the runs (a case without refresh() is left as it is); --from: first take these
 cases' runs from another results.json, such as a worktree's that ran them; runs of tasks the case no longer has
 are dropped either way.) For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
 import json
@@ -31,12 +33,13 @@ out = os.path.join(os.path.dirname(__file__), "..", "docs", "verification")
 res = json.load(open(os.path.join(out, "results.json")))
 args = sys.argv[1:]
 rerun = "--rerun" in args
+refresh = "--refresh" in args
 other = None
 if "--from" in args:
     k = args.index("--from")
     other = json.load(open(args[k + 1]))
     del args[k:k + 2]
-names = [a for a in args if a != "--rerun"]
+names = [a for a in args if a not in ("--rerun", "--refresh")]
 if other is not None:
     for name in names:
         src = next((c for c in other["cases"] if c["name"] == name), None)
@@ -54,6 +57,11 @@ for name in names:
     wanted = cases.load(name).tasks(False)
     keys = {(t["method"], t["resolution"]) for t in wanted}
     case["runs"] = [r for r in case["runs"] if (r["method"], r["resolution"]) in keys]   # the case as it now is
+    mod = cases.load(name)
+    if refresh and hasattr(mod, "refresh"):
+        by_key = {(t["method"], t["resolution"]): t for t in wanted}
+        case["runs"] = [mod.refresh(r, by_key[(r["method"], r["resolution"])]) if not r.get("failed") else r
+                        for r in case["runs"]]
     have = {(r["method"], r["resolution"]) for r in case["runs"]}
     jobs += [("case", name, t) for t in wanted if (t["method"], t["resolution"]) not in have]
 print(f"{len(jobs)} new tasks")

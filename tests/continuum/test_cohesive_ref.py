@@ -67,6 +67,25 @@ def test_dry_zone_lies_above_lefm_and_wet_below():
     assert dry["unloading"] == 0.0 and wet["unloading"] == 0.0
 
 
+def test_energy_balance_of_a_pressurised_zone():
+    # With the zone pressurised, p acts on the whole crack, so the work it does, int p dV along the path, is the
+    # elastic energy (p V - sum of t w over the zone) / 2 plus what the zone's tractions absorbed, int sigma dw
+    # per unit length (both wings; one quarter holds one wing's half). Independent of how the path was found: it
+    # checks the influence coefficients' reciprocity and the Newton solutions together; 0.5% (the trapezoidal
+    # int p dV over 40 increments)
+    r = cohesive_crack(n_segments=60, n_steps=40, tip_opening_max=1.3, zone_pressure=True)
+    P = r["path"]
+    work = float(np.sum(0.5 * (P["p"][1:] + P["p"][:-1]) * np.diff(P["volume"])))
+    w = r["w_last"][1:]
+    sig, _ = cohesive_law(w, 3e6, r["w_peak"], r["w_res"])
+    ww = np.linspace(0.0, 1.0, 2001)[None, :] * w[:, None]
+    s_path, _ = cohesive_law(ww, 3e6, r["w_peak"], r["w_res"])
+    absorbed = 2.0 * r["segment"] * float(np.sum(np.sum(0.5 * (s_path[:, 1:] + s_path[:, :-1]) * np.diff(ww, axis=1), axis=1)))
+    elastic = 0.5 * (P["p"][-1] * P["volume"][-1] - 2.0 * r["segment"] * float(np.sum(sig * w)))
+    assert absorbed > 0.2 * work          # the zone took a real share: the check is not the elastic one alone
+    assert work == pytest.approx(elastic + absorbed, rel=5e-3)
+
+
 def test_bad_parameters_are_named():
     with pytest.raises(ContinuumError, match="outer"):
         cohesive_crack(outer="clamped")
