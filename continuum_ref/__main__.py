@@ -1,5 +1,6 @@
 """python -m continuum_ref CASE --out DIR [--h H]: run one reference solver and write result.json and the fields
-(XDMF). Runs the same under `mpirun -n N`: rank 0 writes result.json, the XDMF is written in parallel."""
+(XDMF). Runs the same under `mpirun -n N`: rank 0 writes result.json, the XDMF is written in parallel
+(cohesive-crack: one rank, no fields; --h is its segment length)."""
 from __future__ import annotations
 
 import argparse
@@ -12,7 +13,7 @@ import numpy as np
 from . import ContinuumError, SolverError
 from . import _dolfinx as dx
 
-CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole")
+CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole", "cohesive-crack")
 
 
 def main(argv=None):
@@ -23,7 +24,19 @@ def main(argv=None):
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     try:
-        if a.case == "dam":
+        if a.h is not None and not a.h > 0:
+            raise ContinuumError(f"--h = {a.h!r}: expected a positive mesh size (m)")
+        if a.case == "cohesive-crack":
+            # the Griffith crack of the propagation cases (a0 = 0.44 m, 16 m fixed plate), its zone dry and pressurised
+            from .cohesive import cohesive_crack
+            out = {}
+            for name, zp in (("dry", False), ("pressurised", True)):
+                kw = {"n_segments": max(4, int(round(8 * 0.04363 / a.h)))} if a.h else {}
+                r = cohesive_crack(zone_pressure=zp, tip_opening_max=1.5, **kw)
+                out[name] = {"path": {k: v.tolist() for k, v in r["path"].items()},
+                             **{k: r[k] for k in ("p_at_tip_break", "p_peak", "zone_length_at_tip_break", "p_lefm", "l_cz",
+                                                  "w_res", "unloading", "n_segments", "dofs", "wall_s")}}
+        elif a.case == "dam":
             from .seepage import dam
             n = 64 if a.h is None else max(2, int(round(4.0 / a.h)))
             r = dam(n=n)
@@ -55,7 +68,7 @@ def main(argv=None):
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))
             r = crack_diffusion(n=n)
             out = {"x": r["x"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]], "wall_s": r["wall_s"]}
-        if a.case != "notched-borehole":
+        if a.case not in ("notched-borehole", "cohesive-crack"):
             dx.write_xdmf(os.path.join(a.out, "fields.xdmf"), r["fields"])
     except (ContinuumError, SolverError) as e:
         print(f"continuum_ref: error: {e}", file=sys.stderr)

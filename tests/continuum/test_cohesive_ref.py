@@ -95,3 +95,16 @@ def test_bad_parameters_are_named():
         cohesive_crack(law="linear")
     with pytest.raises(ContinuumError, match="radius"):
         cohesive_crack(radius=0.5)
+
+
+def test_command_line_writes_both_zones(tmp_path):
+    # python -m continuum_ref cohesive-crack: result.json with the dry and the pressurised path; a bad --h is a
+    # named error with exit status 2, not a traceback
+    import json
+
+    from continuum_ref.__main__ import main
+    assert main(["cohesive-crack", "--out", str(tmp_path), "--h", "0.0087"]) == 0
+    out = json.load(open(tmp_path / "result.json"))
+    assert out["dry"]["p_at_tip_break"] > out["dry"]["p_lefm"] > out["pressurised"]["p_at_tip_break"]
+    assert len(out["pressurised"]["path"]["volume"]) == len(out["pressurised"]["path"]["p"])
+    assert main(["cohesive-crack", "--out", str(tmp_path), "--h", "-1"]) == 2
