@@ -204,8 +204,11 @@ def _plots(case, outdir):
     if hasattr(mod, "figure") and runs:
         path = os.path.join(outdir, f"{case['name']}.png")
         try:
+            if os.path.exists(path):
+                os.remove(path)          # a figure() that draws nothing must not leave a stale picture listed
             mod.figure(runs, path)
-            files.append(os.path.basename(path))
+            if os.path.exists(path):
+                files.append(os.path.basename(path))
         except Exception as e:  # noqa: BLE001 - a broken picture must not lose the numbers
             case["failures"].append(f"figure: {type(e).__name__}: {e}")
     case["figures"] = files

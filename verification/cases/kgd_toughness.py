@@ -306,6 +306,7 @@ def figure(runs, path):
     keep = {("cohesive continuum", "segments of l_cz / 10"), ("fdem", "h = 2 cm on the path"), ("fdem", "h = 1 cm on the path"),
             ("fdem mu/10", "h = 1 cm on the path"), ("fdem mu/10 to l = 2.5 m", "h = 2 cm on the path, 32 m plate, 6 m path")}
     fr = [r for r in runs if r.get("series") and (r["method"], r["resolution"]) in keep]
+    fr = fr or [r for r in runs if r.get("series")]        # the quick run has none of them
     if not fr:
         return
     t = np.geomspace(1e-3, max(max(r["series"]["t"]) for r in fr), 100)
