@@ -63,8 +63,9 @@ def tasks(quick):
             "cost": 60.0 * (0.008 / h) ** 3} for h in (0.008, 0.007, 0.006, 0.005)]
     out += [{"method": "fdem, mesh line on the path", "resolution": f"h = {h * 1e3:g} mm at the crack", "h": h,
              "target": False, "path_line": True, "cost": 60.0 * (0.008 / h) ** 3} for h in (0.008, 0.005)]
-    out.append({"method": "fdem, mesh line on the path, pf/E = 100", "resolution": "h = 8 mm at the crack", "h": 0.008,
-                "target": True, "path_line": True, "pf_ratio": 100.0, "cost": 300.0})
+    out += [{"method": "fdem, mesh line on the path, pf/E = 100", "resolution": f"h = {h * 1e3:g} mm at the crack", "h": h,
+             "target": h == 0.008, "path_line": True, "pf_ratio": 100.0, "cost": 300.0 * (0.008 / h) ** 3}
+            for h in (0.008, 0.006)]
     out += [{"method": "continuum", "resolution": f"h = L/{n}", "h": L / n, "n": n, "target": n == 40}
             for n in (20, 40, 80)]
     return out + coh + [{"method": "cohesive continuum", "resolution": "320 segments", "h": 8 * _l_cz() / 320,
