@@ -219,10 +219,15 @@ def cohesive_crack(a0=0.44, E=10e9, nu=0.25, ft=3e6, GI=93.75, width=16.0, outer
     a_vec, C = a_all[:n], C_all[:n]
     (a_centre, a_vol), (C_centre, C_vol) = a_all[n:], C_all[n:]
 
-    def residual(w, p):
+    def tractions(w, p):
+        """The closing tractions t on the segments (Pa), dsigma/dw, and where p acts inside the zone (0/1)."""
         sig, dsig = cohesive_law(w[1:], ft, w_peak, w_res, law)
         chi = (w[1:] > w_peak).astype(float) if zone_pressure else np.zeros(n_seg)
-        return w - p * a_vec - C @ (sig - p * chi), dsig, chi
+        return sig - p * chi, dsig, chi
+
+    def residual(w, p):
+        t, dsig, chi = tractions(w, p)
+        return w - p * a_vec - C @ t, dsig, chi
 
     w = np.zeros(n)
     p = 0.0
@@ -277,11 +282,9 @@ def cohesive_crack(a0=0.44, E=10e9, nu=0.25, ft=3e6, GI=93.75, width=16.0, outer
         path["w_tip"].append(float(target))
         path["p"].append(float(p))
         path["zone_length"].append(zone)
-        gone = np.flatnonzero(w[1:] >= w_res)
-        sig, _ = cohesive_law(w[1:], ft, w_peak, w_res, law)
-        chi = (w[1:] > w_peak).astype(float) if zone_pressure else np.zeros(n_seg)
-        path["volume"].append(float(p * a_vol + C_vol @ (sig - p * chi)))
-        path["w_centre"].append(float(p * a_centre + C_centre @ (sig - p * chi)))
+        t, _, _ = tractions(w, p)
+        path["volume"].append(float(p * a_vol + C_vol @ t))
+        path["w_centre"].append(float(p * a_centre + C_centre @ t))
         path["advance"].append(advance)
         if p_break is None and target >= w_res:
             # linear between this increment and the last, to the tip opening w_res
