@@ -86,14 +86,22 @@ def _l_cz():
     return constants()[3]
 
 
-def cohesive_errors(series, reference):
+T_END = 0.024          # s: the scene's end time (V = Q0 t = 2.9e-4 m^2)
+
+
+def reference_geometry(task):
+    """(a0, plate side, end volume) of a task's scene, the arguments of its cohesive_reference."""
+    return task.get("a0", A0), 16.0 * (task.get("scale") or 1.0), Q0 * task.get("end_time", T_END)
+
+
+def cohesive_errors(series, reference, a0=A0):
     """Relative errors of a run's series against the cohesive continuum's path (V, p, a), defined as
     griffith_errors defines them against the closed forms (the peak: largest median of three against the
     path's largest p)."""
     Vr, pr, ar = reference[:3]
     V = np.asarray(series["V"])
     from verification.analytical import propagation as an
-    Vc = an.griffith_critical_volume(A0 if series.get("a0") is None else series["a0"], an.plane_strain_modulus(E, NU), GI)
+    Vc = an.griffith_critical_volume(a0, an.plane_strain_modulus(E, NU), GI)
     return {"p_before": float(np.interp(0.5 * Vc, V, series["p"])) / float(np.interp(0.5 * Vc, Vr, pr)) - 1.0,
             "p_peak": float(_median3(series["p"]).max()) / float(np.max(pr)) - 1.0,
             "p_after": float(np.median(series["p"][-3:])) / float(np.interp(V[-2], Vr, pr)) - 1.0,
@@ -105,7 +113,7 @@ def judged_errors(series, Ep, a0, width, V_end):
     against Griffith; the closed-form errors of p and a beside them (`*_griffith`)."""
     g = griffith_errors(series, Ep, a0)
     ref = cohesive_reference(a0, width, V_end)
-    c = cohesive_errors(dict(series, a0=a0), ref)
+    c = cohesive_errors(series, ref, a0)
     err = dict(c, a_energy=g["a_energy"], energy=g["energy"])
     err.update({f"{q}_griffith": g[q] for q in ("p_before", "p_peak", "p_after", "a_after")})
     return err
@@ -116,12 +124,7 @@ def refresh(record, task):
     if task["method"] == "cohesive continuum" or not record.get("series"):
         return record
     from verification.analytical import propagation as an
-    a0 = task.get("a0", A0)
-    width = 16.0 * (task.get("scale") or 1.0)
-    V_end = Q0 * task.get("end_time", 0.024)
-    record = dict(record)
-    record["error"] = judged_errors(record["series"], an.plane_strain_modulus(E, NU), a0, width, V_end)
-    return record
+    return dict(record, error=judged_errors(record["series"], an.plane_strain_modulus(E, NU), *reference_geometry(task)))
 
 
 def _median3(x):
@@ -155,7 +158,7 @@ def run(task):
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
     if task["method"] == "cohesive continuum":
-        V, p, a, r = cohesive_reference(A0, 16.0, Q0 * 0.024, task["segments_per_l_cz"])
+        V, p, a, r = cohesive_reference(*reference_geometry(task), task["segments_per_l_cz"])
         g = griffith_errors({"V": V, "p": p, "a": a, "a_energy": a, "dissipated": np.zeros_like(V)}, Ep)
         return {"error": {f"{q}_griffith": g[q] for q in ("p_before", "p_peak", "p_after", "a_after")},
                 "wall_s": r["wall_s"], "steps": len(p), "elements": r["dofs"],
@@ -179,7 +182,7 @@ def run(task):
         series["a_energy"].append(a0 + row["fracture_dissipated"] / (2.0 * GI))
         series["dissipated"].append(row["fracture_dissipated"])
     wall = time.perf_counter() - t0
-    err = judged_errors(series, Ep, a0, 16.0 * (task.get("scale") or 1.0), Q0 * task.get("end_time", 0.024))
+    err = judged_errors(series, Ep, *reference_geometry(task))
     V = np.asarray(series["V"])
     Vc = an.griffith_critical_volume(a0, Ep, GI)
     pc = an.griffith_pressure(Vc, a0, Ep, GI)
