@@ -8,12 +8,43 @@ same pairs, their slip, parameters and gather index are reused (pairs that do no
 """
 from __future__ import annotations
 
+import numba
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from .effects import Effect, _material_array
 from .kernels import contact as ck
+
+
+class PairScratch:
+    """The work arrays of the pair kernels for a list of n_pairs pairs among n_triangles (fdem.kernels.contact):
+    chunks of the list for the parallel passes, the candidate indices, their coordinate and result rows."""
+
+    def __init__(self, n_pairs, n_triangles, n_chunks=None):
+        n_chunks = n_chunks or 4 * numba.get_num_threads()
+        self.tri_box = np.zeros((n_triangles, 4))
+        self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
+        self.chunk_n = np.zeros(n_chunks, dtype=np.int64)
+        self.cand = np.zeros(n_pairs, dtype=np.int64)
+        self.cand_x = np.zeros(ck.CAND_W * n_pairs)
+        self.cand_row = np.zeros(ck.ROW_W * n_pairs)
+        self.cand_lost = np.zeros(n_pairs)
+        self.keep = np.zeros(n_pairs, dtype=np.uint8)
+
+    def forces(self, node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
+               node_force):
+        """node_force (nn, 2) = the contact force of the pairs (N/m); returns the work lost in sliding (J/m)."""
+        return ck.pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
+                              stamp, dt, self.tri_box, self.chunk_lo, self.chunk_n, self.cand, self.cand_x,
+                              self.cand_row, self.cand_lost, self.keep, node_force)
+
+    def touching(self):
+        """(pair indices, result rows (k, ROW_W)) of the pairs that touched in the last call."""
+        idx = np.concatenate([np.arange(lo, lo + n) for lo, n in zip(self.chunk_lo[:-1], self.chunk_n)]).astype(np.int64)
+        rows = self.cand_row.reshape(-1, ck.ROW_W)[idx]
+        on = rows[:, 14] > 0.0
+        return self.cand[idx][on], rows[on]
 
 
 class Contact(Effect):
@@ -57,6 +88,8 @@ class Contact(Effect):
         self.pairs = np.zeros((0, 2), dtype=np.int64)
         self.keys = np.zeros(0, dtype=np.int64)
         self.slip = np.zeros((0, 2))
+        self.stamp = np.zeros(0, dtype=np.int64)
+        self.calls = 0           # pair-force calls: a pair's carried slip is valid if it touched in the last one
         self.node_force = np.zeros((m.n_nodes, 2))
         self.max_pairs = 0
         self.builds = 0          # broad-phase builds (the Verlet list's rebuilds)
@@ -64,7 +97,7 @@ class Contact(Effect):
         self.x_build = None
         self.friction_dissipated = 0.0
         self.work = 0.0          # work done on the solid by contact forces (J/m)
-        self._v_old = None
+        self._power_old = None
 
     def activate_joints(self, sim, js):
         m = sim.model
@@ -82,7 +115,7 @@ class Contact(Effect):
 
     def solid_forces(self, sim):
         m = sim.model
-        self._v_old = None
+        self._power_old = None
         if not self.any_active:
             self.pairs = self.pairs[:0]
             return
@@ -91,11 +124,12 @@ class Contact(Effect):
         pairs = self.pairs
         if len(pairs) == 0:
             return
-        self.friction_dissipated += ck.pair_forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn, self.pair_pt,
-                                                   self.pair_mu, self.slip, sim.dt, self.force, self.summary, self.touch)
-        ck.gather_pairs(self.tri_ptr, self.tri_entry, self.touch, self.force, m.tri_nodes, self.node_force)
+        self.calls += 1
+        self.friction_dissipated += self.scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn,
+                                                        self.pair_pt, self.pair_mu, self.slip, self.stamp, self.calls,
+                                                        sim.dt, self.node_force)
         sim.node_f += self.node_force
-        self._v_old = sim.node_v.copy()
+        self._power_old = ck.power(self.node_force, sim.node_v)
 
     def build(self, sim):
         """Rebuild the Verlet pair list (sorted by key, so the gather order does not depend on the build) and
@@ -107,25 +141,24 @@ class Contact(Effect):
         order = np.argsort(keys, kind="stable")
         pairs, keys = pairs[order], keys[order]
         slip = np.zeros((len(pairs), 2))
-        ck.carry_slip(self.keys, self.slip, keys, slip)
+        # only the slip of pairs that touched in the last call is carried (older entries are stale)
+        ck.carry_slip(self.keys, np.where((self.stamp == self.calls)[:, None], self.slip, 0.0), keys, slip)
         self.pairs, self.keys, self.slip = pairs, keys, slip
+        self.stamp = np.where((slip != 0.0).any(axis=1), self.calls, -1).astype(np.int64)
         self.max_pairs = max(self.max_pairs, len(pairs))
         a, b = pairs[:, 0], pairs[:, 1]
         self.pair_pn = 0.5 * (self.pn_tri[a] + self.pn_tri[b])
         self.pair_pt = 0.5 * (self.pt_tri[a] + self.pt_tri[b])
         self.pair_mu = np.minimum(self.mu_tri[a], self.mu_tri[b])
-        self.force = np.zeros((len(pairs), 6, 2))
-        self.summary = np.zeros((len(pairs), 6))
-        self.touch = np.zeros(len(pairs), dtype=np.uint8)
-        self.tri_ptr, self.tri_entry = ck.pair_csr(pairs, m.n_triangles)
+        self.scratch = PairScratch(len(pairs), m.n_triangles)
         self.x_build = sim.node_x.copy()
         self.stale = False
         self.builds += 1
 
     def after_step(self, sim):
         """Accumulate the work of this step's contact forces, f . (v_old + v_new) dt / 2."""
-        if self._v_old is not None:
-            self.work += 0.5 * sim.dt * float((self.node_force * (self._v_old + sim.node_v)).sum())
+        if self._power_old is not None:
+            self.work += 0.5 * sim.dt * (self._power_old + ck.power(self.node_force, sim.node_v))
 
     def stable_dt(self, sim):
         m = sim.model

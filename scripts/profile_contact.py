@@ -3,8 +3,9 @@
     .venv/bin/python scripts/profile_contact.py [THREADS]
 
 Builds fdem.bench's fragmenting case (10k triangles, half the joints broken, the nodes shaken), steps it 50 times,
-then times the pair kernel alone on the listed pairs split by what the kernel does with them: boxes apart,
-separated by an edge line, penetrating (the potential integral and friction). Prints ms per call and ns per pair.
+then times each pass of the pair kernels (fdem.kernels.contact) on its list: the triangles' boxes, pass 1 (boxes
+apart), pass 2 (separated by an edge line), pass 3 (the potential's normal force), pass 4 (friction), the scatter.
+Prints ms per call and how many pairs each pass leaves.
 """
 import sys
 import time
@@ -40,29 +41,36 @@ def main():
     for _ in range(50):
         sim.step()
     co, m = sim.effect("contact"), sim.model
-    x, tn = sim.node_x, m.tri_nodes
+    x, v, tn, P, S = sim.node_x, sim.node_v, m.tri_nodes, co.pairs, co.scratch
+    slip, stamp = co.slip.copy(), co.stamp.copy()
+    passes = [
+        ("boxes of the triangles", lambda: ck.triangle_boxes(x, tn, S.tri_box)),
+        ("pass 1, boxes", lambda: ck.screen_boxes(P, S.tri_box, S.chunk_lo, S.chunk_n, S.cand)),
+        ("pass 2, edge lines", lambda: ck.screen_edges(x, tn, P, co.pair_pn, S.chunk_lo, S.chunk_n, S.cand, S.cand_x,
+                                                       S.keep)),
+        ("pass 3, normal force", lambda: ck.normal_forces(S.chunk_lo, S.chunk_n, S.cand_x, S.cand_row)),
+        ("pass 4, friction", lambda: ck.friction_forces(x, v, tn, P, co.pair_pt, co.pair_mu, slip, stamp, co.calls, sim.dt,
+                                                        S.chunk_lo, S.chunk_n, S.cand, S.cand_row, S.cand_lost)),
+        ("scatter", lambda: ck.scatter_forces(tn, P, S.chunk_lo, S.chunk_n, S.cand, S.cand_row, S.cand_lost,
+                                              co.node_force)),
+    ]
+    print(f"threads {numba.get_num_threads()}, {m.n_triangles} triangles, {len(P)} listed pairs, {len(S.chunk_n)} chunks")
+    for name, f in passes:
+        # pass 2 compacts the list in place: each timed call starts from the list pass 1 left (pass 4 adds its
+        # friction to the rows again on each call, which changes values, not the work)
+        state = [a.copy() for a in (S.chunk_n, S.cand)]
 
-    def kernel(sel):
-        P = co.pairs[sel].copy()
-        n = len(P)
-        f, su, to, sl = np.zeros((n, 6, 2)), np.zeros((n, 6)), np.zeros(n, np.uint8), co.slip[sel].copy()
-        pn, pt, mu = co.pair_pn[sel].copy(), co.pair_pt[sel].copy(), co.pair_mu[sel].copy()
-        return n, timed(lambda: ck.pair_forces(x, sim.node_v, tn, P, pn, pt, mu, sl, sim.dt, f, su, to))
-
-    everything = np.ones(len(co.pairs), dtype=bool)
-    ck.pair_forces(x, sim.node_v, tn, co.pairs, co.pair_pn, co.pair_pt, co.pair_mu, co.slip.copy(), sim.dt, co.force,
-                   co.summary, co.touch)
-    touching = co.touch.astype(bool)
-    lo, hi = x[tn].min(axis=1), x[tn].max(axis=1)
-    a, b = co.pairs[:, 0], co.pairs[:, 1]
-    apart = (lo[b] > hi[a]).any(axis=1) | (lo[a] > hi[b]).any(axis=1)
-    print(f"threads {numba.get_num_threads()}, {m.n_triangles} triangles, {len(co.pairs)} listed pairs")
-    for name, sel in (("all listed", everything), ("boxes apart", apart), ("separated by an edge line", ~apart & ~touching),
-                      ("penetrating", touching)):
-        n, s = kernel(sel)
-        print(f"  pair kernel, {name:<26s} {n:>7d} pairs {1e3 * s:8.3f} ms {1e9 * s / max(n, 1):8.1f} ns/pair")
-    s = timed(lambda: ck.gather_pairs(co.tri_ptr, co.tri_entry, co.touch, co.force, tn, co.node_force))
-    print(f"  gather                                             {1e3 * s:8.3f} ms")
+        def again(f=f, state=state):
+            if name == "pass 2, edge lines":
+                S.chunk_n[:] = state[0]
+                S.cand[:] = state[1]
+            f()
+        s = timed(again)
+        n = int(S.chunk_n.sum()) if name != "boxes of the triangles" else m.n_triangles
+        print(f"  {name:<24s} {n:>7d} left {1e3 * s:8.3f} ms")
+    touching = int((S.cand_row.reshape(-1, ck.ROW_W)[:, 14][np.concatenate(
+        [np.arange(lo, lo + n) for lo, n in zip(S.chunk_lo[:-1], S.chunk_n)]).astype(np.int64)] > 0).sum())
+    print(f"  of the {int(S.chunk_n.sum())} rows of pass 3, {touching} touch")
     sim.kernel_seconds = {}
     n = 50
     t0 = time.perf_counter()

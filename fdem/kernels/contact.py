@@ -8,8 +8,15 @@ reactions go to the other triangle's nodes by barycentric weights, so momentum i
 """
 import math
 
+import llvmlite.binding as _llvm
 import numpy as np
 from numba import njit, prange
+
+# normal_forces is straight-line code over flat rows; LLVM vectorises it (4 rows per AVX2 instruction, about 3x
+# faster, docs/performance.md) only when it may check more run-time assumptions on the row indices than its
+# default 16. The option changes which loops vectorise, not what any loop computes (no fast-math reassociation).
+# It must be set before the kernels compile, so here, at import.
+_llvm.set_option("fdem", "-vectorize-scev-check-threshold=512")
 
 
 @njit(cache=True)
@@ -94,187 +101,244 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
     return pairs[:npairs].copy()
 
 
-@njit(cache=True)
+# -- the pair kernels -------------------------------------------------------------------------------------------
+# A step's pairs go through four passes, each over chunks of the list (chunk_lo, chunk_n), so that the passes run
+# in parallel and the expensive ones read contiguous rows: (1) boxes: each pair whose triangles' boxes overlap is
+# kept, as an index in cand; (2) edges: the kept pairs' coordinates are copied to flat rows of CAND_W, the pairs
+# that an edge line separates are dropped, and the rows are compacted; (3) normal: the potential's force of every
+# row, straight-line code over the rows, which LLVM vectorises; (4) friction, then one serial scatter in the list's
+# order (ascending key), which sums each node's pairs in the order of their partner triangle whatever other pairs
+# the list holds. A pair's result depends on nothing but its own triangles, so chunking and threads change no bit.
+CAND_W = 13     # a candidate's row: c's vertices x0 y0 x1 y1 x2 y2, t's, then pn
+ROW_W = 18      # a result row: forces on c's nodes (x, y) x 3, on t's x 3, Fx Fy on c, |F| sum, point x y, length
+
+
+@njit(inline="always")
+def _mn(a, b):
+    return a if a < b else b
+
+
+@njit(inline="always")
+def _mx(a, b):
+    return a if a > b else b
+
+
+@njit(inline="always")
+def _nz(d):
+    return d if d != 0.0 else 1.0
+
+
+@njit(inline="always", fastmath={"contract"}, error_model="numpy")
 def _edge_integral(la0, la1, la2, lb0, lb1, lb2):
-    """(I, M, s0, s1) of a contactor edge a + s (b - a) against a target whose barycentric coordinates are
-    la0..la2 at a and lb0..lb2 at b: I = integral of min(lambda) over the part (s0, s1) of the edge inside the
-    target and M = integral of s min(lambda) there; I = 0 when no part is inside.
+    """(I, M, s1 - s0) of a contactor edge a + s (b - a) against a target whose barycentric coordinates are la0..la2
+    at a and lb0..lb2 at b: I = integral of min(lambda) over the part (s0, s1) of the edge inside the target, M =
+    integral of s min(lambda) there; all zero when no part is inside.
 
-    Each lambda is linear in s, so min(lambda) is piecewise linear between s0, s1 and the points where two
-    lambdas cross: the trapezoid rule on those points is exact.
+    Each lambda is linear in s, so min(lambda) is piecewise linear between s0, s1 and the points where two lambdas
+    cross: the trapezoid rule on those points is exact. Written without branches (selects only, every quotient
+    guarded) so that a loop over rows vectorises: crossings outside (s0, s1), or of parallel lambdas, are clamped to
+    s0 or s1 and add pieces of zero width.
     """
-    # the part inside: every lambda >= 0 (an edge wholly beyond one edge line has none)
-    if (la0 < 0.0 and lb0 < 0.0) or (la1 < 0.0 and lb1 < 0.0) or (la2 < 0.0 and lb2 < 0.0):
-        return 0.0, 0.0, 0.0, 0.0
-    s0, s1 = 0.0, 1.0
-    if la0 < 0.0:
-        s0 = max(s0, la0 / (la0 - lb0))
-    elif lb0 < 0.0:
-        s1 = min(s1, la0 / (la0 - lb0))
-    if la1 < 0.0:
-        s0 = max(s0, la1 / (la1 - lb1))
-    elif lb1 < 0.0:
-        s1 = min(s1, la1 / (la1 - lb1))
-    if la2 < 0.0:
-        s0 = max(s0, la2 / (la2 - lb2))
-    elif lb2 < 0.0:
-        s1 = min(s1, la2 / (la2 - lb2))
-    if s1 <= s0:
-        return 0.0, 0.0, 0.0, 0.0
-    # break points where two lambdas cross inside (s0, s1), sorted; unused ones sit at s1 (zero-width pieces)
-    k0, k1, k2 = s1, s1, s1
-    nk = 0
-    for i in range(3):
-        if i == 0:
-            da, db = la0 - la1, lb0 - lb1
-        elif i == 1:
-            da, db = la1 - la2, lb1 - lb2
-        else:
-            da, db = la2 - la0, lb2 - lb0
-        if (da < 0.0 < db) or (db < 0.0 < da):
-            u = da / (da - db)
-            if s0 < u < s1:
-                if nk == 0:
-                    k0 = u
-                elif nk == 1:
-                    k1 = u
-                else:
-                    k2 = u
-                nk += 1
-    if k1 < k0:
-        k0, k1 = k1, k0
-    if k2 < k1:
-        k1, k2 = k2, k1
-        if k1 < k0:
-            k0, k1 = k1, k0
-    I = 0.0
-    M = 0.0
-    sp = s0
-    fp = max(0.0, min(la0 + s0 * (lb0 - la0), la1 + s0 * (lb1 - la1), la2 + s0 * (lb2 - la2)))
-    for i in range(4):
-        if i == 0:
-            sq = k0
-        elif i == 1:
-            sq = k1
-        elif i == 2:
-            sq = k2
-        else:
-            sq = s1
-        fq = max(0.0, min(la0 + sq * (lb0 - la0), la1 + sq * (lb1 - la1), la2 + sq * (lb2 - la2)))
-        ds = sq - sp
-        I += 0.5 * ds * (fp + fq)
-        M += ds * (fp * (2.0 * sp + sq) + fq * (sp + 2.0 * sq)) / 6.0
-        sp, fp = sq, fq
-    return I, M, s0, s1
+    n0, n1, n2 = la0 < 0.0, la1 < 0.0, la2 < 0.0
+    m0, m1, m2 = lb0 < 0.0, lb1 < 0.0, lb2 < 0.0
+    r0, r1, r2 = la0 / _nz(la0 - lb0), la1 / _nz(la1 - lb1), la2 / _nz(la2 - lb2)
+    # the part inside: enter where a lambda rises through 0, leave where one falls through 0
+    s0 = _mx(_mx(_mx(0.0, r0 if n0 else 0.0), r1 if n1 else 0.0), r2 if n2 else 0.0)
+    s1 = _mn(_mn(_mn(1.0, r0 if m0 else 1.0), r1 if m1 else 1.0), r2 if m2 else 1.0)
+    s1 = _mx(s1, s0)
+    s1 = s0 if (n0 & m0) | (n1 & m1) | (n2 & m2) else s1        # wholly beyond one edge line
+    ea, eb = la0 - la1, lb0 - lb1
+    fa, fb = la1 - la2, lb1 - lb2
+    ga, gb = la2 - la0, lb2 - lb0
+    k0 = _mn(_mx(ea / _nz(ea - eb), s0), s1)
+    k1 = _mn(_mx(fa / _nz(fa - fb), s0), s1)
+    k2 = _mn(_mx(ga / _nz(ga - gb), s0), s1)
+    lo, hi = _mn(k0, k1), _mx(k0, k1)
+    k2, hi = _mx(hi, k2), _mn(hi, k2)
+    k0, k1 = _mn(lo, hi), _mx(lo, hi)
+    q0, q1, q2 = lb0 - la0, lb1 - la1, lb2 - la2
+    f0 = _mx(0.0, _mn(_mn(la0 + s0 * q0, la1 + s0 * q1), la2 + s0 * q2))
+    f1 = _mx(0.0, _mn(_mn(la0 + k0 * q0, la1 + k0 * q1), la2 + k0 * q2))
+    f2 = _mx(0.0, _mn(_mn(la0 + k1 * q0, la1 + k1 * q1), la2 + k1 * q2))
+    f3 = _mx(0.0, _mn(_mn(la0 + k2 * q0, la1 + k2 * q1), la2 + k2 * q2))
+    f4 = _mx(0.0, _mn(_mn(la0 + s1 * q0, la1 + s1 * q1), la2 + s1 * q2))
+    h1, h2, h3, h4 = k0 - s0, k1 - k0, k2 - k1, s1 - k2
+    I = 0.5 * (h1 * (f0 + f1) + h2 * (f1 + f2) + h3 * (f2 + f3) + h4 * (f3 + f4))
+    M = (h1 * (f0 * (2.0 * s0 + k0) + f1 * (s0 + 2.0 * k0)) + h2 * (f1 * (2.0 * k0 + k1) + f2 * (k0 + 2.0 * k1))
+         + h3 * (f2 * (2.0 * k1 + k2) + f3 * (k1 + 2.0 * k2)) + h4 * (f3 * (2.0 * k2 + s1) + f4 * (k2 + 2.0 * s1))) / 6.0
+    return I, M, s1 - s0
 
 
-@njit(cache=True, fastmath={"contract"})
-def _edge_force(ax, ay, bx, by, la0, la1, la2, lb0, lb1, lb2, pn, out, summ, p, oa, ob, ot, sign):
-    """Add the force of the target potential phi = 3 min(lambda) on one contactor edge a -> b (counter-clockwise,
-    nodes out[p, oa], out[p, ob]) and its reaction on the target (nodes out[p, ot..ot+2]) by the barycentric coordinates
-    of the application point. The force is linear in its distribution along the edge, so it acts, whole, at the
-    edge's centroid of phi."""
-    I, M, s0, s1 = _edge_integral(la0, la1, la2, lb0, lb1, lb2)
-    if I <= 0.0:
-        return
+@njit(inline="always", fastmath={"contract"}, error_model="numpy")
+def _edge_force(ax, ay, bx, by, la0, la1, la2, lb0, lb1, lb2, pn):
+    """The force of the target potential phi = 3 min(lambda) on one contactor edge a -> b (counter-clockwise):
+    (fx, fy, sc, w0, w1, w2, |f|, length inside, point x, point y). It pushes the edge along -n, n = (ey, -ex) / L
+    its outward normal, with magnitude pn 3 I L, and acts, whole, at the edge's centroid of phi (parameter sc): the
+    edge's nodes take (1 - sc, sc) of it and the target's nodes, opposite, the point's barycentric weights w0..w2.
+    All zero when the edge is outside."""
+    I, M, inside = _edge_integral(la0, la1, la2, lb0, lb1, lb2)
+    pos = I > 0.0
     ex, ey = bx - ax, by - ay
     L = math.sqrt(ex * ex + ey * ey)
-    sc = M / I
-    # the force pushes the edge along -n, n = (ey, -ex) / L its outward normal, with magnitude pn * 3 I L
-    g = 3.0 * pn * I
-    fx, fy = -g * ey, g * ex
-    out[p, oa, 0] += (1.0 - sc) * fx
-    out[p, oa, 1] += (1.0 - sc) * fy
-    out[p, ob, 0] += sc * fx
-    out[p, ob, 1] += sc * fy
+    sc = M / (I if pos else 1.0)
+    g = 3.0 * pn * I if pos else 0.0
     # target vertex 0's coordinate vanishes on its edge 1, vertex 1's on edge 2, vertex 2's on edge 0
     w0 = la1 + sc * (lb1 - la1)
     w1 = la2 + sc * (lb2 - la2)
-    w2 = 1.0 - w0 - w1
-    out[p, ot, 0] -= w0 * fx
-    out[p, ot, 1] -= w0 * fy
-    out[p, ot + 1, 0] -= w1 * fx
-    out[p, ot + 1, 1] -= w1 * fy
-    out[p, ot + 2, 0] -= w2 * fx
-    out[p, ot + 2, 1] -= w2 * fy
-    fm = g * L
-    summ[p, 0] += sign * fx
-    summ[p, 1] += sign * fy
-    summ[p, 2] += fm
-    summ[p, 3] += fm * (ax + sc * ex)
-    summ[p, 4] += fm * (ay + sc * ey)
-    summ[p, 5] += (s1 - s0) * L
+    return (-g * ey, g * ex, sc, w0, w1, 1.0 - w0 - w1, g * L, inside * L if pos else 0.0,
+            ax + sc * ex, ay + sc * ey)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always", fastmath={"contract"})
 def _cross(px, py, qx, qy, rx, ry):
     """(q - p) x (r - p): twice the signed area of p, q, r (> 0 when r is left of p -> q)."""
     return (qx - px) * (ry - py) - (qy - py) * (rx - px)
 
 
-@njit(cache=True, inline="always")
-def _sides(px, py, qx, qy, ax, ay, bx, by, cx, cy):
-    """_cross of the line p -> q with each of the points a, b, c."""
-    return _cross(px, py, qx, qy, ax, ay), _cross(px, py, qx, qy, bx, by), _cross(px, py, qx, qy, cx, cy)
+@njit(inline="always", fastmath={"contract"})
+def _beyond(px, py, qx, qy, ax, ay, bx, by, cx, cy):
+    """True when a, b and c all lie on or right of the line p -> q."""
+    return _mx(_mx(_cross(px, py, qx, qy, ax, ay), _cross(px, py, qx, qy, bx, by)), _cross(px, py, qx, qy, cx, cy)) <= 0.0
 
 
-@njit(cache=True, fastmath={"contract"})
-def _pair_normal(node_x, tri_nodes, c, t, pn, out, summ, p):
-    """Normal force of the pair (c, t) (Munjiza & Andrews 2000): each triangle's potential on the other's edges.
-    Sets out[p] (6,2) (slots 0-2 c's nodes, 3-5 t's) and summ[p] (6,): [Fx, Fy on c, |F| sum, |F|-weighted point
-    x, y, contact length]. Returns False, writing nothing, when the pair cannot touch: boxes apart, or an edge
-    line of one with all the other's vertices on or beyond it (the closed triangles then meet at most on that
-    line, where the potential is zero: touching neighbours across a broken joint or at a shared vertex)."""
-    c0, c1, c2 = tri_nodes[c, 0], tri_nodes[c, 1], tri_nodes[c, 2]
-    t0, t1, t2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-    A0x, A0y, A1x, A1y, A2x, A2y = node_x[c0, 0], node_x[c0, 1], node_x[c1, 0], node_x[c1, 1], node_x[c2, 0], node_x[c2, 1]
-    B0x, B0y, B1x, B1y, B2x, B2y = node_x[t0, 0], node_x[t0, 1], node_x[t1, 0], node_x[t1, 1], node_x[t2, 0], node_x[t2, 1]
-    if (min(B0x, B1x, B2x) > max(A0x, A1x, A2x) or min(A0x, A1x, A2x) > max(B0x, B1x, B2x)
-            or min(B0y, B1y, B2y) > max(A0y, A1y, A2y) or min(A0y, A1y, A2y) > max(B0y, B1y, B2y)):
-        return False
-    # twice the areas of c's vertices i with t's edges k (u_ik) and of t's with c's (v_ik), edge by edge so that the
-    # separation test stops at the first separating line
-    u00, u10, u20 = _sides(B0x, B0y, B1x, B1y, A0x, A0y, A1x, A1y, A2x, A2y)
-    if u00 <= 0.0 and u10 <= 0.0 and u20 <= 0.0:
-        return False
-    u01, u11, u21 = _sides(B1x, B1y, B2x, B2y, A0x, A0y, A1x, A1y, A2x, A2y)
-    if u01 <= 0.0 and u11 <= 0.0 and u21 <= 0.0:
-        return False
-    u02, u12, u22 = _sides(B2x, B2y, B0x, B0y, A0x, A0y, A1x, A1y, A2x, A2y)
-    if u02 <= 0.0 and u12 <= 0.0 and u22 <= 0.0:
-        return False
-    v00, v10, v20 = _sides(A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y, B2x, B2y)
-    if v00 <= 0.0 and v10 <= 0.0 and v20 <= 0.0:
-        return False
-    v01, v11, v21 = _sides(A1x, A1y, A2x, A2y, B0x, B0y, B1x, B1y, B2x, B2y)
-    if v01 <= 0.0 and v11 <= 0.0 and v21 <= 0.0:
-        return False
-    v02, v12, v22 = _sides(A2x, A2y, A0x, A0y, B0x, B0y, B1x, B1y, B2x, B2y)
-    if v02 <= 0.0 and v12 <= 0.0 and v22 <= 0.0:
-        return False
-    for s in range(6):
-        out[p, s, 0] = 0.0
-        out[p, s, 1] = 0.0
-        summ[p, s] = 0.0
-    # barycentric coordinates: divide by twice the area (an inverted triangle exerts no potential)
-    at = _cross(B0x, B0y, B1x, B1y, B2x, B2y)
-    if at > 0.0:
-        r = 1.0 / at
-        u00, u01, u02, u10, u11, u12, u20, u21, u22 = u00 * r, u01 * r, u02 * r, u10 * r, u11 * r, u12 * r, u20 * r, u21 * r, u22 * r
-        _edge_force(A0x, A0y, A1x, A1y, u00, u01, u02, u10, u11, u12, pn, out, summ, p, 0, 1, 3, 1.0)
-        _edge_force(A1x, A1y, A2x, A2y, u10, u11, u12, u20, u21, u22, pn, out, summ, p, 1, 2, 3, 1.0)
-        _edge_force(A2x, A2y, A0x, A0y, u20, u21, u22, u00, u01, u02, pn, out, summ, p, 2, 0, 3, 1.0)
-    ac = _cross(A0x, A0y, A1x, A1y, A2x, A2y)
-    if ac > 0.0:
-        r = 1.0 / ac
-        v00, v01, v02, v10, v11, v12, v20, v21, v22 = v00 * r, v01 * r, v02 * r, v10 * r, v11 * r, v12 * r, v20 * r, v21 * r, v22 * r
-        _edge_force(B0x, B0y, B1x, B1y, v00, v01, v02, v10, v11, v12, pn, out, summ, p, 3, 4, 0, -1.0)
-        _edge_force(B1x, B1y, B2x, B2y, v10, v11, v12, v20, v21, v22, pn, out, summ, p, 4, 5, 0, -1.0)
-        _edge_force(B2x, B2y, B0x, B0y, v20, v21, v22, v00, v01, v02, pn, out, summ, p, 5, 3, 0, -1.0)
-    return True
+@njit(parallel=True, cache=True)
+def triangle_boxes(node_x, tri_nodes, tri_box):
+    """tri_box (nt, 4) = xmin, ymin, xmax, ymax of each triangle now, m."""
+    for t in prange(tri_nodes.shape[0]):
+        a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+        tri_box[t, 0] = _mn(_mn(node_x[a, 0], node_x[b, 0]), node_x[c, 0])
+        tri_box[t, 1] = _mn(_mn(node_x[a, 1], node_x[b, 1]), node_x[c, 1])
+        tri_box[t, 2] = _mx(_mx(node_x[a, 0], node_x[b, 0]), node_x[c, 0])
+        tri_box[t, 3] = _mx(_mx(node_x[a, 1], node_x[b, 1]), node_x[c, 1])
 
 
-@njit(cache=True, inline="always")
+@njit(parallel=True, cache=True)
+def screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand):
+    """Pass 1: cand[chunk_lo[k]:][:chunk_n[k]] = the pairs of chunk k whose boxes overlap (touching boxes count)."""
+    for k in prange(chunk_n.shape[0]):
+        lo = chunk_lo[k]
+        m = 0
+        for p in range(lo, chunk_lo[k + 1]):
+            a, b = pairs[p, 0], pairs[p, 1]
+            apart = ((tri_box[b, 0] > tri_box[a, 2]) | (tri_box[a, 0] > tri_box[b, 2])
+                     | (tri_box[b, 1] > tri_box[a, 3]) | (tri_box[a, 1] > tri_box[b, 3]))
+            cand[lo + m] = p
+            m += 0 if apart else 1
+        chunk_n[k] = m
+
+
+@njit(parallel=True, cache=True, fastmath={"contract"})
+def screen_edges(node_x, tri_nodes, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep):
+    """Pass 2: copy each kept pair's coordinates and pn to its row of cand_x (CAND_W a row), drop the pairs where an
+    edge line of one triangle has all the other's vertices on or beyond it (the closed triangles then meet at most
+    on that line, where the potential is zero: touching neighbours across a broken joint or at a shared vertex),
+    and compact cand and the rows. keep (npairs,) uint8 is scratch."""
+    W = CAND_W
+    for k in prange(chunk_n.shape[0]):
+        lo = chunk_lo[k]
+        hi = lo + chunk_n[k]
+        for i in range(lo, hi):
+            p = cand[i]
+            c, t = pairs[p, 0], pairs[p, 1]
+            for j in range(3):
+                cand_x[W * i + 2 * j] = node_x[tri_nodes[c, j], 0]
+                cand_x[W * i + 2 * j + 1] = node_x[tri_nodes[c, j], 1]
+                cand_x[W * i + 6 + 2 * j] = node_x[tri_nodes[t, j], 0]
+                cand_x[W * i + 7 + 2 * j] = node_x[tri_nodes[t, j], 1]
+            cand_x[W * i + 12] = pair_pn[p]
+        for i in range(lo, hi):
+            A0x, A0y, A1x, A1y = cand_x[W * i], cand_x[W * i + 1], cand_x[W * i + 2], cand_x[W * i + 3]
+            A2x, A2y, B0x, B0y = cand_x[W * i + 4], cand_x[W * i + 5], cand_x[W * i + 6], cand_x[W * i + 7]
+            B1x, B1y, B2x, B2y = cand_x[W * i + 8], cand_x[W * i + 9], cand_x[W * i + 10], cand_x[W * i + 11]
+            sep = (_beyond(B0x, B0y, B1x, B1y, A0x, A0y, A1x, A1y, A2x, A2y)
+                   | _beyond(B1x, B1y, B2x, B2y, A0x, A0y, A1x, A1y, A2x, A2y)
+                   | _beyond(B2x, B2y, B0x, B0y, A0x, A0y, A1x, A1y, A2x, A2y)
+                   | _beyond(A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y, B2x, B2y)
+                   | _beyond(A1x, A1y, A2x, A2y, B0x, B0y, B1x, B1y, B2x, B2y)
+                   | _beyond(A2x, A2y, A0x, A0y, B0x, B0y, B1x, B1y, B2x, B2y))
+            keep[i] = 0 if sep else 1
+        m = lo
+        for i in range(lo, hi):
+            cand[m] = cand[i]
+            for j in range(W):
+                cand_x[W * m + j] = cand_x[W * i + j]
+            m += keep[i]
+        chunk_n[k] = m - lo
+
+
+@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+def _normal_rows(cand_x, cand_row, n):
+    """The normal force of the first n candidate rows of cand_x (Munjiza & Andrews 2000), each triangle's potential on the
+    other's edges, into their rows of cand_row (ROW_W a row: forces N/m on c's nodes, on t's, Fx Fy on c, |F| sum,
+    the |F|-weighted point x y, contact length m). An inverted triangle exerts no potential. (A function of its
+    own: numba's parallel analysis of this body inside a prange took minutes to compile.)"""
+    W, R = CAND_W, ROW_W
+    for i in range(n):
+        A0x, A0y, A1x, A1y = cand_x[W * i], cand_x[W * i + 1], cand_x[W * i + 2], cand_x[W * i + 3]
+        A2x, A2y, B0x, B0y = cand_x[W * i + 4], cand_x[W * i + 5], cand_x[W * i + 6], cand_x[W * i + 7]
+        B1x, B1y, B2x, B2y = cand_x[W * i + 8], cand_x[W * i + 9], cand_x[W * i + 10], cand_x[W * i + 11]
+        pn = cand_x[W * i + 12]
+        at = _cross(B0x, B0y, B1x, B1y, B2x, B2y)
+        ac = _cross(A0x, A0y, A1x, A1y, A2x, A2y)
+        rt = 1.0 / _nz(at) if at > 0.0 else 0.0
+        rc = 1.0 / _nz(ac) if ac > 0.0 else 0.0
+        # barycentric coordinates of c's vertex i in t, u_ik (k: t's edge k, so the coordinate of t's vertex
+        # k + 2), and of t's vertices in c, v_ik
+        u00, u10, u20 = (_cross(B0x, B0y, B1x, B1y, A0x, A0y) * rt, _cross(B0x, B0y, B1x, B1y, A1x, A1y) * rt,
+                         _cross(B0x, B0y, B1x, B1y, A2x, A2y) * rt)
+        u01, u11, u21 = (_cross(B1x, B1y, B2x, B2y, A0x, A0y) * rt, _cross(B1x, B1y, B2x, B2y, A1x, A1y) * rt,
+                         _cross(B1x, B1y, B2x, B2y, A2x, A2y) * rt)
+        u02, u12, u22 = (_cross(B2x, B2y, B0x, B0y, A0x, A0y) * rt, _cross(B2x, B2y, B0x, B0y, A1x, A1y) * rt,
+                         _cross(B2x, B2y, B0x, B0y, A2x, A2y) * rt)
+        v00, v10, v20 = (_cross(A0x, A0y, A1x, A1y, B0x, B0y) * rc, _cross(A0x, A0y, A1x, A1y, B1x, B1y) * rc,
+                         _cross(A0x, A0y, A1x, A1y, B2x, B2y) * rc)
+        v01, v11, v21 = (_cross(A1x, A1y, A2x, A2y, B0x, B0y) * rc, _cross(A1x, A1y, A2x, A2y, B1x, B1y) * rc,
+                         _cross(A1x, A1y, A2x, A2y, B2x, B2y) * rc)
+        v02, v12, v22 = (_cross(A2x, A2y, A0x, A0y, B0x, B0y) * rc, _cross(A2x, A2y, A0x, A0y, B1x, B1y) * rc,
+                         _cross(A2x, A2y, A0x, A0y, B2x, B2y) * rc)
+        # c's edges in t: c's nodes take the action, t's the reaction
+        fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(A0x, A0y, A1x, A1y, u00, u01, u02, u10, u11, u12, pn)
+        c0x, c0y, c1x, c1y, c2x, c2y = (1.0 - sc) * fx, (1.0 - sc) * fy, sc * fx, sc * fy, 0.0, 0.0
+        t0x, t0y, t1x, t1y, t2x, t2y = -w0 * fx, -w0 * fy, -w1 * fx, -w1 * fy, -w2 * fx, -w2 * fy
+        Fx, Fy, Fm, Qx, Qy, Ln = fx, fy, g, g * px, g * py, ln
+        fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(A1x, A1y, A2x, A2y, u10, u11, u12, u20, u21, u22, pn)
+        c1x, c1y, c2x, c2y = c1x + (1.0 - sc) * fx, c1y + (1.0 - sc) * fy, c2x + sc * fx, c2y + sc * fy
+        t0x, t0y, t1x, t1y, t2x, t2y = t0x - w0 * fx, t0y - w0 * fy, t1x - w1 * fx, t1y - w1 * fy, t2x - w2 * fx, t2y - w2 * fy
+        Fx, Fy, Fm, Qx, Qy, Ln = Fx + fx, Fy + fy, Fm + g, Qx + g * px, Qy + g * py, Ln + ln
+        fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(A2x, A2y, A0x, A0y, u20, u21, u22, u00, u01, u02, pn)
+        c2x, c2y, c0x, c0y = c2x + (1.0 - sc) * fx, c2y + (1.0 - sc) * fy, c0x + sc * fx, c0y + sc * fy
+        t0x, t0y, t1x, t1y, t2x, t2y = t0x - w0 * fx, t0y - w0 * fy, t1x - w1 * fx, t1y - w1 * fy, t2x - w2 * fx, t2y - w2 * fy
+        Fx, Fy, Fm, Qx, Qy, Ln = Fx + fx, Fy + fy, Fm + g, Qx + g * px, Qy + g * py, Ln + ln
+        # t's edges in c
+        fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(B0x, B0y, B1x, B1y, v00, v01, v02, v10, v11, v12, pn)
+        t0x, t0y, t1x, t1y = t0x + (1.0 - sc) * fx, t0y + (1.0 - sc) * fy, t1x + sc * fx, t1y + sc * fy
+        c0x, c0y, c1x, c1y, c2x, c2y = c0x - w0 * fx, c0y - w0 * fy, c1x - w1 * fx, c1y - w1 * fy, c2x - w2 * fx, c2y - w2 * fy
+        Fx, Fy, Fm, Qx, Qy, Ln = Fx - fx, Fy - fy, Fm + g, Qx + g * px, Qy + g * py, Ln + ln
+        fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(B1x, B1y, B2x, B2y, v10, v11, v12, v20, v21, v22, pn)
+        t1x, t1y, t2x, t2y = t1x + (1.0 - sc) * fx, t1y + (1.0 - sc) * fy, t2x + sc * fx, t2y + sc * fy
+        c0x, c0y, c1x, c1y, c2x, c2y = c0x - w0 * fx, c0y - w0 * fy, c1x - w1 * fx, c1y - w1 * fy, c2x - w2 * fx, c2y - w2 * fy
+        Fx, Fy, Fm, Qx, Qy, Ln = Fx - fx, Fy - fy, Fm + g, Qx + g * px, Qy + g * py, Ln + ln
+        fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(B2x, B2y, B0x, B0y, v20, v21, v22, v00, v01, v02, pn)
+        t2x, t2y, t0x, t0y = t2x + (1.0 - sc) * fx, t2y + (1.0 - sc) * fy, t0x + sc * fx, t0y + sc * fy
+        c0x, c0y, c1x, c1y, c2x, c2y = c0x - w0 * fx, c0y - w0 * fy, c1x - w1 * fx, c1y - w1 * fy, c2x - w2 * fx, c2y - w2 * fy
+        Fx, Fy, Fm, Qx, Qy, Ln = Fx - fx, Fy - fy, Fm + g, Qx + g * px, Qy + g * py, Ln + ln
+        o = R * i
+        cand_row[o], cand_row[o + 1], cand_row[o + 2], cand_row[o + 3] = c0x, c0y, c1x, c1y
+        cand_row[o + 4], cand_row[o + 5], cand_row[o + 6], cand_row[o + 7] = c2x, c2y, t0x, t0y
+        cand_row[o + 8], cand_row[o + 9], cand_row[o + 10], cand_row[o + 11] = t1x, t1y, t2x, t2y
+        cand_row[o + 12], cand_row[o + 13], cand_row[o + 14] = Fx, Fy, Fm
+        cand_row[o + 15], cand_row[o + 16], cand_row[o + 17] = Qx / _nz(Fm), Qy / _nz(Fm), Ln
+
+
+@njit(parallel=True, cache=True)
+def normal_forces(chunk_lo, chunk_n, cand_x, cand_row):
+    """Pass 3: the normal force of every candidate row (_normal_rows), chunk by chunk."""
+    for k in prange(chunk_n.shape[0]):
+        lo, n = chunk_lo[k], chunk_n[k]
+        _normal_rows(cand_x[CAND_W * lo:CAND_W * (lo + n)], cand_row[ROW_W * lo:ROW_W * (lo + n)], n)
+
+
+@njit(inline="always")
 def _barycentric(node_x, tri_nodes, t, qx, qy):
     a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
     X0, Y0 = node_x[a, 0], node_x[a, 1]
@@ -286,124 +350,122 @@ def _barycentric(node_x, tri_nodes, t, qx, qy):
     return l1, l2, 1.0 - l1 - l2
 
 
-@njit(cache=True, inline="always")
-def _friction(node_x, node_v, tri_nodes, c, t, summ, pt, mu, slip, dt, out):
-    """Coulomb friction of one touching pair with a tangential penalty (elastic stick, then slip at mu |Fn|).
-
-    slip (2,) is the elastic tangential displacement carried from step to step (m); the friction force
-    pt * length * slip, capped at mu |Fn|, acts at the pair's contact point on its first triangle c (out[0:3])
-    and, opposite, on its second t (out[3:6]). Returns the work lost in sliding this step (J/m).
-    """
-    Fx, Fy = summ[0], summ[1]
-    Fn = math.sqrt(Fx * Fx + Fy * Fy)
-    if Fn <= 0.0 or mu <= 0.0:
-        slip[0] = 0.0
-        slip[1] = 0.0
-        return 0.0
-    nx, ny = Fx / Fn, Fy / Fn          # normal pushing the first triangle away from the second
-    qx, qy = summ[3], summ[4]
-    a1, a2, a3 = _barycentric(node_x, tri_nodes, c, qx, qy)
-    b1, b2, b3 = _barycentric(node_x, tri_nodes, t, qx, qy)
-    vx = (a1 * node_v[tri_nodes[c, 0], 0] + a2 * node_v[tri_nodes[c, 1], 0] + a3 * node_v[tri_nodes[c, 2], 0]
-          - b1 * node_v[tri_nodes[t, 0], 0] - b2 * node_v[tri_nodes[t, 1], 0] - b3 * node_v[tri_nodes[t, 2], 0])
-    vy = (a1 * node_v[tri_nodes[c, 0], 1] + a2 * node_v[tri_nodes[c, 1], 1] + a3 * node_v[tri_nodes[c, 2], 1]
-          - b1 * node_v[tri_nodes[t, 0], 1] - b2 * node_v[tri_nodes[t, 1], 1] - b3 * node_v[tri_nodes[t, 2], 1])
-    # tangential part of the carried slip and of the sliding increment
-    sx = slip[0] + vx * dt
-    sy = slip[1] + vy * dt
-    sn = sx * nx + sy * ny
-    sx -= sn * nx
-    sy -= sn * ny
-    k = pt * summ[5]
-    ftx, fty = -k * sx, -k * sy
-    ft = math.sqrt(ftx * ftx + fty * fty)
-    cap = mu * Fn
-    lost = 0.0
-    if ft > cap:
-        scale = cap / ft
-        # the part of the slip beyond the elastic limit is sliding: its work is dissipated
-        lost = cap * (1.0 - scale) * math.sqrt(sx * sx + sy * sy)
-        ftx *= scale
-        fty *= scale
-        sx *= scale
-        sy *= scale
-    slip[0] = sx
-    slip[1] = sy
-    out[0, 0] += a1 * ftx
-    out[0, 1] += a1 * fty
-    out[1, 0] += a2 * ftx
-    out[1, 1] += a2 * fty
-    out[2, 0] += a3 * ftx
-    out[2, 1] += a3 * fty
-    out[3, 0] -= b1 * ftx
-    out[3, 1] -= b1 * fty
-    out[4, 0] -= b2 * ftx
-    out[4, 1] -= b2 * fty
-    out[5, 0] -= b3 * ftx
-    out[5, 1] -= b3 * fty
-    return lost
-
-
 @njit(parallel=True, cache=True, fastmath={"contract"})
-def pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, dt, pair_force,
-                pair_summary, pair_touch):
-    """Normal and friction forces of each listed pair; returns the work lost in sliding this step (J/m).
+def friction_forces(node_x, node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
+                    chunk_n, cand, cand_row, cand_lost):
+    """Pass 4: Coulomb friction of each touching candidate (|F| sum > 0) with a tangential penalty: elastic stick,
+    then slip at mu |Fn|. Its force, pt * contact length * slip capped at mu |Fn|, acts at the pair's contact point,
+    on c's nodes and, opposite, on t's; it is added to the row. pair_slip (npairs, 2) is the tangential elastic
+    displacement carried from step to step (m), valid where pair_stamp == stamp - 1 (the pair touched in the
+    previous step; otherwise it starts at 0); touching pairs get pair_stamp = stamp. cand_lost[i] = the work lost
+    in sliding this step (J/m)."""
+    R = ROW_W
+    for k in prange(chunk_n.shape[0]):
+        lo = chunk_lo[k]
+        for i in range(lo, lo + chunk_n[k]):
+            cand_lost[i] = 0.0
+            o = R * i
+            p = cand[i]
+            Fx, Fy = cand_row[o + 12], cand_row[o + 13]
+            Fn = math.sqrt(Fx * Fx + Fy * Fy)
+            mu = pair_mu[p]
+            if cand_row[o + 14] <= 0.0 or Fn <= 0.0 or mu <= 0.0:
+                continue
+            c, t = pairs[p, 0], pairs[p, 1]
+            nx, ny = Fx / Fn, Fy / Fn          # normal pushing c away from t
+            qx, qy = cand_row[o + 15], cand_row[o + 16]
+            a1, a2, a3 = _barycentric(node_x, tri_nodes, c, qx, qy)
+            b1, b2, b3 = _barycentric(node_x, tri_nodes, t, qx, qy)
+            c0, c1, c2 = tri_nodes[c, 0], tri_nodes[c, 1], tri_nodes[c, 2]
+            t0, t1, t2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
+            vx = (a1 * node_v[c0, 0] + a2 * node_v[c1, 0] + a3 * node_v[c2, 0]
+                  - b1 * node_v[t0, 0] - b2 * node_v[t1, 0] - b3 * node_v[t2, 0])
+            vy = (a1 * node_v[c0, 1] + a2 * node_v[c1, 1] + a3 * node_v[c2, 1]
+                  - b1 * node_v[t0, 1] - b2 * node_v[t1, 1] - b3 * node_v[t2, 1])
+            carried = pair_stamp[p] == stamp - 1
+            # tangential part of the carried slip and of the sliding increment
+            sx = (pair_slip[p, 0] if carried else 0.0) + vx * dt
+            sy = (pair_slip[p, 1] if carried else 0.0) + vy * dt
+            sn = sx * nx + sy * ny
+            sx -= sn * nx
+            sy -= sn * ny
+            kt = pair_pt[p] * cand_row[o + 17]
+            ftx, fty = -kt * sx, -kt * sy
+            ft = math.sqrt(ftx * ftx + fty * fty)
+            cap = mu * Fn
+            if ft > cap:
+                scale = cap / ft
+                # the part of the slip beyond the elastic limit is sliding: its work is dissipated
+                cand_lost[i] = cap * (1.0 - scale) * math.sqrt(sx * sx + sy * sy)
+                ftx *= scale
+                fty *= scale
+                sx *= scale
+                sy *= scale
+            pair_slip[p, 0] = sx
+            pair_slip[p, 1] = sy
+            pair_stamp[p] = stamp
+            cand_row[o] += a1 * ftx
+            cand_row[o + 1] += a1 * fty
+            cand_row[o + 2] += a2 * ftx
+            cand_row[o + 3] += a2 * fty
+            cand_row[o + 4] += a3 * ftx
+            cand_row[o + 5] += a3 * fty
+            cand_row[o + 6] -= b1 * ftx
+            cand_row[o + 7] -= b1 * fty
+            cand_row[o + 8] -= b2 * ftx
+            cand_row[o + 9] -= b2 * fty
+            cand_row[o + 10] -= b3 * ftx
+            cand_row[o + 11] -= b3 * fty
 
-    Only the pairs that touch now (pair_touch[p] = 1) get their rows written: pair_force (npairs, 6, 2) N/m,
-    slots 0-2 the nodes of pairs[:,0] and 3-5 those of pairs[:,1], and pair_summary (npairs, 6) [Fx, Fy on the
-    first triangle, |F| sum, point x, point y, contact length]; gather_pairs reads only those. Most listed pairs
-    of a Verlet list do not touch, and writing nothing for them is most of the saving.
-    pair_slip (npairs, 2) is the friction's carried slip, reset where a pair does not touch.
-    """
+
+@njit(cache=True)
+def scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_lost, node_force):
+    """node_force (nn, 2) = the contact force on each node (N/m), the touching rows summed in the list's order
+    (ascending key: each triangle's pairs in the order of its partner); returns the work lost in sliding (J/m)."""
+    node_force[:] = 0.0
     lost = 0.0
-    for p in prange(pairs.shape[0]):
-        pair_touch[p] = 0
-        c, t = pairs[p, 0], pairs[p, 1]
-        if not _pair_normal(node_x, tri_nodes, c, t, pair_pn[p], pair_force, pair_summary, p):
-            if pair_slip[p, 0] != 0.0 or pair_slip[p, 1] != 0.0:
-                pair_slip[p, 0] = 0.0
-                pair_slip[p, 1] = 0.0
-            continue
-        summ = pair_summary[p]
-        if summ[2] <= 0.0:
-            pair_slip[p, 0] = 0.0
-            pair_slip[p, 1] = 0.0
-            continue
-        summ[3] /= summ[2]
-        summ[4] /= summ[2]
-        pair_touch[p] = 1
-        lost += _friction(node_x, node_v, tri_nodes, c, t, summ, pair_pt[p], pair_mu[p], pair_slip[p], dt, pair_force[p])
+    R = ROW_W
+    for k in range(chunk_n.shape[0]):
+        lo = chunk_lo[k]
+        for i in range(lo, lo + chunk_n[k]):
+            o = R * i
+            if cand_row[o + 14] <= 0.0:
+                continue
+            p = cand[i]
+            c, t = pairs[p, 0], pairs[p, 1]
+            for j in range(3):
+                node_force[tri_nodes[c, j], 0] += cand_row[o + 2 * j]
+                node_force[tri_nodes[c, j], 1] += cand_row[o + 2 * j + 1]
+            for j in range(3):
+                node_force[tri_nodes[t, j], 0] += cand_row[o + 6 + 2 * j]
+                node_force[tri_nodes[t, j], 1] += cand_row[o + 7 + 2 * j]
+            lost += cand_lost[i]
     return lost
+
+
+@njit(cache=True)
+def pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
+                tri_box, chunk_lo, chunk_n, cand, cand_x, cand_row, cand_lost, keep, node_force):
+    """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: the four passes and the
+    scatter (see above); returns the work lost in sliding this step (J/m). The arrays after dt are scratch sized by
+    pair_scratch (fdem.contact); after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and
+    cand_row their rows."""
+    triangle_boxes(node_x, tri_nodes, tri_box)
+    screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand)
+    screen_edges(node_x, tri_nodes, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep)
+    normal_forces(chunk_lo, chunk_n, cand_x, cand_row)
+    friction_forces(node_x, node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
+                    chunk_n, cand, cand_row, cand_lost)
+    return scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_lost, node_force)
 
 
 @njit(parallel=True, cache=True)
-def gather_pairs(tri_ptr, tri_entry, pair_touch, pair_force, tri_nodes, node_force):
-    """node_force (nn,2) = the contact force on each node, summed per triangle over its touching pairs.
-
-    tri_entry lists, per triangle (CSR tri_ptr), 2 p + side for each pair p it is in (side 0: first, 1:
-    second), ordered by the partner triangle, so the sum is race-free and in an order that does not depend on
-    which other pairs the list holds. Each FDEM node belongs to one triangle: every node is assigned.
-    """
-    for t in prange(tri_ptr.shape[0] - 1):
-        f0x = f0y = f1x = f1y = f2x = f2y = 0.0
-        for k in range(tri_ptr[t], tri_ptr[t + 1]):
-            p = tri_entry[k] >> 1
-            if pair_touch[p] == 0:
-                continue
-            o = 3 * (tri_entry[k] & 1)
-            f0x += pair_force[p, o, 0]
-            f0y += pair_force[p, o, 1]
-            f1x += pair_force[p, o + 1, 0]
-            f1y += pair_force[p, o + 1, 1]
-            f2x += pair_force[p, o + 2, 0]
-            f2y += pair_force[p, o + 2, 1]
-        a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-        node_force[a, 0] = f0x
-        node_force[a, 1] = f0y
-        node_force[b, 0] = f1x
-        node_force[b, 1] = f1y
-        node_force[c, 0] = f2x
-        node_force[c, 1] = f2y
+def power(node_force, node_v):
+    """Sum of node_force . node_v over the nodes (nn, 2): W/m."""
+    s = 0.0
+    for i in prange(node_force.shape[0]):
+        s += node_force[i, 0] * node_v[i, 0] + node_force[i, 1] * node_v[i, 1]
+    return s
 
 
 @njit(parallel=True, cache=True)
@@ -429,23 +491,3 @@ def carry_slip(old_keys, old_slip, new_keys, new_slip):
         else:
             new_slip[i, 0] = 0.0
             new_slip[i, 1] = 0.0
-
-
-@njit(cache=True)
-def pair_csr(pairs, n_triangles):
-    """CSR (ptr (nt+1,), entries 2 p + side) of the pairs of each triangle. With pairs sorted by key
-    (first * nt + second, first < second) the fill below orders each triangle's entries by partner."""
-    ptr = np.zeros(n_triangles + 1, dtype=np.int64)
-    for p in range(pairs.shape[0]):
-        ptr[pairs[p, 0] + 1] += 1
-        ptr[pairs[p, 1] + 1] += 1
-    for t in range(n_triangles):
-        ptr[t + 1] += ptr[t]
-    fill = ptr[:-1].copy()
-    entry = np.empty(ptr[-1], dtype=np.int64)
-    for p in range(pairs.shape[0]):
-        for side in range(2):
-            t = pairs[p, side]
-            entry[fill[t]] = 2 * p + side
-            fill[t] += 1
-    return ptr, entry

@@ -8,7 +8,7 @@ neither, so a skip that dropped a real contribution fails here.
 """
 import numpy as np
 
-from fdem.kernels import contact as ck
+from fdem.contact import PairScratch
 
 
 def _phi(tri, q):
@@ -49,15 +49,14 @@ def _kernel_magnitude(c, t, pn=1.0):
     x = np.vstack([c, t]).astype(float)
     tri_nodes = np.array([[0, 1, 2], [3, 4, 5]])
     pairs = np.array([[0, 1]])
-    force, summary, touch = np.zeros((1, 6, 2)), np.zeros((1, 6)), np.zeros(1, dtype=np.uint8)
-    ck.pair_forces(x, np.zeros_like(x), tri_nodes, pairs, np.array([pn]), np.array([pn]), np.array([0.0]),
-                   np.zeros((1, 2)), 1e-6, force, summary, touch)
     node_force = np.zeros_like(x)
-    ptr, entry = ck.pair_csr(pairs, 2)
-    ck.gather_pairs(ptr, entry, touch, force, tri_nodes, node_force)
-    if not touch[0]:
+    scratch = PairScratch(1, 2)
+    scratch.forces(x, np.zeros_like(x), tri_nodes, pairs, np.array([pn]), np.array([pn]), np.array([0.0]),
+                   np.zeros((1, 2)), np.zeros(1, dtype=np.int64), 1, 1e-6, node_force)
+    touching, rows = scratch.touching()
+    if len(touching) == 0:
         return 0.0, node_force
-    return summary[0, 2], node_force
+    return rows[0, 14], node_force
 
 
 def test_random_overlapping_pairs_match_the_quadrature():
