@@ -24,6 +24,7 @@ class PairScratch:
     def __init__(self, n_pairs, n_triangles, n_chunks=None):
         n_chunks = n_chunks or 4 * numba.get_num_threads()
         self.tri_box = np.zeros((n_triangles, 4))
+        self.tri_xy = np.zeros((n_triangles, 6))
         self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
         self.chunk_n = np.zeros(n_chunks, dtype=np.int64)
         self.cand = np.zeros(n_pairs, dtype=np.int64)
@@ -36,7 +37,7 @@ class PairScratch:
                node_force):
         """node_force (nn, 2) = the contact force of the pairs (N/m); returns the work lost in sliding (J/m)."""
         return ck.pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
-                              stamp, dt, self.tri_box, self.chunk_lo, self.chunk_n, self.cand, self.cand_x,
+                              stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand, self.cand_x,
                               self.cand_row, self.cand_lost, self.keep, node_force)
 
     def touching(self):
@@ -128,8 +129,7 @@ class Contact(Effect):
         self.friction_dissipated += self.scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn,
                                                         self.pair_pt, self.pair_mu, self.slip, self.stamp, self.calls,
                                                         sim.dt, self.node_force)
-        sim.node_f += self.node_force
-        self._power_old = ck.power(self.node_force, sim.node_v)
+        self._power_old = ck.add_forces(sim.node_f, self.node_force, sim.node_v)
 
     def build(self, sim):
         """Rebuild the Verlet pair list (sorted by key, so the gather order does not depend on the build) and

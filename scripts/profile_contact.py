@@ -44,13 +44,14 @@ def main():
     x, v, tn, P, S = sim.node_x, sim.node_v, m.tri_nodes, co.pairs, co.scratch
     slip, stamp = co.slip.copy(), co.stamp.copy()
     passes = [
-        ("boxes of the triangles", lambda: ck.triangle_boxes(x, tn, S.tri_box)),
+        ("boxes of the triangles", lambda: ck.triangle_boxes(x, tn, S.tri_box, S.tri_xy)),
         ("pass 1, boxes", lambda: ck.screen_boxes(P, S.tri_box, S.chunk_lo, S.chunk_n, S.cand)),
-        ("pass 2, edge lines", lambda: ck.screen_edges(x, tn, P, co.pair_pn, S.chunk_lo, S.chunk_n, S.cand, S.cand_x,
+        ("pass 2, edge lines", lambda: ck.screen_edges(S.tri_xy, P, co.pair_pn, S.chunk_lo, S.chunk_n, S.cand, S.cand_x,
                                                        S.keep)),
-        ("pass 3, normal force", lambda: ck.normal_forces(S.chunk_lo, S.chunk_n, S.cand_x, S.cand_row)),
-        ("pass 4, friction", lambda: ck.friction_forces(x, v, tn, P, co.pair_pt, co.pair_mu, slip, stamp, co.calls, sim.dt,
-                                                        S.chunk_lo, S.chunk_n, S.cand, S.cand_row, S.cand_lost)),
+        ("pass 3, normal force", lambda: ck.normal_forces(S.tri_xy, P, co.pair_pn, S.chunk_lo, S.chunk_n, S.cand, S.cand_x, S.cand_row)),
+        ("pass 4, friction", lambda: ck.friction_forces(v, tn, P, co.pair_pt, co.pair_mu, slip, stamp, co.calls, sim.dt,
+                                                        S.chunk_lo, S.chunk_n, S.cand, S.cand_x, S.cand_row,
+                                                        S.cand_lost)),
         ("scatter", lambda: ck.scatter_forces(tn, P, S.chunk_lo, S.chunk_n, S.cand, S.cand_row, S.cand_lost,
                                               co.node_force)),
     ]

@@ -202,14 +202,30 @@ def _beyond(px, py, qx, qy, ax, ay, bx, by, cx, cy):
 
 
 @njit(parallel=True, cache=True)
-def triangle_boxes(node_x, tri_nodes, tri_box):
-    """tri_box (nt, 4) = xmin, ymin, xmax, ymax of each triangle now, m."""
+def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy):
+    """tri_box (nt, 4) = xmin, ymin, xmax, ymax of each triangle now, and tri_xy (nt, 6) its vertices x0 y0 x1 y1
+    x2 y2, m (the later passes read a triangle's coordinates as one row)."""
     for t in prange(tri_nodes.shape[0]):
         a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-        tri_box[t, 0] = _mn(_mn(node_x[a, 0], node_x[b, 0]), node_x[c, 0])
-        tri_box[t, 1] = _mn(_mn(node_x[a, 1], node_x[b, 1]), node_x[c, 1])
-        tri_box[t, 2] = _mx(_mx(node_x[a, 0], node_x[b, 0]), node_x[c, 0])
-        tri_box[t, 3] = _mx(_mx(node_x[a, 1], node_x[b, 1]), node_x[c, 1])
+        x0, y0, x1, y1, x2, y2 = node_x[a, 0], node_x[a, 1], node_x[b, 0], node_x[b, 1], node_x[c, 0], node_x[c, 1]
+        tri_xy[t, 0], tri_xy[t, 1], tri_xy[t, 2], tri_xy[t, 3], tri_xy[t, 4], tri_xy[t, 5] = x0, y0, x1, y1, x2, y2
+        tri_box[t, 0] = _mn(_mn(x0, x1), x2)
+        tri_box[t, 1] = _mn(_mn(y0, y1), y2)
+        tri_box[t, 2] = _mx(_mx(x0, x1), x2)
+        tri_box[t, 3] = _mx(_mx(y0, y1), y2)
+
+
+@njit(inline="always")
+def _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, hi):
+    """Copy the coordinates of the pairs cand[lo:hi] (c's vertices, then t's) and their pn to their rows of cand_x."""
+    W = CAND_W
+    for i in range(lo, hi):
+        p = cand[i]
+        c, t = pairs[p, 0], pairs[p, 1]
+        for j in range(6):
+            cand_x[W * i + j] = tri_xy[c, j]
+            cand_x[W * i + 6 + j] = tri_xy[t, j]
+        cand_x[W * i + 12] = pair_pn[p]
 
 
 @njit(parallel=True, cache=True)
@@ -227,41 +243,37 @@ def screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand):
         chunk_n[k] = m
 
 
-@njit(parallel=True, cache=True, fastmath={"contract"})
-def screen_edges(node_x, tri_nodes, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep):
-    """Pass 2: copy each kept pair's coordinates and pn to its row of cand_x (CAND_W a row), drop the pairs where an
-    edge line of one triangle has all the other's vertices on or beyond it (the closed triangles then meet at most
-    on that line, where the potential is zero: touching neighbours across a broken joint or at a shared vertex),
-    and compact cand and the rows. keep (npairs,) uint8 is scratch."""
+@njit(cache=True, fastmath={"contract"})
+def _separated_rows(cand_x, keep, n):
+    """keep[i] = 0 where an edge line of one triangle of row i has all the other's vertices on or beyond it, else 1
+    (the first n rows of cand_x; straight-line code, vectorised)."""
     W = CAND_W
+    for i in range(n):
+        A0x, A0y, A1x, A1y = cand_x[W * i], cand_x[W * i + 1], cand_x[W * i + 2], cand_x[W * i + 3]
+        A2x, A2y, B0x, B0y = cand_x[W * i + 4], cand_x[W * i + 5], cand_x[W * i + 6], cand_x[W * i + 7]
+        B1x, B1y, B2x, B2y = cand_x[W * i + 8], cand_x[W * i + 9], cand_x[W * i + 10], cand_x[W * i + 11]
+        sep = (_beyond(B0x, B0y, B1x, B1y, A0x, A0y, A1x, A1y, A2x, A2y)
+               | _beyond(B1x, B1y, B2x, B2y, A0x, A0y, A1x, A1y, A2x, A2y)
+               | _beyond(B2x, B2y, B0x, B0y, A0x, A0y, A1x, A1y, A2x, A2y)
+               | _beyond(A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y, B2x, B2y)
+               | _beyond(A1x, A1y, A2x, A2y, B0x, B0y, B1x, B1y, B2x, B2y)
+               | _beyond(A2x, A2y, A0x, A0y, B0x, B0y, B1x, B1y, B2x, B2y))
+        keep[i] = 0 if sep else 1
+
+
+@njit(parallel=True, cache=True)
+def screen_edges(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep):
+    """Pass 2: drop the pairs where an edge line of one triangle has all the other's vertices on or beyond it (the
+    closed triangles then meet at most on that line, where the potential is zero: touching neighbours across a
+    broken joint or at a shared vertex), and compact cand. cand_x and keep (npairs,) uint8 are scratch."""
     for k in prange(chunk_n.shape[0]):
         lo = chunk_lo[k]
         hi = lo + chunk_n[k]
-        for i in range(lo, hi):
-            p = cand[i]
-            c, t = pairs[p, 0], pairs[p, 1]
-            for j in range(3):
-                cand_x[W * i + 2 * j] = node_x[tri_nodes[c, j], 0]
-                cand_x[W * i + 2 * j + 1] = node_x[tri_nodes[c, j], 1]
-                cand_x[W * i + 6 + 2 * j] = node_x[tri_nodes[t, j], 0]
-                cand_x[W * i + 7 + 2 * j] = node_x[tri_nodes[t, j], 1]
-            cand_x[W * i + 12] = pair_pn[p]
-        for i in range(lo, hi):
-            A0x, A0y, A1x, A1y = cand_x[W * i], cand_x[W * i + 1], cand_x[W * i + 2], cand_x[W * i + 3]
-            A2x, A2y, B0x, B0y = cand_x[W * i + 4], cand_x[W * i + 5], cand_x[W * i + 6], cand_x[W * i + 7]
-            B1x, B1y, B2x, B2y = cand_x[W * i + 8], cand_x[W * i + 9], cand_x[W * i + 10], cand_x[W * i + 11]
-            sep = (_beyond(B0x, B0y, B1x, B1y, A0x, A0y, A1x, A1y, A2x, A2y)
-                   | _beyond(B1x, B1y, B2x, B2y, A0x, A0y, A1x, A1y, A2x, A2y)
-                   | _beyond(B2x, B2y, B0x, B0y, A0x, A0y, A1x, A1y, A2x, A2y)
-                   | _beyond(A0x, A0y, A1x, A1y, B0x, B0y, B1x, B1y, B2x, B2y)
-                   | _beyond(A1x, A1y, A2x, A2y, B0x, B0y, B1x, B1y, B2x, B2y)
-                   | _beyond(A2x, A2y, A0x, A0y, B0x, B0y, B1x, B1y, B2x, B2y))
-            keep[i] = 0 if sep else 1
+        _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, hi)
+        _separated_rows(cand_x[CAND_W * lo:CAND_W * hi], keep[lo:hi], hi - lo)
         m = lo
         for i in range(lo, hi):
             cand[m] = cand[i]
-            for j in range(W):
-                cand_x[W * m + j] = cand_x[W * i + j]
             m += keep[i]
         chunk_n[k] = m - lo
 
@@ -327,23 +339,22 @@ def _normal_rows(cand_x, cand_row, n):
         cand_row[o + 4], cand_row[o + 5], cand_row[o + 6], cand_row[o + 7] = c2x, c2y, t0x, t0y
         cand_row[o + 8], cand_row[o + 9], cand_row[o + 10], cand_row[o + 11] = t1x, t1y, t2x, t2y
         cand_row[o + 12], cand_row[o + 13], cand_row[o + 14] = Fx, Fy, Fm
-        cand_row[o + 15], cand_row[o + 16], cand_row[o + 17] = Qx / _nz(Fm), Qy / _nz(Fm), Ln
+        inv = 1.0 / _nz(Fm)
+        cand_row[o + 15], cand_row[o + 16], cand_row[o + 17] = Qx * inv, Qy * inv, Ln
 
 
 @njit(parallel=True, cache=True)
-def normal_forces(chunk_lo, chunk_n, cand_x, cand_row):
-    """Pass 3: the normal force of every candidate row (_normal_rows), chunk by chunk."""
+def normal_forces(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, cand_row):
+    """Pass 3: the rows of the pairs left (coordinates and pn in cand_x), and their normal force (_normal_rows)."""
     for k in prange(chunk_n.shape[0]):
         lo, n = chunk_lo[k], chunk_n[k]
+        _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, lo + n)
         _normal_rows(cand_x[CAND_W * lo:CAND_W * (lo + n)], cand_row[ROW_W * lo:ROW_W * (lo + n)], n)
 
 
 @njit(inline="always")
-def _barycentric(node_x, tri_nodes, t, qx, qy):
-    a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-    X0, Y0 = node_x[a, 0], node_x[a, 1]
-    X1, Y1 = node_x[b, 0], node_x[b, 1]
-    X2, Y2 = node_x[c, 0], node_x[c, 1]
+def _barycentric(X0, Y0, X1, Y1, X2, Y2, qx, qy):
+    """Barycentric coordinates of the point q in the triangle of vertices 0, 1, 2."""
     area2 = (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0)
     l1 = ((X2 - X1) * (qy - Y1) - (Y2 - Y1) * (qx - X1)) / area2
     l2 = ((X0 - X2) * (qy - Y2) - (Y0 - Y2) * (qx - X2)) / area2
@@ -351,15 +362,15 @@ def _barycentric(node_x, tri_nodes, t, qx, qy):
 
 
 @njit(parallel=True, cache=True, fastmath={"contract"})
-def friction_forces(node_x, node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
-                    chunk_n, cand, cand_row, cand_lost):
+def friction_forces(node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo, chunk_n,
+                    cand, cand_x, cand_row, cand_lost):
     """Pass 4: Coulomb friction of each touching candidate (|F| sum > 0) with a tangential penalty: elastic stick,
     then slip at mu |Fn|. Its force, pt * contact length * slip capped at mu |Fn|, acts at the pair's contact point,
     on c's nodes and, opposite, on t's; it is added to the row. pair_slip (npairs, 2) is the tangential elastic
     displacement carried from step to step (m), valid where pair_stamp == stamp - 1 (the pair touched in the
     previous step; otherwise it starts at 0); touching pairs get pair_stamp = stamp. cand_lost[i] = the work lost
     in sliding this step (J/m)."""
-    R = ROW_W
+    R, W = ROW_W, CAND_W
     for k in prange(chunk_n.shape[0]):
         lo = chunk_lo[k]
         for i in range(lo, lo + chunk_n[k]):
@@ -374,8 +385,11 @@ def friction_forces(node_x, node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_sli
             c, t = pairs[p, 0], pairs[p, 1]
             nx, ny = Fx / Fn, Fy / Fn          # normal pushing c away from t
             qx, qy = cand_row[o + 15], cand_row[o + 16]
-            a1, a2, a3 = _barycentric(node_x, tri_nodes, c, qx, qy)
-            b1, b2, b3 = _barycentric(node_x, tri_nodes, t, qx, qy)
+            x = W * i
+            a1, a2, a3 = _barycentric(cand_x[x], cand_x[x + 1], cand_x[x + 2], cand_x[x + 3], cand_x[x + 4],
+                                      cand_x[x + 5], qx, qy)
+            b1, b2, b3 = _barycentric(cand_x[x + 6], cand_x[x + 7], cand_x[x + 8], cand_x[x + 9], cand_x[x + 10],
+                                      cand_x[x + 11], qx, qy)
             c0, c1, c2 = tri_nodes[c, 0], tri_nodes[c, 1], tri_nodes[c, 2]
             t0, t1, t2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
             vx = (a1 * node_v[c0, 0] + a2 * node_v[c1, 0] + a3 * node_v[c2, 0]
@@ -445,18 +459,29 @@ def scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_los
 
 @njit(cache=True)
 def pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
-                tri_box, chunk_lo, chunk_n, cand, cand_x, cand_row, cand_lost, keep, node_force):
+                tri_box, tri_xy, chunk_lo, chunk_n, cand, cand_x, cand_row, cand_lost, keep, node_force):
     """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: the four passes and the
     scatter (see above); returns the work lost in sliding this step (J/m). The arrays after dt are scratch sized by
     pair_scratch (fdem.contact); after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and
     cand_row their rows."""
-    triangle_boxes(node_x, tri_nodes, tri_box)
+    triangle_boxes(node_x, tri_nodes, tri_box, tri_xy)
     screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand)
-    screen_edges(node_x, tri_nodes, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep)
-    normal_forces(chunk_lo, chunk_n, cand_x, cand_row)
-    friction_forces(node_x, node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
-                    chunk_n, cand, cand_row, cand_lost)
+    screen_edges(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep)
+    normal_forces(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, cand_row)
+    friction_forces(node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo, chunk_n,
+                    cand, cand_x, cand_row, cand_lost)
     return scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_lost, node_force)
+
+
+@njit(parallel=True, cache=True)
+def add_forces(node_f, node_force, node_v):
+    """node_f += node_force (nn, 2), N/m; returns the power of node_force at the velocities node_v, W/m."""
+    s = 0.0
+    for i in prange(node_force.shape[0]):
+        node_f[i, 0] += node_force[i, 0]
+        node_f[i, 1] += node_force[i, 1]
+        s += node_force[i, 0] * node_v[i, 0] + node_force[i, 1] * node_v[i, 1]
+    return s
 
 
 @njit(parallel=True, cache=True)
@@ -471,13 +496,12 @@ def power(node_force, node_v):
 @njit(parallel=True, cache=True)
 def max_displacement(node_x, node_x_ref):
     """Largest |x - x_ref| over the nodes (nn,2), m: how far anything has moved since the pair list was built."""
-    n = node_x.shape[0]
-    d2 = np.zeros(n)
-    for i in prange(n):
+    d2 = 0.0
+    for i in prange(node_x.shape[0]):
         dx = node_x[i, 0] - node_x_ref[i, 0]
         dy = node_x[i, 1] - node_x_ref[i, 1]
-        d2[i] = dx * dx + dy * dy
-    return math.sqrt(d2.max()) if n else 0.0
+        d2 = max(d2, dx * dx + dy * dy)
+    return math.sqrt(d2)
 
 
 @njit(cache=True)
