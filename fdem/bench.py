@@ -2,7 +2,8 @@
 
 Scenes: a 1.0 m x 0.5 m jointed block (E = 30 GPa, nu = 0.25, rho = 2700), left edge fixed, right edge
 pulled slowly, at about 2k, 10k and 40k triangles, plus a fragmenting case (half the joints broken, so
-contact is busy). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step.
+contact is busy). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in
+five blocks and the figures are the fastest block's (the median block's is recorded too).
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ import numpy as np
 from .scene import parse_scene
 from .simulation import Simulation
 
+BLOCKS = 5       # timed blocks per scene and thread count
 FAMILY = [("block_2k", 0.024, False), ("block_10k", 0.0107, False), ("block_40k", 0.0054, False),
           ("block_10k_fragmenting", 0.0107, True)]
 
@@ -50,20 +52,29 @@ def time_scene(name, h, fragmenting, threads, steps):
     sim.step()
     jit_s = time.perf_counter() - t0
     co = sim.effect("contact") if sim.has("contact") else None
-    sim.kernel_seconds = {}
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        sim.step()
-    wall = time.perf_counter() - t0
+    # the steps in BLOCKS blocks; the figures are the fastest block's, as timeit does: on a shared machine the other
+    # load only ever slows a block down (the median block is recorded beside it)
+    per_block = max(1, steps // BLOCKS)
+    blocks = []
+    for _ in range(BLOCKS):
+        sim.kernel_seconds = {}
+        t0 = time.perf_counter()
+        for _ in range(per_block):
+            sim.step()
+        blocks.append((time.perf_counter() - t0, sim.kernel_seconds))
+    wall = sum(b[0] for b in blocks)
+    best, ks = min(blocks, key=lambda b: b[0])
+    median = sorted(b[0] for b in blocks)[len(blocks) // 2]
+    steps = per_block * BLOCKS
     # the step's own clock, mapped to the kernel names of the issue (the clock calls are inside the wall time)
-    ks = sim.kernel_seconds
     parts = {"triangles": ks.get("elasticity", 0.0), "joints": ks.get("cohesion", 0.0), "contact": ks.get("contact", 0.0),
              "node_update": ks.get("node_update", 0.0) + ks.get("fluid_and_loads", 0.0)}
     nt, nj = sim.model.n_triangles, sim.model.n_joints
     ne = nt + nj
     return {"scene": name, "triangles": nt, "joints": nj, "threads": threads, "steps": steps, "wall_s": wall,
-            "ns_per_element_step": 1e9 * wall / (steps * ne), "ns_per_triangle_step": 1e9 * wall / (steps * nt),
-            "kernels": {k: 1e9 * v / (steps * ne) for k, v in parts.items()}, "jit_s": jit_s,
+            "ns_per_element_step": 1e9 * best / (per_block * ne), "ns_per_triangle_step": 1e9 * best / (per_block * nt),
+            "ns_per_element_step_median_block": 1e9 * median / (per_block * ne), "blocks": BLOCKS,
+            "kernels": {k: 1e9 * v / (per_block * ne) for k, v in parts.items()}, "jit_s": jit_s,
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
             "fragmenting": fragmenting, "contact_pairs": len(co.pairs) if co is not None else 0,
             "broken_joints": int(coh.broken.sum())}

@@ -33,9 +33,16 @@ class PairScratch:
         self.cand_lost = np.zeros(n_pairs)
         self.keep = np.zeros(n_pairs, dtype=np.uint8)
 
+    def boxes(self, node_x, tri_nodes, node_x_ref):
+        """The triangles' boxes and coordinate rows now; returns the largest displacement since node_x_ref (m)."""
+        return ck.triangle_boxes(node_x, tri_nodes, self.tri_box, self.tri_xy, node_x_ref)
+
     def forces(self, node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
-               node_force):
-        """node_force (nn, 2) = the contact force of the pairs (N/m); returns the work lost in sliding (J/m)."""
+               node_force, boxes_now=False):
+        """node_force (nn, 2) = the contact force of the pairs (N/m); returns the work lost in sliding (J/m).
+        boxes_now: boxes() was called at these positions already."""
+        if not boxes_now:
+            self.boxes(node_x, tri_nodes, node_x)
         return ck.pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
                               stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand, self.cand_x,
                               self.cand_row, self.cand_lost, self.keep, node_force)
@@ -120,15 +127,19 @@ class Contact(Effect):
         if not self.any_active:
             self.pairs = self.pairs[:0]
             return
-        if self.stale or ck.max_displacement(sim.node_x, self.x_build) > 0.5 * self.margin:
+        if self.stale:
             self.build(sim)
+        # the boxes of this step, and the Verlet test in the same pass over the nodes
+        if self.scratch.boxes(sim.node_x, m.tri_nodes, self.x_build) > 0.5 * self.margin:
+            self.build(sim)
+            self.scratch.boxes(sim.node_x, m.tri_nodes, self.x_build)
         pairs = self.pairs
         if len(pairs) == 0:
             return
         self.calls += 1
         self.friction_dissipated += self.scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn,
                                                         self.pair_pt, self.pair_mu, self.slip, self.stamp, self.calls,
-                                                        sim.dt, self.node_force)
+                                                        sim.dt, self.node_force, boxes_now=True)
         self._power_old = ck.add_forces(sim.node_f, self.node_force, sim.node_v)
 
     def build(self, sim):

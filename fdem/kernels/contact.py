@@ -202,9 +202,11 @@ def _beyond(px, py, qx, qy, ax, ay, bx, by, cx, cy):
 
 
 @njit(parallel=True, cache=True)
-def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy):
+def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy, node_x_ref):
     """tri_box (nt, 4) = xmin, ymin, xmax, ymax of each triangle now, and tri_xy (nt, 6) its vertices x0 y0 x1 y1
-    x2 y2, m (the later passes read a triangle's coordinates as one row)."""
+    x2 y2, m (the later passes read a triangle's coordinates as one row). Returns the largest |x - x_ref| of the
+    triangles' nodes, m: how far anything has moved since the pair list was built (node_x_ref, (nn, 2))."""
+    d2 = 0.0
     for t in prange(tri_nodes.shape[0]):
         a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
         x0, y0, x1, y1, x2, y2 = node_x[a, 0], node_x[a, 1], node_x[b, 0], node_x[b, 1], node_x[c, 0], node_x[c, 1]
@@ -213,6 +215,11 @@ def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy):
         tri_box[t, 1] = _mn(_mn(y0, y1), y2)
         tri_box[t, 2] = _mx(_mx(x0, x1), x2)
         tri_box[t, 3] = _mx(_mx(y0, y1), y2)
+        u0 = (x0 - node_x_ref[a, 0]) ** 2 + (y0 - node_x_ref[a, 1]) ** 2
+        u1 = (x1 - node_x_ref[b, 0]) ** 2 + (y1 - node_x_ref[b, 1]) ** 2
+        u2 = (x2 - node_x_ref[c, 0]) ** 2 + (y2 - node_x_ref[c, 1]) ** 2
+        d2 = max(d2, max(u0, max(u1, u2)))
+    return math.sqrt(d2)
 
 
 @njit(inline="always")
@@ -463,8 +470,7 @@ def pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pai
     """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: the four passes and the
     scatter (see above); returns the work lost in sliding this step (J/m). The arrays after dt are scratch sized by
     pair_scratch (fdem.contact); after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and
-    cand_row their rows."""
-    triangle_boxes(node_x, tri_nodes, tri_box, tri_xy)
+    cand_row their rows. tri_box and tri_xy must hold the triangles now (triangle_boxes)."""
     screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand)
     screen_edges(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep)
     normal_forces(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, cand_row)
@@ -491,17 +497,6 @@ def power(node_force, node_v):
     for i in prange(node_force.shape[0]):
         s += node_force[i, 0] * node_v[i, 0] + node_force[i, 1] * node_v[i, 1]
     return s
-
-
-@njit(parallel=True, cache=True)
-def max_displacement(node_x, node_x_ref):
-    """Largest |x - x_ref| over the nodes (nn,2), m: how far anything has moved since the pair list was built."""
-    d2 = 0.0
-    for i in prange(node_x.shape[0]):
-        dx = node_x[i, 0] - node_x_ref[i, 0]
-        dy = node_x[i, 1] - node_x_ref[i, 1]
-        d2 = max(d2, dx * dx + dy * dy)
-    return math.sqrt(d2)
 
 
 @njit(cache=True)
