@@ -28,9 +28,9 @@ class PairScratch:
         self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
         self.chunk_n = np.zeros(n_chunks, dtype=np.int64)
         self.cand = np.zeros(n_pairs, dtype=np.int64)
+        self.edge_x = np.zeros(ck.EDGE_W * n_pairs)
         self.cand_x = np.zeros(ck.CAND_W * n_pairs)
         self.cand_row = np.zeros(ck.ROW_W * n_pairs)
-        self.cand_lost = np.zeros(n_pairs)
         self.keep = np.zeros(n_pairs, dtype=np.uint8)
 
     def boxes(self, node_x, tri_nodes, node_x_ref):
@@ -44,8 +44,8 @@ class PairScratch:
         if not boxes_now:
             self.boxes(node_x, tri_nodes, node_x)
         return ck.pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
-                              stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand, self.cand_x,
-                              self.cand_row, self.cand_lost, self.keep, node_force)
+                              stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand,
+                              self.edge_x, self.cand_x, self.cand_row, self.keep, node_force)
 
     def touching(self):
         """(pair indices, result rows (k, ROW_W)) of the pairs that touched in the last call."""

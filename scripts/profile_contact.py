@@ -4,7 +4,7 @@
 
 Builds fdem.bench's fragmenting case (10k triangles, half the joints broken, the nodes shaken), steps it 50 times,
 then times each pass of the pair kernels (fdem.kernels.contact) on its list: the triangles' boxes, pass 1 (boxes
-apart), pass 2 (separated by an edge line), pass 3 (the potential's normal force), pass 4 (friction), the scatter.
+apart), pass 2 (separated by an edge line), pass 3 (the potential's normal force and friction), pass 4 (the scatter).
 Prints ms per call and how many pairs each pass leaves.
 """
 import sys
@@ -46,19 +46,16 @@ def main():
     passes = [
         ("boxes of the triangles", lambda: ck.triangle_boxes(x, tn, S.tri_box, S.tri_xy, co.x_build)),
         ("pass 1, boxes", lambda: ck.screen_boxes(P, S.tri_box, S.chunk_lo, S.chunk_n, S.cand)),
-        ("pass 2, edge lines", lambda: ck.screen_edges(S.tri_xy, P, co.pair_pn, S.chunk_lo, S.chunk_n, S.cand, S.cand_x,
-                                                       S.keep)),
-        ("pass 3, normal force", lambda: ck.normal_forces(S.tri_xy, P, co.pair_pn, S.chunk_lo, S.chunk_n, S.cand, S.cand_x, S.cand_row)),
-        ("pass 4, friction", lambda: ck.friction_forces(v, tn, P, co.pair_pt, co.pair_mu, slip, stamp, co.calls, sim.dt,
-                                                        S.chunk_lo, S.chunk_n, S.cand, S.cand_x, S.cand_row,
-                                                        S.cand_lost)),
-        ("scatter", lambda: ck.scatter_forces(tn, P, S.chunk_lo, S.chunk_n, S.cand, S.cand_row, S.cand_lost,
-                                              co.node_force)),
+        ("pass 2, edge lines", lambda: ck.screen_edges(S.tri_xy, P, S.chunk_lo, S.chunk_n, S.cand, S.edge_x, S.keep)),
+        ("pass 3, normal, friction", lambda: ck.normal_forces(S.tri_xy, v, tn, P, co.pair_pn, co.pair_pt, co.pair_mu, slip,
+                                                            stamp, co.calls, sim.dt, S.chunk_lo, S.chunk_n, S.cand,
+                                                            S.cand_x, S.cand_row)),
+        ("pass 4, scatter", lambda: ck.scatter_forces(tn, P, slip, stamp, co.calls, S.chunk_lo, S.chunk_n, S.cand,
+                                                      S.cand_row, co.node_force)),
     ]
     print(f"threads {numba.get_num_threads()}, {m.n_triangles} triangles, {len(P)} listed pairs, {len(S.chunk_n)} chunks")
     for name, f in passes:
-        # pass 2 compacts the list in place: each timed call starts from the list pass 1 left (pass 4 adds its
-        # friction to the rows again on each call, which changes values, not the work)
+        # pass 2 compacts the list in place: each timed call starts from the list pass 1 left
         state = [a.copy() for a in (S.chunk_n, S.cand)]
 
         def again(f=f, state=state):

@@ -102,15 +102,18 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
 
 
 # -- the pair kernels -------------------------------------------------------------------------------------------
-# A step's pairs go through four passes, each over chunks of the list (chunk_lo, chunk_n), so that the passes run
-# in parallel and the expensive ones read contiguous rows: (1) boxes: each pair whose triangles' boxes overlap is
-# kept, as an index in cand; (2) edges: the kept pairs' coordinates are copied to flat rows of CAND_W, the pairs
-# that an edge line separates are dropped, and the rows are compacted; (3) normal: the potential's force of every
-# row, straight-line code over the rows, which LLVM vectorises; (4) friction, then one serial scatter in the list's
-# order (ascending key), which sums each node's pairs in the order of their partner triangle whatever other pairs
-# the list holds. A pair's result depends on nothing but its own triangles, so chunking and threads change no bit.
-CAND_W = 13     # a candidate's row: c's vertices x0 y0 x1 y1 x2 y2, t's, then pn
-ROW_W = 18      # a result row: forces on c's nodes (x, y) x 3, on t's x 3, Fx Fy on c, |F| sum, point x y, length
+# A step's pairs go through passes over chunks of the list (chunk_lo, chunk_n), so that the passes run in parallel
+# and the expensive one reads contiguous rows: (1) boxes: each pair whose triangles' boxes overlap is kept, as an
+# index in cand; (2) edges: the kept pairs' coordinates are copied to flat rows of CAND_W and the pairs that an edge
+# line separates are dropped; (3) the potential's normal force and the friction of every row left, straight-line
+# code over the rows, which LLVM vectorises; (4) one serial scatter in the list's order (ascending key), which sums
+# each node's pairs in the order of their partner triangle whatever other pairs the list holds. A pair's result
+# depends on nothing but its own triangles, so chunking and threads change no bit.
+EDGE_W = 12     # a row of pass 2: c's vertices x0 y0 x1 y1 x2 y2, t's
+CAND_W = 29     # a candidate's row of pass 3: c's vertices x0 y0 x1 y1 x2 y2, t's, pn, the six nodes' velocities, pt, mu,
+                # the carried slip x y
+ROW_W = 22      # a result row: forces on c's nodes (x, y) x 3, on t's x 3, Fx Fy on c, |F| sum, point x y, length,
+                # the slip x y after this step, the work lost in sliding, 1 where friction acted
 
 
 @njit(inline="always")
@@ -223,8 +226,22 @@ def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy, node_x_ref):
 
 
 @njit(inline="always")
-def _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, hi):
-    """Copy the coordinates of the pairs cand[lo:hi] (c's vertices, then t's) and their pn to their rows of cand_x."""
+def _load_rows(tri_xy, pairs, cand, edge_x, lo, hi):
+    """Copy the coordinates of the pairs cand[lo:hi] (c's vertices, then t's) to their rows of edge_x (EDGE_W)."""
+    W = EDGE_W
+    for i in range(lo, hi):
+        p = cand[i]
+        c, t = pairs[p, 0], pairs[p, 1]
+        for j in range(6):
+            edge_x[W * i + j] = tri_xy[c, j]
+            edge_x[W * i + 6 + j] = tri_xy[t, j]
+
+
+@njit(inline="always")
+def _load_full_rows(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, cand,
+                    cand_x, lo, hi):
+    """The whole rows of the pairs cand[lo:hi]: coordinates, pn, the nodes' velocities, pt, mu, and the carried slip
+    (valid where the pair touched in the previous call, pair_stamp == stamp - 1; 0 otherwise)."""
     W = CAND_W
     for i in range(lo, hi):
         p = cand[i]
@@ -233,6 +250,16 @@ def _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, hi):
             cand_x[W * i + j] = tri_xy[c, j]
             cand_x[W * i + 6 + j] = tri_xy[t, j]
         cand_x[W * i + 12] = pair_pn[p]
+        for j in range(3):
+            cand_x[W * i + 13 + 2 * j] = node_v[tri_nodes[c, j], 0]
+            cand_x[W * i + 14 + 2 * j] = node_v[tri_nodes[c, j], 1]
+            cand_x[W * i + 19 + 2 * j] = node_v[tri_nodes[t, j], 0]
+            cand_x[W * i + 20 + 2 * j] = node_v[tri_nodes[t, j], 1]
+        cand_x[W * i + 25] = pair_pt[p]
+        cand_x[W * i + 26] = pair_mu[p]
+        carried = pair_stamp[p] == stamp - 1
+        cand_x[W * i + 27] = pair_slip[p, 0] if carried else 0.0
+        cand_x[W * i + 28] = pair_slip[p, 1] if carried else 0.0
 
 
 @njit(parallel=True, cache=True)
@@ -251,14 +278,14 @@ def screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand):
 
 
 @njit(cache=True, fastmath={"contract"})
-def _separated_rows(cand_x, keep, n):
+def _separated_rows(edge_x, keep, n):
     """keep[i] = 0 where an edge line of one triangle of row i has all the other's vertices on or beyond it, else 1
-    (the first n rows of cand_x; straight-line code, vectorised)."""
-    W = CAND_W
+    (the first n rows of edge_x, EDGE_W a row; straight-line code, vectorised)."""
+    W = EDGE_W
     for i in range(n):
-        A0x, A0y, A1x, A1y = cand_x[W * i], cand_x[W * i + 1], cand_x[W * i + 2], cand_x[W * i + 3]
-        A2x, A2y, B0x, B0y = cand_x[W * i + 4], cand_x[W * i + 5], cand_x[W * i + 6], cand_x[W * i + 7]
-        B1x, B1y, B2x, B2y = cand_x[W * i + 8], cand_x[W * i + 9], cand_x[W * i + 10], cand_x[W * i + 11]
+        A0x, A0y, A1x, A1y = edge_x[W * i], edge_x[W * i + 1], edge_x[W * i + 2], edge_x[W * i + 3]
+        A2x, A2y, B0x, B0y = edge_x[W * i + 4], edge_x[W * i + 5], edge_x[W * i + 6], edge_x[W * i + 7]
+        B1x, B1y, B2x, B2y = edge_x[W * i + 8], edge_x[W * i + 9], edge_x[W * i + 10], edge_x[W * i + 11]
         sep = (_beyond(B0x, B0y, B1x, B1y, A0x, A0y, A1x, A1y, A2x, A2y)
                | _beyond(B1x, B1y, B2x, B2y, A0x, A0y, A1x, A1y, A2x, A2y)
                | _beyond(B2x, B2y, B0x, B0y, A0x, A0y, A1x, A1y, A2x, A2y)
@@ -269,15 +296,16 @@ def _separated_rows(cand_x, keep, n):
 
 
 @njit(parallel=True, cache=True)
-def screen_edges(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep):
+def screen_edges(tri_xy, pairs, chunk_lo, chunk_n, cand, edge_x, keep):
     """Pass 2: drop the pairs where an edge line of one triangle has all the other's vertices on or beyond it (the
     closed triangles then meet at most on that line, where the potential is zero: touching neighbours across a
-    broken joint or at a shared vertex), and compact cand. cand_x and keep (npairs,) uint8 are scratch."""
+    broken joint or at a shared vertex), and compact cand. edge_x (EDGE_W npairs) and keep (npairs,) uint8 are
+    scratch."""
     for k in prange(chunk_n.shape[0]):
         lo = chunk_lo[k]
         hi = lo + chunk_n[k]
-        _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, hi)
-        _separated_rows(cand_x[CAND_W * lo:CAND_W * hi], keep[lo:hi], hi - lo)
+        _load_rows(tri_xy, pairs, cand, edge_x, lo, hi)
+        _separated_rows(edge_x[EDGE_W * lo:EDGE_W * hi], keep[lo:hi], hi - lo)
         m = lo
         for i in range(lo, hi):
             cand[m] = cand[i]
@@ -286,11 +314,14 @@ def screen_edges(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep):
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _normal_rows(cand_x, cand_row, n):
+def _normal_rows(cand_x, cand_row, n, dt):
     """The normal force of the first n candidate rows of cand_x (Munjiza & Andrews 2000), each triangle's potential on the
     other's edges, into their rows of cand_row (ROW_W a row: forces N/m on c's nodes, on t's, Fx Fy on c, |F| sum,
-    the |F|-weighted point x y, contact length m). An inverted triangle exerts no potential. (A function of its
-    own: numba's parallel analysis of this body inside a prange took minutes to compile.)"""
+    the |F|-weighted point x y, contact length m), and the Coulomb friction of each touching row with a tangential
+    penalty: elastic stick, then slip at mu |Fn|. Its force, pt * contact length * slip capped at mu |Fn|, acts at
+    the pair's contact point on c's nodes and, opposite, on t's, and is added to the row, with the slip after this
+    step (m), the work lost in sliding (J/m) and a 1 where friction acted. An inverted triangle exerts no potential.
+    (A function of its own: numba's parallel analysis of this body inside a prange took minutes to compile.)"""
     W, R = CAND_W, ROW_W
     for i in range(n):
         A0x, A0y, A1x, A1y = cand_x[W * i], cand_x[W * i + 1], cand_x[W * i + 2], cand_x[W * i + 3]
@@ -341,108 +372,66 @@ def _normal_rows(cand_x, cand_row, n):
         t2x, t2y, t0x, t0y = t2x + (1.0 - sc) * fx, t2y + (1.0 - sc) * fy, t0x + sc * fx, t0y + sc * fy
         c0x, c0y, c1x, c1y, c2x, c2y = c0x - w0 * fx, c0y - w0 * fy, c1x - w1 * fx, c1y - w1 * fy, c2x - w2 * fx, c2y - w2 * fy
         Fx, Fy, Fm, Qx, Qy, Ln = Fx - fx, Fy - fy, Fm + g, Qx + g * px, Qy + g * py, Ln + ln
-        o = R * i
-        cand_row[o], cand_row[o + 1], cand_row[o + 2], cand_row[o + 3] = c0x, c0y, c1x, c1y
-        cand_row[o + 4], cand_row[o + 5], cand_row[o + 6], cand_row[o + 7] = c2x, c2y, t0x, t0y
-        cand_row[o + 8], cand_row[o + 9], cand_row[o + 10], cand_row[o + 11] = t1x, t1y, t2x, t2y
-        cand_row[o + 12], cand_row[o + 13], cand_row[o + 14] = Fx, Fy, Fm
         inv = 1.0 / _nz(Fm)
-        cand_row[o + 15], cand_row[o + 16], cand_row[o + 17] = Qx * inv, Qy * inv, Ln
+        qx, qy = Qx * inv, Qy * inv
+        # friction, at the contact point q: the relative velocity there, its tangential slip, the capped spring
+        Fn = math.sqrt(Fx * Fx + Fy * Fy)
+        mu = cand_x[W * i + 26]
+        on = (Fm > 0.0) & (Fn > 0.0) & (mu > 0.0)
+        iFn = 1.0 / _nz(Fn)
+        nx, ny = Fx * iFn, Fy * iFn          # normal pushing c away from t
+        ic, it = 1.0 / _nz(ac), 1.0 / _nz(at)
+        a1, a2 = _cross(A1x, A1y, A2x, A2y, qx, qy) * ic, _cross(A2x, A2y, A0x, A0y, qx, qy) * ic
+        b1, b2 = _cross(B1x, B1y, B2x, B2y, qx, qy) * it, _cross(B2x, B2y, B0x, B0y, qx, qy) * it
+        a3, b3 = 1.0 - a1 - a2, 1.0 - b1 - b2
+        V = W * i + 13
+        vx = (a1 * cand_x[V] + a2 * cand_x[V + 2] + a3 * cand_x[V + 4]
+              - b1 * cand_x[V + 6] - b2 * cand_x[V + 8] - b3 * cand_x[V + 10])
+        vy = (a1 * cand_x[V + 1] + a2 * cand_x[V + 3] + a3 * cand_x[V + 5]
+              - b1 * cand_x[V + 7] - b2 * cand_x[V + 9] - b3 * cand_x[V + 11])
+        sx = cand_x[W * i + 27] + vx * dt
+        sy = cand_x[W * i + 28] + vy * dt
+        sn = sx * nx + sy * ny
+        sx -= sn * nx
+        sy -= sn * ny
+        kt = cand_x[W * i + 25] * Ln
+        ftx, fty = -kt * sx, -kt * sy
+        ft = math.sqrt(ftx * ftx + fty * fty)
+        cap = mu * Fn
+        over = ft > cap
+        scale = cap / _nz(ft) if over else 1.0
+        # the part of the slip beyond the elastic limit is sliding: its work is dissipated
+        lost = cap * (1.0 - scale) * math.sqrt(sx * sx + sy * sy) if over else 0.0
+        ftx, fty, sx, sy = ftx * scale, fty * scale, sx * scale, sy * scale
+        ftx, fty = (ftx, fty) if on else (0.0, 0.0)
+        o = R * i
+        cand_row[o], cand_row[o + 1], cand_row[o + 2] = c0x + a1 * ftx, c0y + a1 * fty, c1x + a2 * ftx
+        cand_row[o + 3], cand_row[o + 4], cand_row[o + 5] = c1y + a2 * fty, c2x + a3 * ftx, c2y + a3 * fty
+        cand_row[o + 6], cand_row[o + 7], cand_row[o + 8] = t0x - b1 * ftx, t0y - b1 * fty, t1x - b2 * ftx
+        cand_row[o + 9], cand_row[o + 10], cand_row[o + 11] = t1y - b2 * fty, t2x - b3 * ftx, t2y - b3 * fty
+        cand_row[o + 12], cand_row[o + 13], cand_row[o + 14] = Fx, Fy, Fm
+        cand_row[o + 15], cand_row[o + 16], cand_row[o + 17] = qx, qy, Ln
+        cand_row[o + 18], cand_row[o + 19] = sx, sy
+        cand_row[o + 20] = lost if on else 0.0
+        cand_row[o + 21] = 1.0 if on else 0.0
 
 
 @njit(parallel=True, cache=True)
-def normal_forces(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, cand_row):
-    """Pass 3: the rows of the pairs left (coordinates and pn in cand_x), and their normal force (_normal_rows)."""
+def normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
+                  chunk_lo, chunk_n, cand, cand_x, cand_row):
+    """Pass 3: the whole rows of the pairs left, and their normal force and friction (_normal_rows)."""
     for k in prange(chunk_n.shape[0]):
         lo, n = chunk_lo[k], chunk_n[k]
-        _load_rows(tri_xy, pairs, pair_pn, cand, cand_x, lo, lo + n)
-        _normal_rows(cand_x[CAND_W * lo:CAND_W * (lo + n)], cand_row[ROW_W * lo:ROW_W * (lo + n)], n)
-
-
-@njit(inline="always")
-def _barycentric(X0, Y0, X1, Y1, X2, Y2, qx, qy):
-    """Barycentric coordinates of the point q in the triangle of vertices 0, 1, 2."""
-    area2 = (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0)
-    l1 = ((X2 - X1) * (qy - Y1) - (Y2 - Y1) * (qx - X1)) / area2
-    l2 = ((X0 - X2) * (qy - Y2) - (Y0 - Y2) * (qx - X2)) / area2
-    return l1, l2, 1.0 - l1 - l2
-
-
-@njit(parallel=True, cache=True, fastmath={"contract"})
-def friction_forces(node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo, chunk_n,
-                    cand, cand_x, cand_row, cand_lost):
-    """Pass 4: Coulomb friction of each touching candidate (|F| sum > 0) with a tangential penalty: elastic stick,
-    then slip at mu |Fn|. Its force, pt * contact length * slip capped at mu |Fn|, acts at the pair's contact point,
-    on c's nodes and, opposite, on t's; it is added to the row. pair_slip (npairs, 2) is the tangential elastic
-    displacement carried from step to step (m), valid where pair_stamp == stamp - 1 (the pair touched in the
-    previous step; otherwise it starts at 0); touching pairs get pair_stamp = stamp. cand_lost[i] = the work lost
-    in sliding this step (J/m)."""
-    R, W = ROW_W, CAND_W
-    for k in prange(chunk_n.shape[0]):
-        lo = chunk_lo[k]
-        for i in range(lo, lo + chunk_n[k]):
-            cand_lost[i] = 0.0
-            o = R * i
-            p = cand[i]
-            Fx, Fy = cand_row[o + 12], cand_row[o + 13]
-            Fn = math.sqrt(Fx * Fx + Fy * Fy)
-            mu = pair_mu[p]
-            if cand_row[o + 14] <= 0.0 or Fn <= 0.0 or mu <= 0.0:
-                continue
-            c, t = pairs[p, 0], pairs[p, 1]
-            nx, ny = Fx / Fn, Fy / Fn          # normal pushing c away from t
-            qx, qy = cand_row[o + 15], cand_row[o + 16]
-            x = W * i
-            a1, a2, a3 = _barycentric(cand_x[x], cand_x[x + 1], cand_x[x + 2], cand_x[x + 3], cand_x[x + 4],
-                                      cand_x[x + 5], qx, qy)
-            b1, b2, b3 = _barycentric(cand_x[x + 6], cand_x[x + 7], cand_x[x + 8], cand_x[x + 9], cand_x[x + 10],
-                                      cand_x[x + 11], qx, qy)
-            c0, c1, c2 = tri_nodes[c, 0], tri_nodes[c, 1], tri_nodes[c, 2]
-            t0, t1, t2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
-            vx = (a1 * node_v[c0, 0] + a2 * node_v[c1, 0] + a3 * node_v[c2, 0]
-                  - b1 * node_v[t0, 0] - b2 * node_v[t1, 0] - b3 * node_v[t2, 0])
-            vy = (a1 * node_v[c0, 1] + a2 * node_v[c1, 1] + a3 * node_v[c2, 1]
-                  - b1 * node_v[t0, 1] - b2 * node_v[t1, 1] - b3 * node_v[t2, 1])
-            carried = pair_stamp[p] == stamp - 1
-            # tangential part of the carried slip and of the sliding increment
-            sx = (pair_slip[p, 0] if carried else 0.0) + vx * dt
-            sy = (pair_slip[p, 1] if carried else 0.0) + vy * dt
-            sn = sx * nx + sy * ny
-            sx -= sn * nx
-            sy -= sn * ny
-            kt = pair_pt[p] * cand_row[o + 17]
-            ftx, fty = -kt * sx, -kt * sy
-            ft = math.sqrt(ftx * ftx + fty * fty)
-            cap = mu * Fn
-            if ft > cap:
-                scale = cap / ft
-                # the part of the slip beyond the elastic limit is sliding: its work is dissipated
-                cand_lost[i] = cap * (1.0 - scale) * math.sqrt(sx * sx + sy * sy)
-                ftx *= scale
-                fty *= scale
-                sx *= scale
-                sy *= scale
-            pair_slip[p, 0] = sx
-            pair_slip[p, 1] = sy
-            pair_stamp[p] = stamp
-            cand_row[o] += a1 * ftx
-            cand_row[o + 1] += a1 * fty
-            cand_row[o + 2] += a2 * ftx
-            cand_row[o + 3] += a2 * fty
-            cand_row[o + 4] += a3 * ftx
-            cand_row[o + 5] += a3 * fty
-            cand_row[o + 6] -= b1 * ftx
-            cand_row[o + 7] -= b1 * fty
-            cand_row[o + 8] -= b2 * ftx
-            cand_row[o + 9] -= b2 * fty
-            cand_row[o + 10] -= b3 * ftx
-            cand_row[o + 11] -= b3 * fty
+        _load_full_rows(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, cand,
+                        cand_x, lo, lo + n)
+        _normal_rows(cand_x[CAND_W * lo:CAND_W * (lo + n)], cand_row[ROW_W * lo:ROW_W * (lo + n)], n, dt)
 
 
 @njit(cache=True)
-def scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_lost, node_force):
-    """node_force (nn, 2) = the contact force on each node (N/m), the touching rows summed in the list's order
-    (ascending key: each triangle's pairs in the order of its partner); returns the work lost in sliding (J/m)."""
+def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_force):
+    """Pass 4: node_force (nn, 2) = the contact force on each node (N/m), the touching rows summed in the list's order
+    (ascending key: each triangle's pairs in the order of its partner); the slip of the pairs where friction acted
+    is carried (pair_slip, pair_stamp = stamp). Returns the work lost in sliding (J/m)."""
     node_force[:] = 0.0
     lost = 0.0
     R = ROW_W
@@ -460,23 +449,26 @@ def scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_los
             for j in range(3):
                 node_force[tri_nodes[t, j], 0] += cand_row[o + 6 + 2 * j]
                 node_force[tri_nodes[t, j], 1] += cand_row[o + 7 + 2 * j]
-            lost += cand_lost[i]
+            if cand_row[o + 21] != 0.0:
+                pair_slip[p, 0] = cand_row[o + 18]
+                pair_slip[p, 1] = cand_row[o + 19]
+                pair_stamp[p] = stamp
+                lost += cand_row[o + 20]
     return lost
 
 
 @njit(cache=True)
 def pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
-                tri_box, tri_xy, chunk_lo, chunk_n, cand, cand_x, cand_row, cand_lost, keep, node_force):
-    """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: the four passes and the
-    scatter (see above); returns the work lost in sliding this step (J/m). The arrays after dt are scratch sized by
-    pair_scratch (fdem.contact); after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and
-    cand_row their rows. tri_box and tri_xy must hold the triangles now (triangle_boxes)."""
+                tri_box, tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_force):
+    """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: passes 1-4 (see above); returns
+    the work lost in sliding this step (J/m). The arrays after dt are scratch sized by fdem.contact.PairScratch;
+    after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and cand_row their rows. tri_box and
+    tri_xy must hold the triangles now (triangle_boxes)."""
     screen_boxes(pairs, tri_box, chunk_lo, chunk_n, cand)
-    screen_edges(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, keep)
-    normal_forces(tri_xy, pairs, pair_pn, chunk_lo, chunk_n, cand, cand_x, cand_row)
-    friction_forces(node_v, tri_nodes, pairs, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo, chunk_n,
-                    cand, cand_x, cand_row, cand_lost)
-    return scatter_forces(tri_nodes, pairs, chunk_lo, chunk_n, cand, cand_row, cand_lost, node_force)
+    screen_edges(tri_xy, pairs, chunk_lo, chunk_n, cand, edge_x, keep)
+    normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
+                  chunk_n, cand, cand_x, cand_row)
+    return scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_force)
 
 
 @njit(parallel=True, cache=True)
