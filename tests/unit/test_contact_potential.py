@@ -89,3 +89,33 @@ def test_neighbours_that_only_touch_give_exactly_zero():
     got, _ = _kernel_magnitude(a, b_in)
     ref = _quadrature(a, b_in) + _quadrature(b_in, a)
     assert got > 0 and abs(got - ref) <= 1e-12 * ref
+
+
+def test_chunking_changes_no_bit():
+    """The pair passes run by chunks of the list (one chunk per quarter thread); a pair's force depends only on its
+    own triangles and the scatter runs in key order, so any chunking gives the same bits. Different chunkings also
+    put a pair in a different lane of the vectorised loop or in its scalar remainder, so this checks those too."""
+    from fdem.bench import block_scene
+    from fdem.simulation import Simulation
+    sim = Simulation(block_scene(0.06))
+    coh = sim.effect("cohesion")
+    rng = np.random.default_rng(1)
+    js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
+    coh.broken[js] = True
+    coh.damage[js] = 1.0
+    sim.joints_broken(js)
+    sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
+    for _ in range(20):
+        sim.step()
+    co, m = sim.effect("contact"), sim.model
+    results = []
+    for n_chunks in (1, 3, 7):
+        scratch = PairScratch(len(co.pairs), m.n_triangles, n_chunks)
+        slip, stamp, force = co.slip.copy(), co.stamp.copy(), np.zeros_like(sim.node_x)
+        lost = scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, co.pairs, co.pair_pn, co.pair_pt, co.pair_mu, slip,
+                              stamp, co.calls + 1, sim.dt, force)
+        results.append((force, slip, stamp, lost, len(scratch.touching()[0])))
+    assert results[0][4] > 50                               # enough touching pairs to mean something
+    for r in results[1:]:
+        assert np.array_equal(r[0], results[0][0]) and np.array_equal(r[1], results[0][1])
+        assert np.array_equal(r[2], results[0][2]) and r[3] == results[0][3]
