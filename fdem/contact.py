@@ -1,10 +1,10 @@
-"""The contact effect: which triangles can touch, the broad phase, pair forces and the gather.
+"""The contact effect: which triangles can touch, the broad phase, pair forces and their scatter to the nodes.
 
 Contact is active only where it can occur: triangles with a vertex on a pre-set crack or a broken
 joint, and the outer boundary triangles when the scene holds more than one body. Pairs bonded by an
 intact joint never enter it. The broad phase is a Verlet list: boxes grown by a margin, rebuilt only
 when some node has moved half the margin since the last build, or when joints break; in between the
-same pairs, their slip, parameters and gather index are reused (pairs that do not touch give zero force).
+same pairs, their slip, parameters and scratch arrays are reused (pairs that do not touch give zero force).
 """
 from __future__ import annotations
 

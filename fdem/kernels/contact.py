@@ -15,7 +15,8 @@ from numba import njit, prange
 # normal_forces is straight-line code over flat rows; LLVM vectorises it (4 rows per AVX2 instruction, about 3x
 # faster, docs/performance.md) only when it may check more run-time assumptions on the row indices than its
 # default 16. The option changes which loops vectorise, not what any loop computes (no fast-math reassociation).
-# It must be set before the kernels compile, so here, at import.
+# It must be set before the kernels compile, so here, at import. An LLVM that lacks the option ignores it (llvmlite
+# parses options without exiting on errors; checked with a made-up option): the kernels then run scalar.
 _llvm.set_option("fdem", "-vectorize-scev-check-threshold=512")
 
 
