@@ -36,18 +36,24 @@ def block_scene(h):
     }, "<bench>")
 
 
+def fragment(sim, seed=0):
+    """The fragmenting case: break half the joints of sim at random and shake the pieces (normal speeds of 0.05 m/s)
+    so that contact is busy."""
+    coh = sim.effect("cohesion")
+    rng = np.random.default_rng(seed)
+    js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
+    coh.broken[js] = True
+    coh.damage[js] = 1.0
+    sim.joints_broken(js)
+    sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
+
+
 def time_scene(name, h, fragmenting, threads, steps):
     numba.set_num_threads(threads)
     sim = Simulation(block_scene(h))
     coh = sim.effect("cohesion")
     if fragmenting:
-        rng = np.random.default_rng(0)
-        js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
-        coh.broken[js] = True
-        coh.damage[js] = 1.0
-        sim.joints_broken(js)
-        # shake the pieces so that contact is busy
-        sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
+        fragment(sim)
     t0 = time.perf_counter()
     sim.step()
     jit_s = time.perf_counter() - t0

@@ -15,7 +15,7 @@ import numpy as np
 
 numba.set_num_threads(int(sys.argv[1]) if len(sys.argv) > 1 else 1)
 
-from fdem.bench import FAMILY, block_scene   # noqa: E402
+from fdem.bench import FAMILY, block_scene, fragment   # noqa: E402
 from fdem.kernels import contact as ck       # noqa: E402
 from fdem.simulation import Simulation       # noqa: E402
 
@@ -31,13 +31,7 @@ def timed(f, n=50):
 def main():
     h = next(h for name, h, frag in FAMILY if frag)
     sim = Simulation(block_scene(h))
-    coh = sim.effect("cohesion")
-    rng = np.random.default_rng(0)          # the bench's own breakage and shaking
-    js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
-    coh.broken[js] = True
-    coh.damage[js] = 1.0
-    sim.joints_broken(js)
-    sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
+    fragment(sim)                           # the bench's own breakage and shaking
     for _ in range(50):
         sim.step()
     co, m = sim.effect("contact"), sim.model

@@ -227,15 +227,15 @@ def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy, node_x_ref):
 
 
 @njit(inline="always")
-def _load_rows(tri_xy, pairs, cand, edge_x, lo, hi):
-    """Copy the coordinates of the pairs cand[lo:hi] (c's vertices, then t's) to their rows of edge_x (EDGE_W)."""
-    W = EDGE_W
+def _load_rows(tri_xy, pairs, cand, rows, W, lo, hi):
+    """Copy the coordinates of the pairs cand[lo:hi] (c's vertices, then t's) to the first 12 values of their rows
+    of rows (W values a row)."""
     for i in range(lo, hi):
         p = cand[i]
         c, t = pairs[p, 0], pairs[p, 1]
         for j in range(6):
-            edge_x[W * i + j] = tri_xy[c, j]
-            edge_x[W * i + 6 + j] = tri_xy[t, j]
+            rows[W * i + j] = tri_xy[c, j]
+            rows[W * i + 6 + j] = tri_xy[t, j]
 
 
 @njit(inline="always")
@@ -244,12 +244,10 @@ def _load_full_rows(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu,
     """The whole rows of the pairs cand[lo:hi]: coordinates, pn, the nodes' velocities, pt, mu, and the carried slip
     (valid where the pair touched in the previous call, pair_stamp == stamp - 1; 0 otherwise)."""
     W = CAND_W
+    _load_rows(tri_xy, pairs, cand, cand_x, W, lo, hi)
     for i in range(lo, hi):
         p = cand[i]
         c, t = pairs[p, 0], pairs[p, 1]
-        for j in range(6):
-            cand_x[W * i + j] = tri_xy[c, j]
-            cand_x[W * i + 6 + j] = tri_xy[t, j]
         cand_x[W * i + 12] = pair_pn[p]
         for j in range(3):
             cand_x[W * i + 13 + 2 * j] = node_v[tri_nodes[c, j], 0]
@@ -305,7 +303,7 @@ def screen_edges(tri_xy, pairs, chunk_lo, chunk_n, cand, edge_x, keep):
     for k in prange(chunk_n.shape[0]):
         lo = chunk_lo[k]
         hi = lo + chunk_n[k]
-        _load_rows(tri_xy, pairs, cand, edge_x, lo, hi)
+        _load_rows(tri_xy, pairs, cand, edge_x, EDGE_W, lo, hi)
         _separated_rows(edge_x[EDGE_W * lo:EDGE_W * hi], keep[lo:hi], hi - lo)
         m = lo
         for i in range(lo, hi):

@@ -95,16 +95,10 @@ def test_chunking_changes_no_bit():
     """The pair passes run by chunks of the list (one chunk per quarter thread); a pair's force depends only on its
     own triangles and the scatter runs in key order, so any chunking gives the same bits. Different chunkings also
     put a pair in a different lane of the vectorised loop or in its scalar remainder, so this checks those too."""
-    from fdem.bench import block_scene
+    from fdem.bench import block_scene, fragment
     from fdem.simulation import Simulation
     sim = Simulation(block_scene(0.06))
-    coh = sim.effect("cohesion")
-    rng = np.random.default_rng(1)
-    js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
-    coh.broken[js] = True
-    coh.damage[js] = 1.0
-    sim.joints_broken(js)
-    sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
+    fragment(sim, seed=1)
     for _ in range(20):
         sim.step()
     co, m = sim.effect("contact"), sim.model
