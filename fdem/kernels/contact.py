@@ -200,6 +200,18 @@ def _cross(px, py, qx, qy, rx, ry):
 
 
 @njit(inline="always", fastmath={"contract"})
+def _in_triangle(p0x, p0y, p1x, p1y, p2x, p2y, q0x, q0y, q1x, q1y, q2x, q2y, r):
+    """The cross products of each vertex q_i with each edge line k of p (p_k -> p_k+1), times r = 1 / (twice p's
+    area): the barycentric coordinate of q_i in p that vanishes on edge k. In the order (i, k) = 00 10 20 01 11 21
+    02 12 22."""
+    return (_cross(p0x, p0y, p1x, p1y, q0x, q0y) * r, _cross(p0x, p0y, p1x, p1y, q1x, q1y) * r,
+            _cross(p0x, p0y, p1x, p1y, q2x, q2y) * r, _cross(p1x, p1y, p2x, p2y, q0x, q0y) * r,
+            _cross(p1x, p1y, p2x, p2y, q1x, q1y) * r, _cross(p1x, p1y, p2x, p2y, q2x, q2y) * r,
+            _cross(p2x, p2y, p0x, p0y, q0x, q0y) * r, _cross(p2x, p2y, p0x, p0y, q1x, q1y) * r,
+            _cross(p2x, p2y, p0x, p0y, q2x, q2y) * r)
+
+
+@njit(inline="always", fastmath={"contract"})
 def _beyond(px, py, qx, qy, ax, ay, bx, by, cx, cy):
     """True when a, b and c all lie on or right of the line p -> q."""
     return _mx(_mx(_cross(px, py, qx, qy, ax, ay), _cross(px, py, qx, qy, bx, by)), _cross(px, py, qx, qy, cx, cy)) <= 0.0
@@ -333,18 +345,10 @@ def _normal_rows(cand_x, cand_row, n, dt):
         rc = 1.0 / _nz(ac) if ac > 0.0 else 0.0
         # barycentric coordinates of c's vertex i in t, u_ik (k: t's edge k, so the coordinate of t's vertex
         # k + 2), and of t's vertices in c, v_ik
-        u00, u10, u20 = (_cross(B0x, B0y, B1x, B1y, A0x, A0y) * rt, _cross(B0x, B0y, B1x, B1y, A1x, A1y) * rt,
-                         _cross(B0x, B0y, B1x, B1y, A2x, A2y) * rt)
-        u01, u11, u21 = (_cross(B1x, B1y, B2x, B2y, A0x, A0y) * rt, _cross(B1x, B1y, B2x, B2y, A1x, A1y) * rt,
-                         _cross(B1x, B1y, B2x, B2y, A2x, A2y) * rt)
-        u02, u12, u22 = (_cross(B2x, B2y, B0x, B0y, A0x, A0y) * rt, _cross(B2x, B2y, B0x, B0y, A1x, A1y) * rt,
-                         _cross(B2x, B2y, B0x, B0y, A2x, A2y) * rt)
-        v00, v10, v20 = (_cross(A0x, A0y, A1x, A1y, B0x, B0y) * rc, _cross(A0x, A0y, A1x, A1y, B1x, B1y) * rc,
-                         _cross(A0x, A0y, A1x, A1y, B2x, B2y) * rc)
-        v01, v11, v21 = (_cross(A1x, A1y, A2x, A2y, B0x, B0y) * rc, _cross(A1x, A1y, A2x, A2y, B1x, B1y) * rc,
-                         _cross(A1x, A1y, A2x, A2y, B2x, B2y) * rc)
-        v02, v12, v22 = (_cross(A2x, A2y, A0x, A0y, B0x, B0y) * rc, _cross(A2x, A2y, A0x, A0y, B1x, B1y) * rc,
-                         _cross(A2x, A2y, A0x, A0y, B2x, B2y) * rc)
+        u00, u10, u20, u01, u11, u21, u02, u12, u22 = _in_triangle(B0x, B0y, B1x, B1y, B2x, B2y,
+                                                                   A0x, A0y, A1x, A1y, A2x, A2y, rt)
+        v00, v10, v20, v01, v11, v21, v02, v12, v22 = _in_triangle(A0x, A0y, A1x, A1y, A2x, A2y,
+                                                                   B0x, B0y, B1x, B1y, B2x, B2y, rc)
         # c's edges in t: c's nodes take the action, t's the reaction
         fx, fy, sc, w0, w1, w2, g, ln, px, py = _edge_force(A0x, A0y, A1x, A1y, u00, u01, u02, u10, u11, u12, pn)
         c0x, c0y, c1x, c1y, c2x, c2y = (1.0 - sc) * fx, (1.0 - sc) * fy, sc * fx, sc * fy, 0.0, 0.0
