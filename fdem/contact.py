@@ -43,7 +43,7 @@ class PairScratch:
         boxes_now: boxes() was called at these positions already."""
         if not boxes_now:
             self.boxes(node_x, tri_nodes, node_x)
-        return ck.pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
+        return ck.pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
                               stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand,
                               self.edge_x, self.cand_x, self.cand_row, self.keep, node_force)
 
@@ -143,7 +143,7 @@ class Contact(Effect):
         self._power_old = ck.add_forces(sim.node_f, self.node_force, sim.node_v)
 
     def build(self, sim):
-        """Rebuild the Verlet pair list (sorted by key, so the gather order does not depend on the build) and
+        """Rebuild the Verlet pair list (sorted by key, so the scatter order does not depend on the build) and
         everything that hangs on it; the slip of pairs that persist is carried over."""
         m = sim.model
         pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell,

@@ -461,8 +461,8 @@ def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chu
 
 
 @njit(cache=True)
-def pair_forces(node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
-                tri_box, tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_force):
+def pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, tri_box,
+                tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_force):
     """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: passes 1-4 (see above); returns
     the work lost in sliding this step (J/m). The arrays after dt are scratch sized by fdem.contact.PairScratch;
     after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and cand_row their rows. tri_box and
