@@ -42,9 +42,7 @@ def fragment(sim, seed=0):
     coh = sim.effect("cohesion")
     rng = np.random.default_rng(seed)
     js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
-    coh.broken[js] = True
-    coh.damage[js] = 1.0
-    sim.joints_broken(js)
+    coh.break_joints(sim, js)
     sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
 
 

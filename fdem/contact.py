@@ -17,6 +17,26 @@ from .effects import Effect, _material_array
 from .kernels import contact as ck
 
 
+def fan_labels(tri_vertices, tri_neighbors, tri_bonded):
+    """(nt, 3) int64: a label for each triangle corner, equal for two corners when they sit on the same mesh vertex
+    and the triangles are joined around it by a chain of intact joints (tri_bonded (nt, 3): the neighbour across
+    local edge k, tri_neighbors (nt, 3), is bonded). Two triangles that share only a vertex and have the same label
+    there belong, near it, to one unbroken piece: they can overlap only by the joints' penalty slack, so they are
+    not a contact pair (docs/physics.md). scipy.sparse.csgraph on the 3 nt corners; linear in the mesh size."""
+    nt = len(tri_vertices)
+    t, k = np.nonzero(tri_bonded & (tri_neighbors > np.arange(nt)[:, None]))   # each bonded edge once
+    u = tri_neighbors[t, k]
+    rows, cols = [], []
+    for end in (k, (k + 1) % 3):                 # local edge k runs from corner k to corner k + 1
+        v = tri_vertices[t, end]
+        corner_u = np.argmax(tri_vertices[u] == v[:, None], axis=1)
+        rows.append(3 * t + end)
+        cols.append(3 * u + corner_u)
+    rows, cols = np.concatenate(rows), np.concatenate(cols)
+    g = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * nt, 3 * nt))
+    return connected_components(g, directed=False)[1].reshape(nt, 3).astype(np.int64)
+
+
 class PairScratch:
     """The work arrays of the pair kernels for a list of n_pairs pairs among n_triangles (fdem.kernels.contact):
     chunks of the list for the parallel passes, the candidate indices, their coordinate and result rows."""
@@ -116,6 +136,7 @@ class Contact(Effect):
         self.any_active = bool(self.active.any())
 
     def bonded(self, sim):
+        """(nt, 3) bool: the neighbour across each local edge is bonded by an intact joint."""
         coh = sim.effect("cohesion") if sim.has("cohesion") else None
         broken = coh.broken if coh is not None else sim.model.joint_preset
         nj = self.neighbor_joint
@@ -146,8 +167,9 @@ class Contact(Effect):
         """Rebuild the Verlet pair list (sorted by key, so the scatter order does not depend on the build) and
         everything that hangs on it; the slip of pairs that persist is carried over."""
         m = sim.model
-        pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, self.bonded(sim), self.cell,
-                               self.margin)
+        bonded = self.bonded(sim)
+        pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, bonded,
+                               fan_labels(sim.mesh.triangles, self.neighbors, bonded), self.cell, self.margin)
         keys = pairs[:, 0] * m.n_triangles + pairs[:, 1]
         order = np.argsort(keys, kind="stable")
         pairs, keys = pairs[order], keys[order]

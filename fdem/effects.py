@@ -192,6 +192,13 @@ class Cohesion(Effect):
                 self.softening_reported[fresh] = True
                 sim.joints_softening(fresh)
 
+    def break_joints(self, sim, js):
+        """Break the joints js (indices) from outside the kernel, as a benchmark or a test does: damage 1, flagged
+        broken (the kernel then writes zeros for them), and announced to contact and fluid like a breakage."""
+        self.broken[js] = True
+        self.damage[js] = 1.0
+        sim.joints_broken(js)
+
     def stable_dt(self, sim):
         m = sim.model
         # Gershgorin bound per node: omega^2 <= 2 sum(k_spring) / m, k_spring = pf L / (2 h) = pf / 2 per end

@@ -227,9 +227,7 @@ def _fragmentation(quick):
     rng = np.random.default_rng(0)
     coh = sim.effect("cohesion")
     js = np.flatnonzero(rng.random(sim.model.n_joints) < 0.5)
-    coh.broken[js] = True
-    coh.damage[js] = 1.0
-    sim.joints_broken(js)
+    coh.break_joints(sim, js)
     sim.node_v[:] = rng.normal(0.0, 0.05, sim.node_v.shape)
     rec = watch(sim, 500 if quick else 3000, 100)
     co = sim.effect("contact")

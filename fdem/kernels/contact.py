@@ -21,9 +21,11 @@ _llvm.set_option("fdem", "-vectorize-scev-check-threshold=512")
 
 
 @njit(cache=True)
-def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonded, cell, margin=0.0):
+def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonded, tri_fan, cell, margin=0.0):
     """Candidate pairs (k,2) of active triangles whose bounding boxes, each grown by margin / 2 on every side,
-    overlap, excluding pairs bonded by intact joints. cell must be at least the largest grown box."""
+    overlap, excluding pairs bonded by intact joints: edge neighbours whose joint is intact, and triangles that
+    share only a vertex and are joined around it by intact joints (the same fan label at one of their corners,
+    tri_fan (nt, 3): see fdem.contact.fan_labels). cell must be at least the largest grown box."""
     nt = tri_nodes.shape[0]
     xmin, ymin = np.inf, np.inf
     xmax, ymax = -np.inf, -np.inf
@@ -85,10 +87,18 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
                         continue
                     if bb[u, 0] > bb[t, 2] or bb[t, 0] > bb[u, 2] or bb[u, 1] > bb[t, 3] or bb[t, 1] > bb[u, 3]:
                         continue
+                    neighbor = False
                     bonded = False
                     for e in range(3):
-                        if tri_neighbors[t, e] == u and tri_neighbor_bonded[t, e]:
-                            bonded = True
+                        if tri_neighbors[t, e] == u:
+                            neighbor = True
+                            bonded = tri_neighbor_bonded[t, e]
+                    if not neighbor:
+                        # a label is one vertex's fan piece: equal labels mean the shared vertex, joined intact
+                        for q in range(3):
+                            for r in range(3):
+                                if tri_fan[t, q] == tri_fan[u, r]:
+                                    bonded = True
                     if bonded:
                         continue
                     if npairs == cap:
