@@ -41,8 +41,12 @@ class PairScratch:
     """The work arrays of the pair kernels for a list of n_pairs pairs among n_triangles (fdem.kernels.contact):
     chunks of the list for the parallel passes, the candidate indices, their coordinate and result rows."""
 
-    def __init__(self, n_pairs, n_triangles, n_chunks=None):
+    def __init__(self, n_pairs, n_triangles, n_nodes, n_chunks=None, node_parts=None):
         n_chunks = n_chunks or 4 * numba.get_num_threads()
+        # the scatter's ranges of nodes, one per thread, and the pairs each must read (all, until scatter_ranges)
+        self.node_lo = np.linspace(0, n_nodes, (node_parts or numba.get_num_threads()) + 1).astype(np.int64)
+        self.part_pairs = np.zeros((len(self.node_lo) - 1, 2), dtype=np.int64)
+        self.part_pairs[:, 1] = n_pairs
         self.tri_box = np.zeros((n_triangles, 4))
         self.tri_xy = np.zeros((n_triangles, 6))
         self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
@@ -52,6 +56,17 @@ class PairScratch:
         self.cand_x = np.zeros(ck.CAND_W * n_pairs)
         self.cand_row = np.zeros(ck.ROW_W * n_pairs)
         self.keep = np.zeros(n_pairs, dtype=np.uint8)
+
+    def scatter_ranges(self, pairs, tri_nodes):
+        """Narrow each node range's pairs to those from the first to the last with a node in it (the list is
+        sorted by key and the nodes numbered along the triangles' bandwidth-reducing order, so each range reads
+        about its share of the list instead of all of it)."""
+        if len(pairs) == 0:
+            return
+        part = np.searchsorted(self.node_lo, tri_nodes[pairs].reshape(len(pairs), 6), side="right") - 1
+        for q in range(len(self.part_pairs)):
+            hit = np.flatnonzero((part == q).any(axis=1))
+            self.part_pairs[q] = (hit[0], hit[-1] + 1) if len(hit) else (0, 0)
 
     def boxes(self, node_x, tri_nodes, node_x_ref):
         """The triangles' boxes and coordinate rows now; returns the largest displacement since node_x_ref (m)."""
@@ -65,7 +80,8 @@ class PairScratch:
             self.boxes(node_x, tri_nodes, node_x)
         return ck.pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
                               stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand,
-                              self.edge_x, self.cand_x, self.cand_row, self.keep, node_force)
+                              self.edge_x, self.cand_x, self.cand_row, self.keep, self.node_lo, self.part_pairs,
+                              node_force)
 
     def touching(self):
         """(pair indices, result rows (k, ROW_W)) of the pairs that touched in the last call."""
@@ -183,7 +199,8 @@ class Contact(Effect):
         self.pair_pn = 0.5 * (self.pn_tri[a] + self.pn_tri[b])
         self.pair_pt = 0.5 * (self.pt_tri[a] + self.pt_tri[b])
         self.pair_mu = np.minimum(self.mu_tri[a], self.mu_tri[b])
-        self.scratch = PairScratch(len(pairs), m.n_triangles)
+        self.scratch = PairScratch(len(pairs), m.n_triangles, m.n_nodes)
+        self.scratch.scatter_ranges(pairs, m.tri_nodes)
         self.x_build = sim.node_x.copy()
         self.stale = False
         self.builds += 1

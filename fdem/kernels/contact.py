@@ -440,29 +440,51 @@ def normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, p
         _normal_rows(cand_x[CAND_W * lo:CAND_W * (lo + n)], cand_row[ROW_W * lo:ROW_W * (lo + n)], n, dt)
 
 
-@njit(cache=True)
-def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_force):
+@njit(parallel=True, cache=True)
+def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_lo,
+                   part_pairs, node_force):
     """Pass 4: node_force (nn, 2) = the contact force on each node (N/m), the touching rows summed in the list's order
     (ascending key: each triangle's pairs in the order of its partner); the slip of the pairs where friction acted
-    is carried (pair_slip, pair_stamp = stamp). Returns the work lost in sliding (J/m)."""
-    node_force[:] = 0.0
-    lost = 0.0
+    is carried (pair_slip, pair_stamp = stamp). Returns the work lost in sliding (J/m).
+
+    In parallel over ranges of nodes (node_lo, ascending from 0 to nn): range q reads the touching rows of the pairs
+    part_pairs[q, 0] <= p < part_pairs[q, 1] (those with a node in it, or more) and adds only to its own nodes, so
+    each node still sums its rows in the list's order, whatever the ranges or threads."""
     R = ROW_W
+    for q in prange(node_lo.shape[0] - 1):
+        n_lo, n_hi = node_lo[q], node_lo[q + 1]
+        p_lo, p_hi = part_pairs[q, 0], part_pairs[q, 1]
+        for n in range(n_lo, n_hi):
+            node_force[n, 0] = 0.0
+            node_force[n, 1] = 0.0
+        for k in range(chunk_n.shape[0]):
+            lo = chunk_lo[k]
+            if chunk_lo[k + 1] <= p_lo or lo >= p_hi:
+                continue
+            rows = cand[lo:lo + chunk_n[k]]          # ascending pair indices
+            for i in range(lo + np.searchsorted(rows, p_lo), lo + np.searchsorted(rows, p_hi)):
+                o = R * i
+                if cand_row[o + 14] <= 0.0:
+                    continue
+                p = cand[i]
+                c, t = pairs[p, 0], pairs[p, 1]
+                for j in range(3):
+                    n = tri_nodes[c, j]
+                    if n >= n_lo and n < n_hi:
+                        node_force[n, 0] += cand_row[o + 2 * j]
+                        node_force[n, 1] += cand_row[o + 2 * j + 1]
+                for j in range(3):
+                    n = tri_nodes[t, j]
+                    if n >= n_lo and n < n_hi:
+                        node_force[n, 0] += cand_row[o + 6 + 2 * j]
+                        node_force[n, 1] += cand_row[o + 7 + 2 * j]
+    lost = 0.0
     for k in range(chunk_n.shape[0]):
         lo = chunk_lo[k]
         for i in range(lo, lo + chunk_n[k]):
             o = R * i
-            if cand_row[o + 14] <= 0.0:
-                continue
-            p = cand[i]
-            c, t = pairs[p, 0], pairs[p, 1]
-            for j in range(3):
-                node_force[tri_nodes[c, j], 0] += cand_row[o + 2 * j]
-                node_force[tri_nodes[c, j], 1] += cand_row[o + 2 * j + 1]
-            for j in range(3):
-                node_force[tri_nodes[t, j], 0] += cand_row[o + 6 + 2 * j]
-                node_force[tri_nodes[t, j], 1] += cand_row[o + 7 + 2 * j]
-            if cand_row[o + 21] != 0.0:
+            if cand_row[o + 14] > 0.0 and cand_row[o + 21] != 0.0:
+                p = cand[i]
                 pair_slip[p, 0] = cand_row[o + 18]
                 pair_slip[p, 1] = cand_row[o + 19]
                 pair_stamp[p] = stamp
@@ -472,7 +494,7 @@ def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chu
 
 @njit(cache=True)
 def pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, tri_box,
-                tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_force):
+                tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_lo, part_pairs, node_force):
     """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: passes 1-4 (see above); returns
     the work lost in sliding this step (J/m). The arrays after dt are scratch sized by fdem.contact.PairScratch;
     after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and cand_row their rows. tri_box and
@@ -481,7 +503,8 @@ def pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, 
     screen_edges(tri_xy, pairs, chunk_lo, chunk_n, cand, edge_x, keep)
     normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
                   chunk_n, cand, cand_x, cand_row)
-    return scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_force)
+    return scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_lo,
+                          part_pairs, node_force)
 
 
 @njit(parallel=True, cache=True)

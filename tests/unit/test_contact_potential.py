@@ -50,7 +50,7 @@ def _kernel_magnitude(c, t, pn=1.0):
     tri_nodes = np.array([[0, 1, 2], [3, 4, 5]])
     pairs = np.array([[0, 1]])
     node_force = np.zeros_like(x)
-    scratch = PairScratch(1, 2)
+    scratch = PairScratch(1, 2, 6)
     scratch.forces(x, np.zeros_like(x), tri_nodes, pairs, np.array([pn]), np.array([pn]), np.array([0.0]),
                    np.zeros((1, 2)), np.zeros(1, dtype=np.int64), 1, 1e-6, node_force)
     touching, rows = scratch.touching()
@@ -104,7 +104,9 @@ def test_chunking_changes_no_bit():
     co, m = sim.effect("contact"), sim.model
     results = []
     for n_chunks in (1, 3, 7):
-        scratch = PairScratch(len(co.pairs), m.n_triangles, n_chunks)
+        scratch = PairScratch(len(co.pairs), m.n_triangles, m.n_nodes, n_chunks, node_parts=n_chunks)
+        if n_chunks > 1:
+            scratch.scatter_ranges(co.pairs, m.tri_nodes)
         slip, stamp, force = co.slip.copy(), co.stamp.copy(), np.zeros_like(sim.node_x)
         lost = scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, co.pairs, co.pair_pn, co.pair_pt, co.pair_mu, slip,
                               stamp, co.calls + 1, sim.dt, force)
