@@ -84,21 +84,67 @@ def time_scene(name, h, fragmenting, threads, steps):
             "broken_joints": int(coh.broken.sum())}
 
 
+def _row(r):
+    k = r["kernels"]
+    return (f"{r['scene']:<24s}{r['triangles']:>8d}{r['joints']:>8d}{r['threads']:>4d}{r['ns_per_element_step']:>14.1f}"
+            f"{r['ns_per_triangle_step']:>13.1f}{k['triangles']:>7.1f}{k['joints']:>7.1f}{k['contact']:>8.1f}"
+            f"{k['node_update']:>8.1f}{r['jit_s']:>7.2f}{r['peak_rss_mb']:>8.0f}")
+
+
+HEADER = (f"{'scene':<24s}{'tri':>8s}{'joints':>8s}{'thr':>4s}{'ns/elem-step':>14s}{'ns/tri-step':>13s}"
+          f"{'tri':>7s}{'joint':>7s}{'contact':>8s}{'update':>8s}{'jit s':>7s}{'RSS MB':>8s}")
+
+
+def targets(records):
+    """Lines with the figures issue #3 sets targets on, from the records (one per scene and thread count)."""
+    ns = {(r["scene"], r["threads"]): r["ns_per_element_step"] for r in records}
+    lines = []
+    for t in sorted({r["threads"] for r in records}):
+        if ("block_10k_fragmenting", t) in ns and ("block_10k", t) in ns:
+            lines.append(f"fragmenting / intact 10k on {t} thread(s): "
+                         f"{ns[('block_10k_fragmenting', t)] / ns[('block_10k', t)]:.2f}x (target <= 3)")
+        intact = [ns[(n, t)] for n, _, frag in FAMILY if not frag and (n, t) in ns]
+        if len(intact) > 1:
+            lines.append(f"intact 2k-40k on {t} thread(s): {min(intact):.1f}-{max(intact):.1f} ns per element-step, "
+                         f"spread {100 * (max(intact) / min(intact) - 1):.0f}% (target: <= 35 on one thread, +-20%)")
+        if t > 1:
+            for n, _, frag in FAMILY:
+                if not frag and (n, 1) in ns and (n, t) in ns:
+                    lines.append(f"{n}: {ns[(n, 1)] / ns[(n, t)]:.2f}x faster on {t} threads (target >= 1.7)")
+    return lines
+
+
 def main(args):
     family = FAMILY[:1] + FAMILY[3:] if args.quick else FAMILY
     steps = 50 if args.quick else 400
-    records = []
+    repeat = getattr(args, "repeat", 1)
+    if repeat < 1:
+        print(f"fdem bench: --repeat {repeat}: expected a whole number of runs, 1 or more", file=sys.stderr)
+        return 2
     max_threads = numba.config.NUMBA_NUM_THREADS
-    print(f"{'scene':<24s}{'tri':>8s}{'joints':>8s}{'thr':>4s}{'ns/elem-step':>14s}{'ns/tri-step':>13s}"
-          f"{'tri':>7s}{'joint':>7s}{'contact':>8s}{'update':>8s}{'jit s':>7s}{'RSS MB':>8s}")
-    for name, h, frag in family:
-        for threads in sorted({1, min(2, max_threads)}):
-            r = time_scene(name, h, frag, threads, steps)
-            records.append(r)
-            k = r["kernels"]
-            print(f"{name:<24s}{r['triangles']:>8d}{r['joints']:>8d}{threads:>4d}{r['ns_per_element_step']:>14.1f}"
-                  f"{r['ns_per_triangle_step']:>13.1f}{k['triangles']:>7.1f}{k['joints']:>7.1f}{k['contact']:>8.1f}"
-                  f"{k['node_update']:>8.1f}{r['jit_s']:>7.2f}{r['peak_rss_mb']:>8.0f}", flush=True)
+    best = {}
+    for run in range(repeat):
+        print(HEADER if repeat == 1 else f"run {run + 1} of {repeat}\n{HEADER}")
+        for name, h, frag in family:
+            for threads in sorted({1, min(2, max_threads)}):
+                r = time_scene(name, h, frag, threads, steps)
+                print(_row(r), flush=True)
+                key = (name, threads)
+                runs = best[key]["ns_per_element_step_runs"] if key in best else []
+                jit_s = best[key]["jit_s"] if key in best else r["jit_s"]     # the first run's: the compile
+                runs.append(r["ns_per_element_step"])
+                if key not in best or r["ns_per_element_step"] < best[key]["ns_per_element_step"]:
+                    best[key] = r
+                best[key].update(ns_per_element_step_runs=runs, runs=len(runs), jit_s=jit_s)
+    # whole runs of the family, repeated: the scenes interleave in time, so a slow spell of a shared machine
+    # (seconds long, longer than one scene's blocks) does not fall on one scene only; the fastest run is kept
+    records = list(best.values())
+    if repeat > 1:
+        print(f"fastest of {repeat} runs\n{HEADER}")
+        for r in records:
+            print(_row(r))
+    for line in targets(records):
+        print(line)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(records, f, indent=1)
@@ -111,4 +157,5 @@ if __name__ == "__main__":
     p = argparse.ArgumentParser()
     p.add_argument("--quick", action="store_true")
     p.add_argument("--json")
+    p.add_argument("--repeat", type=int, default=1)
     sys.exit(main(p.parse_args()))

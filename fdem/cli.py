@@ -126,6 +126,8 @@ def build_parser():
     b = sub.add_parser("bench", help="time the solid kernels on a family of scenes")
     b.add_argument("--quick", action="store_true")
     b.add_argument("--json", default=None)
+    b.add_argument("--repeat", type=int, default=1,
+                   help="run the whole family this many times and keep each scene's fastest run (a shared machine)")
     b.set_defaults(func=cmd_bench)
     return p
 
