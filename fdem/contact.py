@@ -52,8 +52,8 @@ class PairScratch:
         self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
         self.chunk_n = np.zeros(n_chunks, dtype=np.int64)
         self.cand = np.zeros(n_pairs, dtype=np.int64)
-        self.edge_x = np.zeros(ck.EDGE_W * n_pairs)
-        self.cand_x = np.zeros(ck.CAND_W * n_pairs)
+        self.edge_x = np.zeros((n_chunks, ck.EDGE_W * ck.TILE))      # each chunk's tile of rows, passes 2 and 3
+        self.cand_x = np.zeros((n_chunks, ck.CAND_W * ck.TILE))
         self.cand_row = np.zeros(ck.ROW_W * n_pairs)
         self.keep = np.zeros(n_pairs, dtype=np.uint8)
 

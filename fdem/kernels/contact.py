@@ -115,14 +115,16 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
 # -- the pair kernels -------------------------------------------------------------------------------------------
 # A step's pairs go through passes over chunks of the list (chunk_lo, chunk_n), so that the passes run in parallel
 # and the expensive one reads contiguous rows: (1) boxes: each pair whose triangles' boxes overlap is kept, as an
-# index in cand; (2) edges: the kept pairs' coordinates are copied to flat rows of CAND_W and the pairs that an edge
-# line separates are dropped; (3) the potential's normal force and the friction of every row left, straight-line
-# code over the rows, which LLVM vectorises; (4) one serial scatter in the list's order (ascending key), which sums
-# each node's pairs in the order of their partner triangle whatever other pairs the list holds. A pair's result
-# depends on nothing but its own triangles, so chunking and threads change no bit.
+# index in cand; (2) edges: the kept pairs' coordinates are copied to flat rows of EDGE_W, a tile at a time, and
+# the pairs that an edge line separates are dropped; (3) the potential's normal force and the friction of every
+# pair left, straight-line code over tiles of flat rows of CAND_W, which LLVM vectorises; (4) a scatter in the
+# list's order (ascending key), in parallel over ranges of nodes, which sums each node's pairs in the order of their
+# partner triangle whatever other pairs the list holds. A pair's result depends on nothing but its own triangles,
+# so chunking, tiles and threads change no bit.
 EDGE_W = 12     # a row of pass 2: c's vertices x0 y0 x1 y1 x2 y2, t's
 CAND_W = 29     # a candidate's row of pass 3: c's vertices x0 y0 x1 y1 x2 y2, t's, pn, the six nodes' velocities, pt, mu,
                 # the carried slip x y
+TILE = 64       # pairs per tile of rows in passes 2 and 3: the rows of a tile stay in the first-level cache
 ROW_W = 22      # a result row: forces on c's nodes (x, y) x 3, on t's x 3, Fx Fy on c, |F| sum, point x y, length,
                 # the slip x y after this step, the work lost in sliding, 1 where friction acted
 
@@ -320,13 +322,17 @@ def _separated_rows(edge_x, keep, n):
 def screen_edges(tri_xy, pairs, chunk_lo, chunk_n, cand, edge_x, keep):
     """Pass 2: drop the pairs where an edge line of one triangle has all the other's vertices on or beyond it (the
     closed triangles then meet at most on that line, where the potential is zero: touching neighbours across a
-    broken joint or at a shared vertex), and compact cand. edge_x (EDGE_W npairs) and keep (npairs,) uint8 are
-    scratch."""
+    broken joint or at a shared vertex), and compact cand. edge_x (n_chunks, EDGE_W TILE) holds each chunk's tile of
+    rows (TILE pairs at a time, so that the rows stay in cache), keep (npairs,) uint8 the flags; both scratch."""
+    T = edge_x.shape[1] // EDGE_W
     for k in prange(chunk_n.shape[0]):
         lo = chunk_lo[k]
         hi = lo + chunk_n[k]
-        _load_rows(tri_xy, pairs, cand, edge_x, EDGE_W, lo, hi)
-        _separated_rows(edge_x[EDGE_W * lo:EDGE_W * hi], keep[lo:hi], hi - lo)
+        tile = edge_x[k]
+        for a in range(lo, hi, T):
+            b = min(a + T, hi)
+            _load_rows(tri_xy, pairs, cand[a:b], tile, EDGE_W, 0, b - a)
+            _separated_rows(tile, keep[a:b], b - a)
         m = lo
         for i in range(lo, hi):
             cand[m] = cand[i]
@@ -432,12 +438,17 @@ def _normal_rows(cand_x, cand_row, n, dt):
 @njit(parallel=True, cache=True)
 def normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
                   chunk_lo, chunk_n, cand, cand_x, cand_row):
-    """Pass 3: the whole rows of the pairs left, and their normal force and friction (_normal_rows)."""
+    """Pass 3: the whole rows of the pairs left, a tile of TILE at a time in cand_x (n_chunks, CAND_W TILE), and
+    their normal force and friction (_normal_rows) into their rows of cand_row."""
+    T = cand_x.shape[1] // CAND_W
     for k in prange(chunk_n.shape[0]):
-        lo, n = chunk_lo[k], chunk_n[k]
-        _load_full_rows(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, cand,
-                        cand_x, lo, lo + n)
-        _normal_rows(cand_x[CAND_W * lo:CAND_W * (lo + n)], cand_row[ROW_W * lo:ROW_W * (lo + n)], n, dt)
+        lo, hi = chunk_lo[k], chunk_lo[k] + chunk_n[k]
+        tile = cand_x[k]
+        for a in range(lo, hi, T):
+            b = min(a + T, hi)
+            _load_full_rows(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp,
+                            cand[a:b], tile, 0, b - a)
+            _normal_rows(tile, cand_row[ROW_W * a:ROW_W * b], b - a, dt)
 
 
 @njit(parallel=True, cache=True)
