@@ -56,6 +56,7 @@ class PairScratch:
         self.cand_x = np.zeros((n_chunks, ck.CAND_W * ck.TILE))
         self.cand_row = np.zeros(ck.ROW_W * n_pairs)
         self.keep = np.zeros(n_pairs, dtype=np.uint8)
+        self.row_lost = np.zeros(n_pairs)
 
     def scatter_ranges(self, pairs, tri_nodes):
         """Narrow each node range's pairs to those from the first to the last with a node in it (the list is
@@ -81,7 +82,7 @@ class PairScratch:
         return ck.pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
                               stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand,
                               self.edge_x, self.cand_x, self.cand_row, self.keep, self.node_lo, self.part_pairs,
-                              node_force)
+                              self.row_lost, node_force)
 
     def touching(self):
         """(pair indices, result rows (k, ROW_W)) of the pairs that touched in the last call."""

@@ -46,7 +46,7 @@ def main():
                                                             S.cand_x, S.cand_row)),
         ("pass 4, scatter", lambda: ck.scatter_forces(tn, P, slip, stamp, co.calls, S.chunk_lo, S.chunk_n, S.cand,
                                                       S.cand_row, S.node_lo, S.part_pairs,
-                                                      co.node_force)),
+                                                      S.row_lost, co.node_force)),
     ]
     print(f"threads {numba.get_num_threads()}, {m.n_triangles} triangles, {len(P)} listed pairs, {len(S.chunk_n)} chunks")
     for name, f in passes:

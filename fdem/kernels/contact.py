@@ -453,14 +453,15 @@ def normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, p
 
 @njit(parallel=True, cache=True)
 def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_lo,
-                   part_pairs, node_force):
+                   part_pairs, row_lost, node_force):
     """Pass 4: node_force (nn, 2) = the contact force on each node (N/m), the touching rows summed in the list's order
     (ascending key: each triangle's pairs in the order of its partner); the slip of the pairs where friction acted
     is carried (pair_slip, pair_stamp = stamp). Returns the work lost in sliding (J/m).
 
     In parallel over ranges of nodes (node_lo, ascending from 0 to nn): range q reads the touching rows of the pairs
     part_pairs[q, 0] <= p < part_pairs[q, 1] (those with a node in it, or more) and adds only to its own nodes, so
-    each node still sums its rows in the list's order, whatever the ranges or threads."""
+    each node still sums its rows in the list's order, whatever the ranges or threads. The range that holds a pair's
+    first node writes its slip and its lost work to row_lost (npairs,), summed afterwards in the list's order."""
     R = ROW_W
     for q in prange(node_lo.shape[0] - 1):
         n_lo, n_hi = node_lo[q], node_lo[q + 1]
@@ -475,10 +476,18 @@ def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chu
             rows = cand[lo:lo + chunk_n[k]]          # ascending pair indices
             for i in range(lo + np.searchsorted(rows, p_lo), lo + np.searchsorted(rows, p_hi)):
                 o = R * i
-                if cand_row[o + 14] <= 0.0:
-                    continue
                 p = cand[i]
                 c, t = pairs[p, 0], pairs[p, 1]
+                n = tri_nodes[c, 0]
+                if n >= n_lo and n < n_hi:
+                    on = cand_row[o + 14] > 0.0 and cand_row[o + 21] != 0.0
+                    row_lost[i] = cand_row[o + 20] if on else 0.0
+                    if on:
+                        pair_slip[p, 0] = cand_row[o + 18]
+                        pair_slip[p, 1] = cand_row[o + 19]
+                        pair_stamp[p] = stamp
+                if cand_row[o + 14] <= 0.0:
+                    continue
                 for j in range(3):
                     n = tri_nodes[c, j]
                     if n >= n_lo and n < n_hi:
@@ -491,21 +500,15 @@ def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chu
                         node_force[n, 1] += cand_row[o + 7 + 2 * j]
     lost = 0.0
     for k in range(chunk_n.shape[0]):
-        lo = chunk_lo[k]
-        for i in range(lo, lo + chunk_n[k]):
-            o = R * i
-            if cand_row[o + 14] > 0.0 and cand_row[o + 21] != 0.0:
-                p = cand[i]
-                pair_slip[p, 0] = cand_row[o + 18]
-                pair_slip[p, 1] = cand_row[o + 19]
-                pair_stamp[p] = stamp
-                lost += cand_row[o + 20]
+        for i in range(chunk_lo[k], chunk_lo[k] + chunk_n[k]):
+            lost += row_lost[i]
     return lost
 
 
 @njit(cache=True)
 def pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, tri_box,
-                tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_lo, part_pairs, node_force):
+                tri_xy, chunk_lo, chunk_n, cand, edge_x, cand_x, cand_row, keep, node_lo, part_pairs, row_lost,
+                node_force):
     """The contact force of the listed pairs on every node, node_force (nn, 2) N/m: passes 1-4 (see above); returns
     the work lost in sliding this step (J/m). The arrays after dt are scratch sized by fdem.contact.PairScratch;
     after the call cand[chunk_lo[k]:][:chunk_n[k]] holds the pairs that overlap and cand_row their rows. tri_box and
@@ -515,7 +518,7 @@ def pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, 
     normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt, chunk_lo,
                   chunk_n, cand, cand_x, cand_row)
     return scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_lo,
-                          part_pairs, node_force)
+                          part_pairs, row_lost, node_force)
 
 
 @njit(parallel=True, cache=True)
