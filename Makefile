@@ -19,7 +19,7 @@ report: setup
 	-@$(PY) -m fdem.cli verify --out docs/verification
 
 bench: setup
-	@$(PY) -m fdem.cli bench --repeat 3 --json docs/bench.json
+	@$(PY) -m fdem.cli bench --repeat 8 --json docs/bench.json
 
 clean:
 	rm -rf runs .venv

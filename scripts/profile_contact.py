@@ -5,7 +5,7 @@
 Builds fdem.bench's fragmenting case (10k triangles, half the joints broken, the nodes shaken), steps it 50 times,
 then times each pass of the pair kernels (fdem.kernels.contact) on its list: the triangles' boxes, pass 1 (boxes
 apart), pass 2 (separated by an edge line), pass 3 (the potential's normal force and friction), pass 4 (the scatter).
-Prints ms per call and how many pairs each pass leaves.
+Prints ms per call (the fastest of 20 blocks) and how many pairs each pass leaves.
 """
 import sys
 import time
@@ -20,12 +20,17 @@ from fdem.kernels import contact as ck       # noqa: E402
 from fdem.simulation import Simulation       # noqa: E402
 
 
-def timed(f, n=50):
+def timed(f, blocks=20, n=5):
+    """Seconds per call of f: the fastest of `blocks` blocks of n calls (timeit's rule: on a shared machine other
+    load only ever slows a block down)."""
     f()
-    t0 = time.perf_counter()
-    for _ in range(n):
-        f()
-    return (time.perf_counter() - t0) / n
+    best = float("inf")
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f()
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best
 
 
 def main():
@@ -64,13 +69,9 @@ def main():
     touching = int((S.cand_row.reshape(-1, ck.ROW_W)[:, 14][np.concatenate(
         [np.arange(lo, lo + n) for lo, n in zip(S.chunk_lo[:-1], S.chunk_n)]).astype(np.int64)] > 0).sum())
     print(f"  of the {int(S.chunk_n.sum())} rows of pass 3, {touching} touch")
-    sim.kernel_seconds = {}
-    n = 50
-    t0 = time.perf_counter()
-    for _ in range(n):
-        sim.step()
-    step = (time.perf_counter() - t0) / n
-    print(f"  whole step {1e3 * step:.3f} ms, of which contact {1e3 * sim.kernel_seconds.get('contact', 0.0) / n:.3f} ms")
+    step = timed(sim.step, blocks=10)
+    contact = timed(lambda: co.solid_forces(sim))
+    print(f"  whole step {1e3 * step:.3f} ms; the contact effect alone {1e3 * contact:.3f} ms")
 
 
 if __name__ == "__main__":
