@@ -117,28 +117,27 @@ def targets(records):
 def main(args):
     family = FAMILY[:1] + FAMILY[3:] if args.quick else FAMILY
     steps = 50 if args.quick else 400
-    repeat = getattr(args, "repeat", 1)
+    repeat = args.repeat
     if repeat < 1:
         print(f"fdem bench: --repeat {repeat}: expected a whole number of runs, 1 or more", file=sys.stderr)
         return 2
     max_threads = numba.config.NUMBA_NUM_THREADS
-    best = {}
+    runs = {}       # (scene, threads) -> its records, one per run
     for run in range(repeat):
         print(HEADER if repeat == 1 else f"run {run + 1} of {repeat}\n{HEADER}")
         for name, h, frag in family:
             for threads in sorted({1, min(2, max_threads)}):
                 r = time_scene(name, h, frag, threads, steps)
                 print(_row(r), flush=True)
-                key = (name, threads)
-                runs = best[key]["ns_per_element_step_runs"] if key in best else []
-                jit_s = best[key]["jit_s"] if key in best else r["jit_s"]     # the first run's: the compile
-                runs.append(r["ns_per_element_step"])
-                if key not in best or r["ns_per_element_step"] < best[key]["ns_per_element_step"]:
-                    best[key] = r
-                best[key].update(ns_per_element_step_runs=runs, runs=len(runs), jit_s=jit_s)
+                runs.setdefault((name, threads), []).append(r)
     # whole runs of the family, repeated: the scenes interleave in time, so a slow spell of a shared machine
-    # (seconds long, longer than one scene's blocks) does not fall on one scene only; the fastest run is kept
-    records = list(best.values())
+    # (seconds long, longer than one scene's blocks) does not fall on one scene only; the fastest run is kept, with
+    # the first run's compile time
+    records = []
+    for rs in runs.values():
+        r = dict(min(rs, key=lambda x: x["ns_per_element_step"]))
+        r.update(ns_per_element_step_runs=[x["ns_per_element_step"] for x in rs], runs=len(rs), jit_s=rs[0]["jit_s"])
+        records.append(r)
     if repeat > 1:
         print(f"fastest of {repeat} runs\n{HEADER}")
         for r in records:
