@@ -348,6 +348,23 @@ def min_angles_deg(points, tris):
     return np.min(ang, axis=0)
 
 
+def edge_orientations_deg(points, tris, origin, direction, length, half_width):
+    """Orientation (k,) deg in [-90, 90) of the mesh edges whose midpoints lie in the corridor that runs `length` m
+    from `origin` (2,) m along the unit `direction` (2,), `half_width` m to each side, measured from `direction`.
+
+    Fractures run along mesh edges, so a corridor whose edges keep to a few orientations (the rows of a frontal
+    mesher's lattice) steers a fracture onto the row nearest its direction (docs/examples.md, Example 4).
+    """
+    e = _all_edge_pairs(np.asarray(tris))
+    p = np.asarray(points)[:, :2]
+    d = np.asarray(direction, dtype=float)
+    n = np.array([-d[1], d[0]])
+    rel = 0.5 * (p[e[:, 0]] + p[e[:, 1]]) - np.asarray(origin, dtype=float)
+    inside = (rel @ d >= 0.0) & (rel @ d <= length) & (np.abs(rel @ n) <= half_width)
+    v = p[e[inside, 1]] - p[e[inside, 0]]
+    return (np.degrees(np.arctan2(v @ n, v @ d)) + 90.0) % 180.0 - 90.0
+
+
 def check_quality(mesh: Mesh, path, min_angle_limit=1.0):
     """Reject degenerate triangles (zero area or an angle below min_angle_limit degrees); record the minimum angle."""
     a = signed_areas(mesh.points, mesh.triangles)

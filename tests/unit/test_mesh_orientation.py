@@ -1,0 +1,58 @@
+"""Edge orientations in a corridor of the mesh (fdem.mesh.edge_orientations_deg), and the decision they support:
+Example 4's scenes mesh with gmsh's Delaunay algorithm, whose edges ahead of the pre-set tips point every way,
+because the frontal mesher lays a lattice there whose rows steer the fractures (docs/examples.md)."""
+import math
+
+import numpy as np
+import pytest
+
+from fdem.mesh import build_mesh, edge_orientations_deg
+
+
+def grid(n):
+    """n x n unit cells, each split by its rising diagonal: (points, triangles)."""
+    ij = np.array([(i, j) for j in range(n + 1) for i in range(n + 1)], dtype=float)
+    tris = []
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i
+            tris += [(a, a + 1, a + n + 2), (a, a + n + 2, a + n + 1)]
+    return ij, np.array(tris)
+
+
+def test_orientations_of_a_grid_exactly():
+    n = 4
+    pts, tris = grid(n)
+    a = edge_orientations_deg(pts, tris, origin=(-1.0, n / 2), direction=(1.0, 0.0), length=n + 2, half_width=n)
+    values, counts = np.unique(np.round(a, 9), return_counts=True)
+    # horizontal n (n + 1), vertical (n + 1) n (at -90: the range is [-90, 90)), rising diagonals n^2
+    assert dict(zip(values.tolist(), counts.tolist())) == {-90.0: n * (n + 1), 0.0: n * (n + 1), 45.0: n * n}
+
+
+def test_orientations_are_measured_from_the_direction_and_the_corridor_selects():
+    pts, tris = grid(4)
+    t = math.radians(30.0)
+    a = edge_orientations_deg(pts, tris, (-1.0, 2.0), (math.cos(t), math.sin(t)), 10.0, 10.0)
+    assert sorted(set(np.round(a, 9).tolist())) == [-30.0, 15.0, 60.0]
+    # along y = 2: within 0.4 only the 4 edges on the line; within 0.6 also the 5 vertical and 4 diagonal edges of
+    # each row of cells beside it (midpoints 0.5 off); a corridor that starts at x = 2.2 keeps 2 of the 4
+    assert np.round(edge_orientations_deg(pts, tris, (-1.0, 2.0), (1.0, 0.0), 10.0, 0.4), 9).tolist() == [0.0] * 4
+    assert len(edge_orientations_deg(pts, tris, (-1.0, 2.0), (1.0, 0.0), 10.0, 0.6)) == 4 + 2 * (5 + 4)
+    assert len(edge_orientations_deg(pts, tris, (2.2, 2.0), (1.0, 0.0), 10.0, 0.4)) == 2
+
+
+@pytest.mark.parametrize("angle", [0, 30])
+def test_example4_meshes_have_no_lattice_ahead_of_the_tips(angle):
+    """No 20-degree band of orientations holds more than 22% of the edges within 3 cm ahead of either pre-set tip
+    (uniform: 11%; the shipped Delaunay meshes at 3 mm: 15-17%; the frontal mesher's lattice: 28-31%, and 30-32% at
+    2 mm, where Model I's fractures followed its rows at -20 deg: docs/examples.md)."""
+    from verification.cases import _example4 as ex
+    mesh = build_mesh(ex.scene_for(angle, 0.003, 5e7))
+    t = math.radians(angle)
+    for sign in (1, -1):
+        d = np.array([sign * math.cos(t), sign * math.sin(t)])
+        tip = np.array([ex.CENTRE, ex.CENTRE]) + (ex.RADIUS + ex.CRACK) * d
+        a = edge_orientations_deg(mesh.points, mesh.triangles, tip, d, 0.03, 0.01)
+        share = np.histogram(a, bins=np.arange(-90, 91, 20))[0] / len(a)
+        assert len(a) > 200
+        assert share.max() <= 0.22, (angle, sign, share.round(2))
