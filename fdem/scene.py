@@ -64,7 +64,7 @@ SECTIONS = {
         "polygons": ("tables", [], None, "-", "polygons: {name, points = [[x, y], ...], material}"),
         "mesh_algorithm": ("str", "frontal-delaunay", (lambda v: v in ("frontal-delaunay", "delaunay", "meshadapt"),
                                                         "'frontal-delaunay', 'delaunay' or 'meshadapt'"), "-",
-                           "gmsh's 2D algorithm; fracture paths follow mesh edges, so the choice can bias them (docs/examples.md)"),
+                           "gmsh's 2D algorithm. Fractures run along mesh edges: 'frontal-delaunay' (the best shapes) lays lattices whose rows steer them (Example 4: by 15-20 deg); use 'delaunay', whose edges point every way, where a fracture's path is the result (docs/examples.md)"),
         "holes": ("tables", [], None, "-", "circular holes / boreholes: {name, center = [x, y], radius, mesh_size}"),
         "cracks": ("tables", [], None, "-", "pre-set cracks as line segments: {name, start = [x, y], end = [x, y]}"),
     },

@@ -56,3 +56,18 @@ def test_example4_meshes_have_no_lattice_ahead_of_the_tips(angle):
         share = np.histogram(a, bins=np.arange(-90, 91, 20))[0] / len(a)
         assert len(a) > 200
         assert share.max() <= 0.22, (angle, sign, share.round(2))
+
+
+def test_path_joints_are_those_joined_to_a_preset_crack():
+    """Example 4 judges the path on the broken joints joined to a pre-set crack through broken joints; a crack that
+    opened beside the path (here 5-6-7) is counted apart, and an intact joint (4-5) joins nothing."""
+    from verification.cases._example4 import grown_from_presets
+    edges = np.array([(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 6), (6, 7), (8, 9), (9, 10)])
+    broken = np.array([1, 1, 1, 1, 0, 1, 1, 1, 1], dtype=bool)
+    preset = np.array([1, 1, 0, 0, 0, 0, 0, 1, 0], dtype=bool)
+    on_path, detached = grown_from_presets(edges, broken, preset)
+    assert np.flatnonzero(on_path).tolist() == [2, 3, 8]        # from the first pre-set crack, and the second's
+    assert np.flatnonzero(detached).tolist() == [5, 6]
+    perm = np.random.default_rng(1).permutation(len(edges))     # the numbering of the joints does not matter
+    on_p, det_p = grown_from_presets(edges[perm], broken[perm], preset[perm])
+    assert np.array_equal(on_p, on_path[perm]) and np.array_equal(det_p, detached[perm])

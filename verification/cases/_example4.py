@@ -16,7 +16,9 @@ from . import fdem_record
 ABOUT = ("Table 2 parameters; a 0.2 m x 0.2 m section, borehole radius 10 mm, two 20 mm pre-set cracks from the wall "
          "(sizes the paper does not give, docs/examples.md), outer boundary free, pressure on the borehole wall and in "
          "the network rising at a constant rate. `path_direction_deg` is the largest, over both tips, angle between the "
-         "pre-set direction and the line through the tip fitted to the broken joints 5-30 mm ahead of it (the "
+         "pre-set direction and the line through the tip fitted to the broken joints 5-30 mm ahead of it that are "
+         "joined to the pre-set cracks through broken joints (`detached_joints` counts the others: cracks that "
+         "opened beside the path and did not grow from a tip; the "
          "largest angle to any one of them is the value `path_pointwise_max_deg`); `not_split` "
          "is 0 once the intact joints leave the specimen in two pieces. Initiation and breakdown pressures are "
          "values, not errors: the paper reports initiation at step 35000 (0.175 MPa) and the split at 46000 "
@@ -109,12 +111,34 @@ def path_measures(mid, angle):
     return out
 
 
-def new_broken_midpoints(sim):
-    """Midpoints (k,2) m of the joints broken beyond the pre-set cracks, in the reference configuration."""
+def grown_from_presets(edge_vertices, broken, preset):
+    """Which of the edges (k,2 mesh vertex pairs) are on the fractures grown from the pre-set cracks: (on_path,
+    detached), (k,) bool each. on_path: broken, not pre-set, and joined to a pre-set crack through broken edges that
+    share mesh vertices; detached: broken, not pre-set, and not so joined (a second crack that opened beside the
+    path, such as the halves' bending cracks late in a run, which did not grow from a tip)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    ev = np.asarray(edge_vertices)
+    broken, preset = np.asarray(broken, dtype=bool), np.asarray(preset, dtype=bool)
+    nv = int(ev.max()) + 1 if len(ev) else 0
+    b = ev[broken]
+    g = coo_matrix((np.ones(len(b)), (b[:, 0], b[:, 1])), shape=(nv, nv))
+    _, label = connected_components(g, directed=False)
+    seeded = np.zeros(nv, dtype=bool)
+    seeded[np.unique(label[ev[preset].ravel()])] = True
+    joined = seeded[label[ev[:, 0]]]
+    new = broken & ~preset
+    return new & joined, new & ~joined
+
+
+def path_midpoints(sim):
+    """Midpoints (k,2) m, in the reference configuration, of the joints broken on the fractures grown from the
+    pre-set cracks, and the number of broken joints detached from them."""
     m = sim.model
-    new = sim.effect("cohesion").broken & ~m.joint_preset
-    ev = m.edge_vertices[m.joint_edge[new]]
-    return 0.5 * (sim.mesh.points[ev[:, 0]] + sim.mesh.points[ev[:, 1]])
+    ev = m.edge_vertices[m.joint_edge]
+    on_path, detached = grown_from_presets(ev, sim.effect("cohesion").broken, m.joint_preset)
+    ev = ev[on_path]
+    return 0.5 * (sim.mesh.points[ev[:, 0]] + sim.mesh.points[ev[:, 1]]), int(detached.sum())
 
 
 def run(task):
@@ -139,16 +163,45 @@ def run(task):
         if p_init is not None and pieces(sim) >= 2:
             p_break = p
             break
-    path = path_measures(new_broken_midpoints(sim), task["angle"])
+    mid, detached = path_midpoints(sim)
+    path = path_measures(mid, task["angle"])
     rec = fdem_record(sim, path_errors(path, p_break is not None),
                       values={"initiation_MPa": p_init / 1e6 if p_init else None,
                               "breakdown_MPa": p_break / 1e6 if p_break else None,
                               "ramp_MPa_per_s": rate / 1e6, "dt": sim.dt, "joints_ahead": path["count"],
                               "path_pointwise_max_deg": path["pointwise_max_deg"],
                               "path_lateral_max_mm": path["lateral_max_mm"],
+                              "detached_joints": detached,
                               "fluid_subcycles_max": sim.effect("fluid_flow").subcycles_used})
     rec["broken_midpoints"] = _broken_midpoints(sim)
     return rec
+
+
+def refresh(record, task):
+    """Recompute a stored run's path from its broken joints (their midpoints, stored to 1e-5 m) on the task's mesh,
+    rebuilt (gmsh is deterministic), without repeating the run: the path as `run` now measures it."""
+    from scipy.spatial import cKDTree
+    from fdem.mesh import build_mesh
+    if not record.get("broken_midpoints"):
+        return record
+    mesh = build_mesh(scene_for(task["angle"], task["h"], task["rate_Pa_per_s"]))
+    tri = mesh.triangles
+    ev = np.unique(np.sort(np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1), axis=0)
+    mid = 0.5 * (mesh.points[ev[:, 0], :2] + mesh.points[ev[:, 1], :2])
+    dist, idx = cKDTree(mid).query(np.asarray(record["broken_midpoints"]))
+    if dist.max() > 2e-5:
+        raise ValueError(f"refresh: a stored broken joint is {dist.max():.2e} m from every edge of the rebuilt mesh")
+    broken = np.zeros(len(ev), dtype=bool)
+    broken[idx] = True
+    preset = np.zeros(len(ev), dtype=bool)
+    for pairs in mesh.crack_edges.values():
+        k = np.searchsorted(ev[:, 0] * len(mesh.points) + ev[:, 1], np.sort(pairs, axis=1) @ [len(mesh.points), 1])
+        preset[k] = True
+    on_path, detached = grown_from_presets(ev, broken, preset)
+    path = path_measures(mid[on_path], task["angle"])
+    values = dict(record["values"], joints_ahead=path["count"], path_pointwise_max_deg=path["pointwise_max_deg"],
+                  path_lateral_max_mm=path["lateral_max_mm"], detached_joints=int(detached.sum()))
+    return dict(record, error=path_errors(path, record["error"]["not_split"] == 0.0), values=values)
 
 
 def path_errors(path, split):
@@ -179,12 +232,14 @@ def figure(runs, path):
         if len(pts):
             ax.plot(pts[:, 0], pts[:, 1], "r.", ms=2)
         v = r.get("values", {})
-        ax.set_title(f"{r['method']}: init {v.get('initiation_MPa') or float('nan'):.3f} MPa, "
+        direction = (r.get("error") or {}).get("path_direction_deg", float("nan"))
+        ax.set_title(f"{r['method']}, h = {r['h'] * 1e3:g} mm: path {direction:.1f} deg\n"
+                     f"init {v.get('initiation_MPa') or float('nan'):.3f} MPa, "
                      f"split {v.get('breakdown_MPa') or float('nan'):.3f} MPa", fontsize=9)
         ax.set_aspect("equal")
         ax.set_xlim(0, 0.2)
         ax.set_ylim(0, 0.2)
-    fig.suptitle("Example 4: broken joints (red) at the end of the run")
+    fig.suptitle("Example 4: broken joints (red) at the end of the run", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

@@ -1,9 +1,9 @@
 """Example 4, Model II: the plaster specimen with its pre-set cracks at 30 deg (the shared code is _example4)."""
-from ._example4 import ABOUT, REASON, TOLERANCE, figure, run, tasks_for  # noqa: F401
+from ._example4 import ABOUT, REASON, TOLERANCE, figure, refresh, run, tasks_for  # noqa: F401
 
 NAME = "example4_model2"
 TITLE = "Example 4, Model II: plaster specimen, pre-set cracks at 30 deg"
-QUICK = False    # its path is outside the tolerance on the meshes affordable here (docs/examples.md): full report only
+QUICK = False    # its path is judged at 2 mm, 8 minutes a run here, and a 6 mm path is one draw of a wide spread (docs/examples.md): full report only
 
 
 def tasks(quick):
