@@ -355,7 +355,7 @@ def edge_orientations_deg(points, tris, origin, direction, length, half_width):
     Fractures run along mesh edges, so a corridor whose edges keep to a few orientations (the rows of a frontal
     mesher's lattice) steers a fracture onto the row nearest its direction (docs/examples.md, Example 4).
     """
-    e = _all_edge_pairs(np.asarray(tris))
+    e = all_edge_pairs(np.asarray(tris))
     p = np.asarray(points)[:, :2]
     d = np.asarray(direction, dtype=float)
     n = np.array([-d[1], d[0]])
@@ -388,7 +388,8 @@ def _boundary_edge_pairs(tris):
     return e[cnt[inv.ravel()] == 1]
 
 
-def _all_edge_pairs(tris):
+def all_edge_pairs(tris):
+    """Every edge of the triangulation once, as sorted vertex pairs (k,2), in lexicographic order."""
     e = np.sort(np.vstack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
     return np.unique(e, axis=0)
 
@@ -408,7 +409,7 @@ def _name_edges(mesh: Mesh, scene):
     hmin = min([g["mesh_size"]] + [x["mesh_size"] for x in g["holes"] + g["cracks"] if x.get("mesh_size")])
     tol = 1e-6 * hmin
     bnd = _boundary_edge_pairs(mesh.triangles)
-    allE = _all_edge_pairs(mesh.triangles)
+    allE = all_edge_pairs(mesh.triangles)
     mesh.boundary_edges["all"] = bnd
 
     def sel(edges, a, b):

@@ -181,12 +181,11 @@ def refresh(record, task):
     """Recompute a stored run's path from its broken joints (their midpoints, stored to 1e-5 m) on the task's mesh,
     rebuilt (gmsh is deterministic), without repeating the run: the path as `run` now measures it."""
     from scipy.spatial import cKDTree
-    from fdem.mesh import build_mesh
+    from fdem.mesh import all_edge_pairs, build_mesh
     if not record.get("broken_midpoints"):
         return record
     mesh = build_mesh(scene_for(task["angle"], task["h"], task["rate_Pa_per_s"]))
-    tri = mesh.triangles
-    ev = np.unique(np.sort(np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1), axis=0)
+    ev = all_edge_pairs(mesh.triangles)
     mid = 0.5 * (mesh.points[ev[:, 0], :2] + mesh.points[ev[:, 1], :2])
     dist, idx = cKDTree(mid).query(np.asarray(record["broken_midpoints"]))
     if dist.max() > 2e-5:
