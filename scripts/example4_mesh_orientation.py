@@ -10,7 +10,6 @@ frontal mesher lays a lattice (a band holding 0.3 of the edges, and the next at 
 direction, Example 4's fractures followed the row nearest to it (docs/examples.md). Around a ring the lattice's
 rotation averages out, which is why the tenth session's ring averages of the edge lean found nothing.
 """
-import math
 import os
 import sys
 
@@ -24,11 +23,8 @@ from verification.cases import _example4 as E                 # noqa: E402
 
 def corridor_figures(mesh, angle):
     """One line of figures per tip of the mesh of Example 4 with pre-set cracks at `angle` deg."""
-    t = math.radians(angle)
     out = []
-    for sign in (1, -1):
-        d = np.array([sign * math.cos(t), sign * math.sin(t)])
-        tip = np.array([E.CENTRE, E.CENTRE]) + (E.RADIUS + E.CRACK) * d
+    for tip, d in E.preset_tips(angle):
         a = edge_orientations_deg(mesh.points, mesh.triangles, tip, d, 0.03, 0.01)
         band20 = np.histogram(a, bins=np.arange(-90, 91, 20))[0].max() / len(a)
         h10, edges = np.histogram(a, bins=np.arange(-90, 91, 10))

@@ -48,14 +48,11 @@ def test_example4_meshes_have_no_lattice_ahead_of_the_tips(angle):
     2 mm, where Model I's fractures followed its rows at -20 deg: docs/examples.md)."""
     from verification.cases import _example4 as ex
     mesh = build_mesh(ex.scene_for(angle, 0.003, 5e7))
-    t = math.radians(angle)
-    for sign in (1, -1):
-        d = np.array([sign * math.cos(t), sign * math.sin(t)])
-        tip = np.array([ex.CENTRE, ex.CENTRE]) + (ex.RADIUS + ex.CRACK) * d
+    for tip, d in ex.preset_tips(angle):
         a = edge_orientations_deg(mesh.points, mesh.triangles, tip, d, 0.03, 0.01)
         share = np.histogram(a, bins=np.arange(-90, 91, 20))[0] / len(a)
         assert len(a) > 200
-        assert share.max() <= 0.22, (angle, sign, share.round(2))
+        assert share.max() <= 0.22, (angle, tip, share.round(2))
 
 
 def test_path_joints_are_those_joined_to_a_preset_crack():

@@ -80,6 +80,16 @@ def pieces(sim):
     return int((sizes >= 0.05 * n).sum())      # ignore loose fragments
 
 
+def preset_tips(angle):
+    """The two pre-set tips at `angle` deg: [(tip (2,) m, unit direction of growth (2,)), ...], the + tip first."""
+    t = math.radians(angle)
+    out = []
+    for sign in (1, -1):
+        d = np.array([sign * math.cos(t), sign * math.sin(t)])
+        out.append((np.array([CENTRE, CENTRE]) + (RADIUS + CRACK) * d, d))
+    return out
+
+
 def path_measures(mid, angle):
     """The path of the new fractures ahead of both pre-set tips, from the midpoints mid (k,2) m of the joints broken
     beyond the pre-set cracks: a dict with
@@ -92,12 +102,9 @@ def path_measures(mid, angle):
       its line, which at 5 mm ahead is atan(h / 10 mm), 17 deg at h = 3 mm, whatever the path's direction;
     - `lateral_max_mm`: the largest lateral offset of those midpoints from the pre-set line; `count`: how many.
     """
-    t = math.radians(angle)
     out = {"direction_deg": 0.0, "pointwise_max_deg": 0.0, "lateral_max_mm": 0.0, "count": 0}
     mid = np.asarray(mid, dtype=float).reshape(-1, 2)
-    for sgn in (1, -1):
-        d = np.array([sgn * math.cos(t), sgn * math.sin(t)])
-        tip = np.array([CENTRE, CENTRE]) + (RADIUS + CRACK) * d
+    for tip, d in preset_tips(angle):
         rel = mid - tip
         dist = np.linalg.norm(rel, axis=1)
         ahead = (dist >= 0.005) & (dist <= 0.03) & (rel @ d > 0)
