@@ -36,11 +36,19 @@ def tasks_for(ang, quick):
     # the mesh h with the pre-set cracks and the borehole wall at h / 2, and the implicit fluid step (no
     # sub-cycles: the explicit fluid needed over 1000 per step below 2 mm, which made fine meshes unaffordable)
     # (below 3 mm the paper's fixed dt = 1e-7 s is above the smallest elements' stable step: the automatic one)
-    sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025, 0.002)
+    sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025, 0.002, 0.0015)
     out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, 50 MPa/s", "h": h,
-            "angle": ang, "rate_Pa_per_s": 5e7, "target": h == 0.002, "cost": 120.0 * (0.003 / h) ** 3}
+            "angle": ang, "rate_Pa_per_s": 5e7, "target": h == 0.0015, "cost": 120.0 * (0.003 / h) ** 3}
            for h in sizes]
     if not quick:
+        # two more meshes of the target size (h x 1.02 and x 1.03, on which gmsh lays other edges), each judged like
+        # the target: a fracture runs along mesh edges, so one mesh gives one draw of the path, and a path within
+        # 10 deg on one mesh that a neighbouring mesh misses is not a result (docs/examples.md)
+        for f in (1.02, 1.03):
+            h = 0.0015 * f
+            out.append({"method": f"fdem, mesh h x {f:g}", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, "
+                        "50 MPa/s", "h": h, "angle": ang, "rate_Pa_per_s": 5e7, "target": True,
+                        "cost": 120.0 * (0.003 / h) ** 3})
         # the issue's slow ramp, 1 MPa/s (50 times slower than the paper's), on the coarse mesh
         out.append({"method": "fdem slow ramp", "resolution": "h = 8 mm, cracks 4 mm, 1 MPa/s", "h": 0.008,
                     "angle": ang, "rate_Pa_per_s": 1e6, "target": False, "cost": 400.0})
