@@ -68,3 +68,27 @@ def test_path_joints_are_those_joined_to_a_preset_crack():
     perm = np.random.default_rng(1).permutation(len(edges))     # the numbering of the joints does not matter
     on_p, det_p = grown_from_presets(edges[perm], broken[perm], preset[perm])
     assert np.array_equal(on_p, on_path[perm]) and np.array_equal(det_p, detached[perm])
+
+
+@pytest.mark.parametrize("angle", [0, 30])
+def test_path_direction_is_the_fitted_line_through_each_tip_with_its_sign(angle):
+    """Points on straight lines from each tip, turned by known angles (tip a +6 deg, to the left of its growth
+    direction; tip b -8 deg): the fit returns each turn with its sign to 1e-9 deg and the judged direction is the
+    larger magnitude. With an alternating +-0.5 mm offset added (a path of mesh edges zigzags about its line) the
+    turns stay within 1 deg: the least-squares line averages the zigzag out."""
+    from verification.cases._example4 import path_measures, preset_tips
+    turns = (6.0, -8.0)
+    pts = []
+    for (tip, d), turn in zip(preset_tips(angle), turns):
+        t = math.radians(turn)
+        u = math.cos(t) * d + math.sin(t) * np.array([-d[1], d[0]])
+        pts += [tip + s * u for s in np.linspace(0.006, 0.029, 24)]
+    exact = path_measures(np.array(pts), angle)
+    assert exact["turn_deg"] == pytest.approx(list(turns), abs=1e-9)
+    assert exact["direction_deg"] == pytest.approx(8.0, abs=1e-9) and exact["count"] == 48
+    zig = np.array(pts) + 0.0005 * np.array([[0.0, (-1) ** k] for k in range(len(pts))])
+    rough = path_measures(zig, angle)
+    assert rough["turn_deg"] == pytest.approx(list(turns), abs=1.0)
+    # nothing ahead of a tip: that tip's turn is None and the other is still measured
+    one = path_measures(np.array(pts[:24]), angle)
+    assert one["turn_deg"][0] == pytest.approx(6.0, abs=1e-9) and one["turn_deg"][1] is None

@@ -4,7 +4,7 @@
 There is no closed form: the checks are the paper's observations. Fractures grow from the pre-set tips along the
 pre-set direction (the path within +-10 deg over the first 3 cm) and split the specimen in two. The initiation
 pressure (first joint broken beyond the pre-set cracks) and the breakdown pressure (the specimen in two pieces)
-are reported, at the paper's ramp (5 Pa per step at dt = 1e-7 s, 50 MPa/s) and at a ramp ten times slower.
+are reported, at the paper's ramp (5 Pa per step at dt = 1e-7 s, 50 MPa/s) and at 1 MPa/s, fifty times slower.
 """
 import math
 import os
@@ -19,7 +19,9 @@ ABOUT = ("Table 2 parameters; a 0.2 m x 0.2 m section, borehole radius 10 mm, tw
          "pre-set direction and the line through the tip fitted to the broken joints 5-30 mm ahead of it that are "
          "joined to the pre-set cracks through broken joints (`detached_joints` counts the others: cracks that "
          "opened beside the path and did not grow from a tip; the "
-         "largest angle to any one of them is the value `path_pointwise_max_deg`); `not_split` "
+         "largest angle to any one of them is the value `path_pointwise_max_deg`; `path_turn_tip_a_deg` and "
+         "`path_turn_tip_b_deg` are the two tips' directions with their signs, positive to the left of the growth "
+         "direction, tip a at +angle: equal signs, the same rotational sense); `not_split` "
          "is 0 once the intact joints leave the specimen in two pieces. Initiation and breakdown pressures are "
          "values, not errors: the paper reports initiation at step 35000 (0.175 MPa) and the split at 46000 "
          "(0.23 MPa) for Model I on its own (unstated) geometry.")
@@ -46,12 +48,17 @@ def tasks_for(ang, quick):
         # 10 deg on one mesh that a neighbouring mesh misses is not a result (docs/examples.md)
         for f in (1.02, 1.03):
             h = 0.0015 * f
-            out.append({"method": f"fdem, mesh h x {f:g}", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, "
+            out.append({"method": f"fdem (h x {f:g})", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, "
                         "50 MPa/s", "h": h, "angle": ang, "rate_Pa_per_s": 5e7, "target": True,
                         "cost": 120.0 * (0.003 / h) ** 3})
         # the issue's slow ramp, 1 MPa/s (50 times slower than the paper's), on the coarse mesh
         out.append({"method": "fdem slow ramp", "resolution": "h = 8 mm, cracks 4 mm, 1 MPa/s", "h": 0.008,
                     "angle": ang, "rate_Pa_per_s": 1e6, "target": False, "cost": 400.0})
+        # the same mesh at other rates, to show where the pressures stop depending on the rate (inertia, damping and
+        # the filling of new crack elements), the issue's "where inertia no longer matters"
+        for rate in (5e7, 1e7, 2e6, 5e5):
+            out.append({"method": "fdem ramp rate", "resolution": f"h = 8 mm, cracks 4 mm, {rate / 1e6:g} MPa/s",
+                        "h": 0.008, "angle": ang, "rate_Pa_per_s": rate, "target": False, "cost": 500.0 * 1e6 / rate})
     return out
 
 
@@ -108,18 +115,24 @@ def path_measures(mid, angle):
     - `pointwise_max_deg`: the largest angle between the pre-set direction and the line from a tip to any of those
       midpoints (the measure of the earlier sessions). A path made of mesh edges zigzags by up to about h / 2 about
       its line, which at 5 mm ahead is atan(h / 10 mm), 17 deg at h = 3 mm, whatever the path's direction;
-    - `lateral_max_mm`: the largest lateral offset of those midpoints from the pre-set line; `count`: how many.
+    - `lateral_max_mm`: the largest lateral offset of those midpoints from the pre-set line; `count`: how many;
+    - `turn_deg`: [tip a, tip b], each tip's fitted direction with its sign, positive turning to the left of its
+      growth direction (tip a is the one at +angle, right of the borehole for Model I; None where nothing grew): equal
+      signs are the two tips turning in the same rotational sense (an S-shape, which keeps the specimen's point
+      symmetry), opposite signs the two turning towards one side.
     """
-    out = {"direction_deg": 0.0, "pointwise_max_deg": 0.0, "lateral_max_mm": 0.0, "count": 0}
+    out = {"direction_deg": 0.0, "pointwise_max_deg": 0.0, "lateral_max_mm": 0.0, "count": 0,
+           "turn_deg": [None, None]}
     mid = np.asarray(mid, dtype=float).reshape(-1, 2)
-    for tip, d in preset_tips(angle):
+    for i, (tip, d) in enumerate(preset_tips(angle)):
         rel = mid - tip
         dist = np.linalg.norm(rel, axis=1)
         ahead = (dist >= 0.005) & (dist <= 0.03) & (rel @ d > 0)
         if not ahead.any():
             continue
         x, y = rel[ahead] @ d, rel[ahead] @ np.array([-d[1], d[0]])
-        out["direction_deg"] = max(out["direction_deg"], abs(math.degrees(math.atan(float((x * y).sum() / (x * x).sum())))))
+        out["turn_deg"][i] = math.degrees(math.atan(float((x * y).sum() / (x * x).sum())))
+        out["direction_deg"] = max(out["direction_deg"], abs(out["turn_deg"][i]))
         out["pointwise_max_deg"] = max(out["pointwise_max_deg"], float(np.degrees(np.arctan2(np.abs(y), x)).max()))
         out["lateral_max_mm"] = max(out["lateral_max_mm"], float(np.abs(y).max() * 1e3))
         out["count"] += int(ahead.sum())
@@ -186,6 +199,7 @@ def run(task):
                               "ramp_MPa_per_s": rate / 1e6, "dt": sim.dt, "joints_ahead": path["count"],
                               "path_pointwise_max_deg": path["pointwise_max_deg"],
                               "path_lateral_max_mm": path["lateral_max_mm"],
+                              "path_turn_tip_a_deg": path["turn_deg"][0], "path_turn_tip_b_deg": path["turn_deg"][1],
                               "detached_joints": detached,
                               "fluid_subcycles_max": sim.effect("fluid_flow").subcycles_used})
     rec["broken_midpoints"] = _broken_midpoints(sim)
@@ -214,7 +228,8 @@ def refresh(record, task):
     on_path, detached = grown_from_presets(ev, broken, preset)
     path = path_measures(mid[on_path], task["angle"])
     values = dict(record["values"], joints_ahead=path["count"], path_pointwise_max_deg=path["pointwise_max_deg"],
-                  path_lateral_max_mm=path["lateral_max_mm"], detached_joints=int(detached.sum()))
+                  path_lateral_max_mm=path["lateral_max_mm"], path_turn_tip_a_deg=path["turn_deg"][0],
+                  path_turn_tip_b_deg=path["turn_deg"][1], detached_joints=int(detached.sum()))
     return dict(record, error=path_errors(path, record["error"]["not_split"] == 0.0), values=values)
 
 
