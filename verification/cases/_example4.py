@@ -39,27 +39,24 @@ def tasks_for(ang, quick):
     # sub-cycles: the explicit fluid needed over 1000 per step below 2 mm, which made fine meshes unaffordable)
     # (below 3 mm the paper's fixed dt = 1e-7 s is above the smallest elements' stable step: the automatic one)
     sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025, 0.002, 0.0015)
-    out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, 50 MPa/s", "h": h,
-            "angle": ang, "rate_Pa_per_s": 5e7, "target": h == 0.0015, "cost": 120.0 * (0.003 / h) ** 3}
-           for h in sizes]
+    out = [_task("fdem", h, ang, 5e7, h == 0.0015, 120.0 * (0.003 / h) ** 3) for h in sizes]
     if not quick:
         # two more meshes of the target size (h x 1.02 and x 1.03, on which gmsh lays other edges), each judged like
         # the target: a fracture runs along mesh edges, so one mesh gives one draw of the path, and a path within
         # 10 deg on one mesh that a neighbouring mesh misses is not a result (docs/examples.md)
-        for f in (1.02, 1.03):
-            h = 0.0015 * f
-            out.append({"method": f"fdem (h x {f:g})", "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, "
-                        "50 MPa/s", "h": h, "angle": ang, "rate_Pa_per_s": 5e7, "target": True,
-                        "cost": 120.0 * (0.003 / h) ** 3})
+        out += [_task(f"fdem (h x {f:g})", 0.0015 * f, ang, 5e7, True, 120.0 * (0.003 / (0.0015 * f)) ** 3)
+                for f in (1.02, 1.03)]
         # the issue's slow ramp, 1 MPa/s (50 times slower than the paper's), on the coarse mesh
-        out.append({"method": "fdem slow ramp", "resolution": "h = 8 mm, cracks 4 mm, 1 MPa/s", "h": 0.008,
-                    "angle": ang, "rate_Pa_per_s": 1e6, "target": False, "cost": 400.0})
+        out.append(_task("fdem slow ramp", 0.008, ang, 1e6, False, 400.0))
         # the same mesh at other rates, to show where the pressures stop depending on the rate (inertia, damping and
         # the filling of new crack elements), the issue's "where inertia no longer matters"
-        for rate in (5e7, 1e7, 2e6, 5e5):
-            out.append({"method": "fdem ramp rate", "resolution": f"h = 8 mm, cracks 4 mm, {rate / 1e6:g} MPa/s",
-                        "h": 0.008, "angle": ang, "rate_Pa_per_s": rate, "target": False, "cost": 500.0 * 1e6 / rate})
+        out += [_task("fdem ramp rate", 0.008, ang, rate, False, 500.0 * 1e6 / rate) for rate in (5e7, 1e7, 2e6, 5e5)]
     return out
+
+
+def _task(method, h, ang, rate, target, cost):
+    return {"method": method, "resolution": f"h = {h * 1e3:g} mm, cracks {h * 500:g} mm, {rate / 1e6:g} MPa/s",
+            "h": h, "angle": ang, "rate_Pa_per_s": rate, "target": target, "cost": cost}
 
 
 def scene_for(angle, h, rate_Pa_per_s):
@@ -196,11 +193,7 @@ def run(task):
     rec = fdem_record(sim, path_errors(path, p_break is not None),
                       values={"initiation_MPa": p_init / 1e6 if p_init else None,
                               "breakdown_MPa": p_break / 1e6 if p_break else None,
-                              "ramp_MPa_per_s": rate / 1e6, "dt": sim.dt, "joints_ahead": path["count"],
-                              "path_pointwise_max_deg": path["pointwise_max_deg"],
-                              "path_lateral_max_mm": path["lateral_max_mm"],
-                              "path_turn_tip_a_deg": path["turn_deg"][0], "path_turn_tip_b_deg": path["turn_deg"][1],
-                              "detached_joints": detached,
+                              "ramp_MPa_per_s": rate / 1e6, "dt": sim.dt, **path_values(path, detached),
                               "fluid_subcycles_max": sim.effect("fluid_flow").subcycles_used})
     rec["broken_midpoints"] = _broken_midpoints(sim)
     return rec
@@ -227,10 +220,15 @@ def refresh(record, task):
         preset[k] = True
     on_path, detached = grown_from_presets(ev, broken, preset)
     path = path_measures(mid[on_path], task["angle"])
-    values = dict(record["values"], joints_ahead=path["count"], path_pointwise_max_deg=path["pointwise_max_deg"],
-                  path_lateral_max_mm=path["lateral_max_mm"], path_turn_tip_a_deg=path["turn_deg"][0],
-                  path_turn_tip_b_deg=path["turn_deg"][1], detached_joints=int(detached.sum()))
+    values = dict(record["values"], **path_values(path, int(detached.sum())))
     return dict(record, error=path_errors(path, record["error"]["not_split"] == 0.0), values=values)
+
+
+def path_values(path, detached):
+    """The reported (not judged) values of a path_measures() dict and the number of detached joints."""
+    return {"joints_ahead": path["count"], "path_pointwise_max_deg": path["pointwise_max_deg"],
+            "path_lateral_max_mm": path["lateral_max_mm"], "path_turn_tip_a_deg": path["turn_deg"][0],
+            "path_turn_tip_b_deg": path["turn_deg"][1], "detached_joints": detached}
 
 
 def path_errors(path, split):

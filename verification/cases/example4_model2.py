@@ -3,7 +3,7 @@ from ._example4 import ABOUT, REASON, TOLERANCE, figure, refresh, run, tasks_for
 
 NAME = "example4_model2"
 TITLE = "Example 4, Model II: plaster specimen, pre-set cracks at 30 deg"
-QUICK = False    # its path is judged on three 1.5 mm meshes, 20-25 minutes a run here, and a 6 mm path is one draw of a wide spread (docs/examples.md): full report only
+QUICK = False    # its path is judged on three 1.5 mm meshes, 16-21 minutes a run here, and a 6 mm path is one draw of a wide spread (docs/examples.md): full report only
 
 
 def tasks(quick):
