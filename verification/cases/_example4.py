@@ -38,7 +38,8 @@ def tasks_for(ang, quick):
     # the mesh h with the pre-set cracks and the borehole wall at h / 2, and the implicit fluid step (no
     # sub-cycles: the explicit fluid needed over 1000 per step below 2 mm, which made fine meshes unaffordable)
     # (below 3 mm the paper's fixed dt = 1e-7 s is above the smallest elements' stable step: the automatic one)
-    sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025, 0.002, 0.0015)
+    # (1.25 mm: a check below the target, not judged; it missed in both models, docs/examples.md)
+    sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025, 0.002, 0.0015, 0.00125)
     out = [_task("fdem", h, ang, 5e7, h == 0.0015, 120.0 * (0.003 / h) ** 3) for h in sizes]
     if not quick:
         # two more meshes of the target size (h x 1.02 and x 1.03, on which gmsh lays other edges), each judged like
