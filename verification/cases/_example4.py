@@ -40,12 +40,12 @@ def tasks_for(ang, quick):
     # (below 3 mm the paper's fixed dt = 1e-7 s is above the smallest elements' stable step: the automatic one)
     # (1.25 mm: a check below the target, not judged; it missed in both models, docs/examples.md)
     sizes = (0.006,) if quick else (0.006, 0.004, 0.003, 0.0025, 0.002, 0.0015, 0.00125)
-    out = [_task("fdem", h, ang, 5e7, h == 0.0015, 120.0 * (0.003 / h) ** 3) for h in sizes]
+    out = [_task("fdem", h, ang, 5e7, h == 0.0015, _paper_ramp_cost(h)) for h in sizes]
     if not quick:
         # two more meshes of the target size (h x 1.02 and x 1.03, on which gmsh lays other edges), each judged like
         # the target: a fracture runs along mesh edges, so one mesh gives one draw of the path, and a path within
         # 10 deg on one mesh that a neighbouring mesh misses is not a result (docs/examples.md)
-        out += [_task(f"fdem (h x {f:g})", 0.0015 * f, ang, 5e7, True, 120.0 * (0.003 / (0.0015 * f)) ** 3)
+        out += [_task(f"fdem (h x {f:g})", 0.0015 * f, ang, 5e7, True, _paper_ramp_cost(0.0015 * f))
                 for f in (1.02, 1.03)]
         # the issue's slow ramp, 1 MPa/s (50 times slower than the paper's), on the coarse mesh
         out.append(_task("fdem slow ramp", 0.008, ang, 1e6, False, 400.0))
@@ -53,6 +53,11 @@ def tasks_for(ang, quick):
         # the filling of new crack elements), the issue's "where inertia no longer matters"
         out += [_task("fdem ramp rate", 0.008, ang, rate, False, 500.0 * 1e6 / rate) for rate in (5e7, 1e7, 2e6, 5e5)]
     return out
+
+
+def _paper_ramp_cost(h):
+    """Scheduling weight (about seconds here) of a 50 MPa/s run at mesh size h (m): 2 minutes at 3 mm, as h^-3."""
+    return 120.0 * (0.003 / h) ** 3
 
 
 def _task(method, h, ang, rate, target, cost):
