@@ -219,6 +219,8 @@ def _gmsh(scene, mats):
         for s in g["rectangles"] + g["polygons"]:
             if s["mesh_size"]:
                 fields.append(_box_field(gmsh, s, h, g["grading"]))
+        for z in g["refine"]:
+            fields.append(_ball_field(gmsh, z, h, g["grading"]))
         fields = [f for f in fields if f is not None]
         if fields:
             fmin = gmsh.model.mesh.field.add("Min")
@@ -227,7 +229,7 @@ def _gmsh(scene, mats):
             gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
             gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
-        gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] + g["rectangles"] + g["polygons"] if x["mesh_size"]]))
+        gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] + g["rectangles"] + g["polygons"] + g["refine"] if x["mesh_size"]]))
         gmsh.option.setNumber("Mesh.Algorithm", MESH_ALGORITHMS[g["mesh_algorithm"]])
         gmsh.model.mesh.generate(2)
         node_tags, coords, _ = gmsh.model.mesh.getNodes()
@@ -294,6 +296,17 @@ def _refine_segment(gmsh, crack, h, grading):
         return bool(_on_segment(np.array([[x, y]]), a, b, tol)[0])
     curves = _curves_where(gmsh, on)
     return _threshold(gmsh, curves, crack["mesh_size"], h, grading) if curves else None
+
+
+def _ball_field(gmsh, disc, h, grading):
+    """Size disc["mesh_size"] inside the disc (a gmsh Ball field), growing outside it with slope `grading` to h: a
+    size field only, no curve, so no row of edges follows the rim."""
+    f = gmsh.model.mesh.field.add("Ball")
+    for k, v in (("VIn", disc["mesh_size"]), ("VOut", h), ("Radius", disc["radius"]),
+                 ("XCenter", disc["center"][0]), ("YCenter", disc["center"][1]), ("ZCenter", 0.0),
+                 ("Thickness", max(h - disc["mesh_size"], 0.0) / grading)):
+        gmsh.model.mesh.field.setNumber(f, k, v)
+    return f
 
 
 def _box_field(gmsh, shape, h, grading):

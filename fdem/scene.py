@@ -70,6 +70,10 @@ SECTIONS = {
         "jitter_seed": ("int", 0, (lambda v: v >= 0, "an integer >= 0"), "-", "seed of node_jitter's random offsets (the same seed, the same mesh)"),
         "holes": ("tables", [], None, "-", "circular holes / boreholes: {name, center = [x, y], radius, mesh_size}"),
         "cracks": ("tables", [], None, "-", "pre-set cracks as line segments: {name, start = [x, y], end = [x, y]}"),
+        "refine": ("tables", [], None, "-",
+                   "size-only refinement discs: {name, center = [x, y], radius, mesh_size}: the mesh is mesh_size inside "
+                   "the disc and grows outside it with `grading`; no mesh line is laid on the disc's rim, so fractures are "
+                   "not steered by it (e.g. a fine mesh where a fracture's path is judged, docs/examples.md)"),
     },
     "model": {
         "plane": ("str", "strain", (lambda v: v in ("strain", "stress"), "'strain' or 'stress'"), "-", "plane condition"),
@@ -171,6 +175,8 @@ TABLE_KEYS = {
                             "mesh_size": ("float", None)},
     ("geometry", "cracks"): {"name": ("str", REQUIRED), "start": ("point", REQUIRED), "end": ("point", REQUIRED),
                              "mesh_size": ("float", None)},
+    ("geometry", "refine"): {"name": ("str", REQUIRED), "center": ("point", REQUIRED), "radius": ("float", REQUIRED),
+                             "mesh_size": ("float", REQUIRED)},
     ("output", "probes"): {"name": ("str", REQUIRED), "point": ("point", REQUIRED)},
 }
 
@@ -336,6 +342,15 @@ def _check_semantics(file, raw, data):
         for end in ("start", "end"):
             if bbox and not _inside_bbox(c[end], bbox, tol=1e-9):
                 raise SceneError(file, f"geometry.cracks[{i}].{end}", c[end], f"a point inside the domain {bbox}")
+    for i, z in enumerate(g["refine"]):
+        for key in ("radius", "mesh_size"):
+            if not z[key] > 0:
+                raise SceneError(file, f"geometry.refine[{i}].{key}", z[key], "a positive length in m")
+        if bbox and not _inside_bbox(z["center"], bbox):
+            raise SceneError(file, f"geometry.refine[{i}].center", z["center"], f"a point inside the domain {bbox}")
+        if g["mesh_file"] or g["structured"]:
+            raise SceneError(file, f"geometry.refine[{i}]", z["name"], "no refine disc with mesh_file or structured "
+                             "(the refinement is gmsh's size field)")
     if g["structured"]:
         if len(g["rectangles"]) != 1 or g["polygons"] or g["holes"]:
             raise SceneError(file, "geometry.structured", True, "exactly one rectangle and no holes or polygons")

@@ -6,8 +6,10 @@ records go to docs/data/example4_path_experiments.json (merged by run, so runs c
     .venv/bin/python scripts/example4_path_experiments.py RUN [RUN ...]
 RUN is a comma-separated list of key=value among angle (0 = Model I, 30 = Model II; default 0), h (mm, default 2),
 damping (default 0.5, the scene's), GI (J/m^2, default 1.0, Table 2's), jitter (geometry.node_jitter, default 0),
-seed (geometry.jitter_seed, default 0), rate (MPa/s, default 50, the paper's) and preramp (MPa, default 0: the
-pressure reached first at 50 MPa/s, below initiation), e.g. h=2.04,damping=1 or h=2.04,rate=2,preramp=0.18.
+seed (geometry.jitter_seed, default 0), rate (MPa/s, default 50, the paper's), preramp (MPa, default 0: the
+pressure reached first at 50 MPa/s, below initiation), fine (mm, default 0: none; the mesh size in a disc of radius
+disc mm, default 35, centred on each pre-set tip: geometry.refine, h outside it, the wall and the cracks at fine / 2),
+e.g. h=2.04,damping=1 or h=2.04,rate=2,preramp=0.18 or h=2,fine=0.75.
 With no RUN it prints the table of the stored runs, then the per-tip scatter of the direction by mesh size over
 the report's Delaunay runs at 50 MPa/s (docs/verification/results.json) and the stored runs with nothing changed."""
 import json
@@ -21,8 +23,9 @@ import numpy as np
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "example4_path_experiments.json")
-DEFAULTS = {"angle": 0, "h": 2.0, "damping": 0.5, "GI": 1.0, "jitter": 0.0, "seed": 0, "rate": 50.0, "preramp": 0.0}
-LATER = ("rate", "preramp")         # keys added later: named in a run's key only where not the default
+DEFAULTS = {"angle": 0, "h": 2.0, "damping": 0.5, "GI": 1.0, "jitter": 0.0, "seed": 0, "rate": 50.0, "preramp": 0.0,
+            "fine": 0.0, "disc": 35.0}
+LATER = ("rate", "preramp", "fine", "disc")         # keys added later: named in a run's key only where not the default
 RHO, E = 1100.0, 4e9
 
 
@@ -50,12 +53,22 @@ def key(spec):
     return ",".join(f"{k}={spec[k]:g}" for k in DEFAULTS if k not in LATER or spec[k] != DEFAULTS[k])
 
 
+def refine_discs(spec):
+    """geometry.refine for the spec: a disc of radius spec["disc"] mm and mesh size spec["fine"] mm on each pre-set tip
+    (none where fine is 0)."""
+    from verification.cases import _example4 as E4
+    if not spec["fine"]:
+        return []
+    return [{"name": f"tip_{n}", "center": [float(c) for c in tip], "radius": spec["disc"] * 1e-3,
+             "mesh_size": spec["fine"] * 1e-3} for n, (tip, _) in zip("ab", E4.preset_tips(spec["angle"]))]
+
+
 def one(spec):
     from verification.cases import _example4 as E4
     task = {"method": "fdem", "h": spec["h"] * 1e-3, "angle": spec["angle"], "rate_Pa_per_s": spec["rate"] * 1e6,
             "preramp_Pa": spec["preramp"] * 1e6, "target": False,
             "material": {"damping_ratio": spec["damping"], "GI": spec["GI"]},
-            "geometry": {"node_jitter": spec["jitter"], "jitter_seed": spec["seed"]}}
+            "geometry": {"node_jitter": spec["jitter"], "jitter_seed": spec["seed"], "refine": refine_discs(spec)}}
     t0 = time.perf_counter()
     rec = E4.run(task)
     rec["wall_s"] = time.perf_counter() - t0
@@ -92,20 +105,26 @@ def scatter_table(store):
     res = json.load(open(os.path.join(os.path.dirname(OUT), "..", "verification", "results.json")))
     runs = [(r["h"] * 1e3, r["values"]) for c in res["cases"] if c["name"].startswith("example4")
             for r in c["runs"] if r["values"].get("ramp_MPa_per_s") == 50.0]
-    plain = {k: v for k, v in DEFAULTS.items() if k not in ("angle", "h")}
-    runs += [(r["spec"]["h"], r["values"]) for r in store.values()
-             if all(dict(DEFAULTS, **r["spec"])[k] == v for k, v in plain.items())]
-    runs = list({(round(h, 6), v["path_turn_tip_a_deg"], v["path_turn_tip_b_deg"]): (h, v) for h, v in runs}.values())
+    plain = {k: v for k, v in DEFAULTS.items() if k not in ("angle", "h", "fine", "disc")}
+    runs = [(h, "", v) for h, v in runs]
+    for r in store.values():
+        s = dict(DEFAULTS, **r["spec"])
+        if all(s[k] == v for k, v in plain.items()):
+            # a refined run is grouped by the size in its discs, where the path is judged
+            runs.append((s["fine"], f" in {s['disc']:g} mm discs, {s['h']:g} outside", r["values"]) if s["fine"]
+                        else (s["h"], "", r["values"]))
+    runs = list({(round(h, 6), where, v["path_turn_tip_a_deg"], v["path_turn_tip_b_deg"]): (h, where, v)
+                 for h, where, v in runs}.values())
     groups = {}
-    for h, v in sorted(runs, key=lambda x: x[0]):
-        base = next((b for b in groups if b <= h <= b * 1.031), h)
+    for h, where, v in sorted(runs, key=lambda x: x[0]):
+        base = next((b for b in groups if b[1] == where and b[0] <= h <= b[0] * 1.031), (h, where))
         groups.setdefault(base, []).append([np.nan if v[k] is None else v[k]
                                             for k in ("path_turn_tip_a_deg", "path_turn_tip_b_deg")])
     lines = ["| h (mm, with realisations up to 3% larger) | runs | tips grown | rms of the direction (deg) | "
              "mean (deg) | largest (deg) | runs with both tips within 10 deg |", "|" + "---|" * 7]
-    for h in sorted(groups, reverse=True):
-        t = np.array(groups[h])
-        lines.append(f"| {h:g} | {len(t)} | {int(np.isfinite(t).sum())} | {np.sqrt(np.nanmean(t ** 2)):.1f} | "
+    for h, where in sorted(groups, reverse=True):
+        t = np.array(groups[h, where])
+        lines.append(f"| {h:g}{where} | {len(t)} | {int(np.isfinite(t).sum())} | {np.sqrt(np.nanmean(t ** 2)):.1f} | "
                      f"{np.nanmean(t):.1f} | {np.nanmax(np.abs(t)):.1f} | "
                      f"{int((np.abs(np.nan_to_num(t, nan=90.0)).max(axis=1) <= 10).sum())} of {len(t)} |")
     return "\n".join(lines)
@@ -118,13 +137,14 @@ def table(store):
              "initiation / split (MPa) | front speed 5-30 mm, tip a / b (m/s) | steps | wall (s) |",
              "|" + "---|" * 14]
     specs = {k: dict(DEFAULTS, **store[k]["spec"]) for k in store}
-    for k in sorted(store, key=lambda k: tuple(specs[k][x] for x in ("angle", "jitter", "rate", "h", "damping", "GI",
-                                                                      "seed"))):
+    for k in sorted(store, key=lambda k: tuple(specs[k][x] for x in ("angle", "fine", "jitter", "rate", "h", "damping",
+                                                                      "GI", "seed"))):
         r, s = store[k], specs[k]
         v = r["values"]
         eta = s["damping"] * 2 * math.sqrt(3) / 2 * s["h"] * 1e-3 * math.sqrt(E * RHO)
         f = lambda x: "-" if x is None else f"{x:.1f}"
-        lines.append(f"| {'I' if s['angle'] == 0 else 'II'} | {s['h']:g} | {s['jitter']:g} ({s['seed']}) | "
+        size = f"{s['fine']:g} in {s['disc']:g} mm discs, {s['h']:g} outside" if s["fine"] else f"{s['h']:g}"
+        lines.append(f"| {'I' if s['angle'] == 0 else 'II'} | {size} | {s['jitter']:g} ({s['seed']}) | "
                      f"{s['damping']:g} | {eta:.0f} | {s['GI']:g} | {s['rate']:g} from {s['preramp']:g} | "
                      f"{r['error']['path_direction_deg']:.1f} | "
                      f"{f(v['path_turn_tip_a_deg'])} / {f(v['path_turn_tip_b_deg'])} | "

@@ -196,3 +196,46 @@ def test_example4_ramp_changes_rate_without_a_jump():
     assert np.allclose(loads.face_pressure, 150.0 + 0.5 * 9, rtol=1e-12)       # the forces of step 40 used step 39
     fixed = fluid.bc_kind == 1
     assert fixed.any() and np.allclose(fluid.bc_p[fixed], 150.0 + 0.5 * 9, rtol=1e-12)
+
+
+def test_refine_disc_sets_the_size_inside_and_lays_no_line_on_its_rim(tmp_path):
+    """geometry.refine: the edges inside the disc are about its mesh_size, those beyond the grading's reach about h,
+    and no vertex sits on the rim (a curve there would put a ring of them on it, a row of edges a fracture follows)."""
+    from tests.conftest import scene_from_text
+    from fdem.mesh import all_edge_pairs
+    text = """
+[geometry]
+mesh_size = 0.1
+grading = 0.5
+mesh_algorithm = "delaunay"
+rectangles = [{ name = "block", corner = [0.0, 0.0], size = [2.0, 2.0], material = "rock" }]
+refine = [{ name = "zone", center = [1.0, 1.0], radius = 0.4, mesh_size = 0.025 }]
+[materials.rock]
+density = 2000.0
+youngs_modulus = 1e9
+poisson_ratio = 0.25
+[time]
+steps = 2
+"""
+    mesh = build_mesh(scene_from_text(tmp_path, text))
+    ev = all_edge_pairs(mesh.triangles)
+    p = mesh.points[:, :2]
+    length = np.linalg.norm(p[ev[:, 0]] - p[ev[:, 1]], axis=1)
+    r = np.linalg.norm(0.5 * (p[ev[:, 0]] + p[ev[:, 1]]) - 1.0, axis=1)
+    inside, far = length[r < 0.35].mean(), length[(r > 0.4 + 0.075 / 0.5 + 0.1) & (r < 0.85)].mean()
+    assert 0.8 * 0.025 < inside < 1.25 * 0.025
+    assert 0.75 * 0.1 < far < 1.25 * 0.1
+    on_rim = np.abs(np.linalg.norm(p - 1.0, axis=1) - 0.4) < 1e-6
+    assert on_rim.sum() <= 2          # a rim curve at this size would hold about 100 vertices
+    # without the disc, the same scene is uniform: the refinement is the disc's doing
+    coarse = build_mesh(scene_from_text(tmp_path, text.replace("refine = [", "# refine = ["), "plain.toml"))
+    assert len(coarse.triangles) * 2 < len(mesh.triangles)
+
+
+def test_example4_refine_discs_put_the_wall_and_cracks_at_half_the_finest_size():
+    import verification.cases._example4 as ex
+    discs = [{"name": f"t{i}", "center": [float(c) for c in tip], "radius": 0.03, "mesh_size": 0.002}
+             for i, (tip, _) in enumerate(ex.preset_tips(0))]
+    g = ex.scene_for(0, 0.006, 5e7, geometry={"refine": discs}).data["geometry"]
+    assert [x["mesh_size"] for x in g["holes"] + g["cracks"]] == [0.001] * 3
+    assert [x["mesh_size"] for x in ex.scene_for(0, 0.006, 5e7).data["geometry"]["cracks"]] == [0.003] * 2

@@ -88,6 +88,11 @@ def scene_for(angle, h, rate_Pa_per_s, material=None, geometry=None):
         if k not in g:
             raise KeyError(f"scene_for: geometry key {k!r} is not a geometry key ({sorted(g)})")
         g[k] = v
+    if g["refine"]:
+        # refinement discs (the experiments' fine mesh where the path is judged): the wall and the cracks at half the
+        # finest size, as they are at half of h without them
+        for x in g["holes"] + g["cracks"]:
+            x["mesh_size"] = min([h] + [z["mesh_size"] for z in g["refine"]]) / 2
     mat = scene.data["materials"]["plaster"]
     damping_ratio = (material or {}).get("damping_ratio")
     for k, v in (material or {}).items():
