@@ -141,7 +141,7 @@ def table(store):
                                                                       "GI", "seed"))):
         r, s = store[k], specs[k]
         v = r["values"]
-        eta = s["damping"] * 2 * math.sqrt(3) / 2 * s["h"] * 1e-3 * math.sqrt(E * RHO)
+        eta = s["damping"] * 2 * math.sqrt(3) / 2 * (s["fine"] or s["h"]) * 1e-3 * math.sqrt(E * RHO)   # in the discs
         f = lambda x: "-" if x is None else f"{x:.1f}"
         size = f"{s['fine']:g} in {s['disc']:g} mm discs, {s['h']:g} outside" if s["fine"] else f"{s['h']:g}"
         lines.append(f"| {'I' if s['angle'] == 0 else 'II'} | {size} | {s['jitter']:g} ({s['seed']}) | "
