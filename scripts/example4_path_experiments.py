@@ -57,10 +57,7 @@ def refine_discs(spec):
     """geometry.refine for the spec: a disc of radius spec["disc"] mm and mesh size spec["fine"] mm on each pre-set tip
     (none where fine is 0)."""
     from verification.cases import _example4 as E4
-    if not spec["fine"]:
-        return []
-    return [{"name": f"tip_{n}", "center": [float(c) for c in tip], "radius": spec["disc"] * 1e-3,
-             "mesh_size": spec["fine"] * 1e-3} for n, (tip, _) in zip("ab", E4.preset_tips(spec["angle"]))]
+    return E4.tip_discs(spec["angle"], spec["disc"] * 1e-3, spec["fine"] * 1e-3) if spec["fine"] else []
 
 
 def one(spec):

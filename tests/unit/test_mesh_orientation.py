@@ -234,8 +234,6 @@ steps = 2
 
 def test_example4_refine_discs_put_the_wall_and_cracks_at_half_the_finest_size():
     import verification.cases._example4 as ex
-    discs = [{"name": f"t{i}", "center": [float(c) for c in tip], "radius": 0.03, "mesh_size": 0.002}
-             for i, (tip, _) in enumerate(ex.preset_tips(0))]
-    g = ex.scene_for(0, 0.006, 5e7, geometry={"refine": discs}).data["geometry"]
+    g = ex.scene_for(0, 0.006, 5e7, geometry={"refine": ex.tip_discs(0, 0.03, 0.002)}).data["geometry"]
     assert [x["mesh_size"] for x in g["holes"] + g["cracks"]] == [0.001] * 3
     assert [x["mesh_size"] for x in ex.scene_for(0, 0.006, 5e7).data["geometry"]["cracks"]] == [0.003] * 2

@@ -91,8 +91,9 @@ def scene_for(angle, h, rate_Pa_per_s, material=None, geometry=None):
     if g["refine"]:
         # refinement discs (the experiments' fine mesh where the path is judged): the wall and the cracks at half the
         # finest size, as they are at half of h without them
+        finest = min([h] + [z["mesh_size"] for z in g["refine"]])
         for x in g["holes"] + g["cracks"]:
-            x["mesh_size"] = min([h] + [z["mesh_size"] for z in g["refine"]]) / 2
+            x["mesh_size"] = finest / 2
     mat = scene.data["materials"]["plaster"]
     damping_ratio = (material or {}).get("damping_ratio")
     for k, v in (material or {}).items():
@@ -109,6 +110,12 @@ def scene_for(angle, h, rate_Pa_per_s, material=None, geometry=None):
         scene.data["time"]["dt"] = "auto"
         scene.data["time"]["safety"] = 0.5 * min(1.0, margin)
     return scene
+
+
+def tip_discs(angle, radius, mesh_size):
+    """geometry.refine entries: a disc of radius (m) and mesh_size (m) centred on each pre-set tip at `angle` deg."""
+    return [{"name": f"tip_{n}", "center": [float(c) for c in tip], "radius": radius, "mesh_size": mesh_size}
+            for n, (tip, _) in zip("ab", preset_tips(angle))]
 
 
 def pieces(sim):
