@@ -16,57 +16,132 @@ def _progress_wanted():
     return sys.stderr.isatty() and not os.environ.get("CI")
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, handled as SIGINT is: the run folder is completed with status 'interrupted', exit 130."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
 def cmd_run(args):
-    from .errors import NumericalError, SceneError
-    from .output import RunWriter
     from .scene import load_scene
+    return _run(load_scene(args.scene), args)
+
+
+def cmd_resume(args):
+    args.resume, args.overwrite = True, False
+    return _run(None, args)
+
+
+def _run(scene, args):
+    """Run (or resume) a scene into a run folder under the contract of docs/runs.md (exit codes 0, 2, 3, 4, 130)."""
+    from . import checkpoint as ckpt
+    from .errors import NumericalError, SceneError
+    from .estimate import check_size
+    from .output import RunWriter
+    from .runfolder import RunFolder, RunFolderError, check_folder, file_error, is_run_folder
     from .simulation import Simulation
 
-    scene = load_scene(args.scene)
-    writer = RunWriter(args.out, scene)
-    sim = None
-    try:
+    if args.steps is not None and args.steps < 1:
+        raise SceneError("<command line>", "--steps", args.steps, "a positive number of steps")
+    out = os.path.abspath(args.out)
+    mode = "resume" if args.resume else ("overwrite" if args.overwrite else "new")
+    scene_file = scene.path if scene is not None else "<command line>"
+    check_folder(out, mode, scene_file)
+    meta = None
+    if mode == "resume":
+        path = ckpt.newest_checkpoint(out) if os.path.isdir(out) else None
+        if path is None:
+            if scene is None or (os.path.isdir(out) and is_run_folder(out)):
+                raise SceneError(scene_file, "--resume", out, message=f"{out}: no checkpoint to resume from "
+                                 f"(set output.checkpoint_interval or checkpoint_time_interval in the scene; "
+                                 f"{'use --overwrite to start again' if scene is not None else 'nothing to resume'})")
+            mode = "new"          # nothing there yet: a job script may always pass --resume
+        else:
+            print(f"fdem: resuming from {path}", flush=True)
+            sim, meta = ckpt.simulation_from(path, scene)
+            scene = sim.scene
+    if meta is None:
+        check_size(scene, max_memory=args.max_memory)
         sim = Simulation(scene)
+    target = args.steps if args.steps is not None else (meta["target_steps"] if meta and meta["target_steps"] else sim.n_steps)
+    folder = RunFolder(out, mode, scene.path)
+    writer = None
+    try:
+        writer = RunWriter(folder, scene, mode, resume=meta["writer"] if meta else None)
+        writer.target_steps = target
+        if meta:
+            writer.resumed_from = {"step": meta["step"], "time": meta["time"], "commit": meta["commit"]}
         print(f"fdem: {scene['scene']['name']}: {sim.model.n_triangles} triangles, {sim.model.n_joints} joints, "
-              f"effects {', '.join(sim._effects)}; dt = {sim.dt:.3e} s ({sim.dt_reason})", flush=True)
-        sim.run(steps=args.steps, writer=writer, progress=_progress_wanted())
+              f"effects {', '.join(sim._effects)}; dt = {sim.dt:.3e} s ({sim.dt_reason})"
+              + (f"; from step {sim.step_count} to {target}" if meta else ""), flush=True)
+        sim.run(steps=max(target - sim.step_count, 0), writer=writer, progress=_progress_wanted())
+        summary = writer.finish(sim, "completed", sim.stop_reason or "completed")
     except NumericalError as e:
-        writer.finish(sim, "failed", str(e))
-        print(f"fdem: run stopped: {e}\nfdem: results so far are in {writer.out}", file=sys.stderr)
+        _finish_quietly(writer, sim, "failed", str(e))
+        print(f"fdem: run stopped: {e}\nfdem: results so far are in {out}", file=sys.stderr)
         return 3
-    except KeyboardInterrupt:
-        writer.finish(sim, "interrupted", "interrupted by the user")
-        print(f"fdem: interrupted; results so far are in {writer.out}", file=sys.stderr)
+    except KeyboardInterrupt as e:
+        how = "SIGTERM" if isinstance(e, _Terminated) else "SIGINT (Ctrl-C)"
+        _finish_quietly(writer, sim, "interrupted", f"interrupted by {how} at step {sim.step_count}")
+        print(f"fdem: interrupted by {how} at step {sim.step_count}; results so far are in {out}"
+              + ("; continue it with fdem resume" if ckpt.list_checkpoints(out) else ""), file=sys.stderr)
         return 130
+    except OSError as e:
+        err = file_error(e, out)
+        _finish_quietly(writer, sim, "failed", f"file error: {err}", pictures=False)
+        print(f"fdem: file error: {err}", file=sys.stderr)
+        return 4
+    except RunFolderError as e:
+        _finish_quietly(writer, sim, "failed", f"file error: {e}", pictures=False)
+        print(f"fdem: file error: {e}", file=sys.stderr)
+        return 4
     except SceneError as e:
-        writer.finish(sim, "failed", str(e))
+        _finish_quietly(writer, sim, "failed", str(e))
         raise
     except Exception as e:
-        with open(os.path.join(writer.out, "error.log"), "w") as f:
-            traceback.print_exc(file=f)
-        writer.finish(sim, "failed", f"internal error: {type(e).__name__}: {e}")
-        print(f"fdem: internal error: {type(e).__name__}: {e} (details in {writer.out}/error.log)", file=sys.stderr)
+        try:
+            with open(os.path.join(out, "error.log"), "w") as f:
+                traceback.print_exc(file=f)
+        except OSError:
+            pass
+        _finish_quietly(writer, sim, "failed", f"internal error: {type(e).__name__}: {e}")
+        print(f"fdem: internal error: {type(e).__name__}: {e} (details in {out}/error.log)", file=sys.stderr)
         return 1
-    summary = writer.finish(sim, "completed", sim.stop_reason)
+    finally:
+        folder.release()
     print(f"fdem: {sim.step_count} steps in {sim.stepping_s:.2f} s stepping "
-          f"({summary.get('ns_per_element_step') or 0:.1f} ns per element-step); results in {writer.out}")
+          f"({summary.get('ns_per_element_step') or 0:.1f} ns per element-step); results in {out}")
     return 0
 
 
-def scene_info(path):
+def _finish_quietly(writer, sim, status, reason, pictures=True):
+    """Complete the run folder after a failure; a second failure (a full disk) must not hide the first."""
+    if writer is None:
+        return
+    try:
+        writer.finish(sim, status, reason, pictures=pictures)
+    except (OSError, Exception):
+        pass
+
+
+def scene_info(path, max_memory=None):
     from .scene import load_scene
     from .simulation import Simulation
 
+    from .estimate import check_size
     scene = load_scene(path)
+    est = check_size(scene, max_memory=max_memory)
     sim = Simulation(scene)
-    return {"scene": os.path.abspath(path), "name": scene["scene"]["name"], "counts": sim.counts(),
+    return {"estimate": est, "scene": os.path.abspath(path), "name": scene["scene"]["name"], "counts": sim.counts(),
             "effects": list(sim._effects), "effects_inferred": scene.effects_inferred,
             "dt_stable": sim.dt_stable, "dt_limited_by": sim.dt_reason, "dt": sim.dt, "steps": sim.n_steps,
             "dt_estimates": {k: {"dt": v[0], "reason": v[1]} for k, v in sim.dt_candidates.items()}}
 
 
 def cmd_info(args):
-    info = scene_info(args.scene)
+    info = scene_info(args.scene, args.max_memory)
     if args.json:
         print(json.dumps(info, indent=2))
         return 0
@@ -108,11 +183,22 @@ def build_parser():
     r = sub.add_parser("run", help="run a scene file")
     r.add_argument("scene")
     r.add_argument("--out", required=True, help="run folder")
-    r.add_argument("--steps", type=int, default=None, help="override the number of steps")
+    r.add_argument("--steps", type=int, default=None, help="override the number of steps (the run's total)")
+    r.add_argument("--overwrite", action="store_true", help="clear a run folder that holds another run's results")
+    r.add_argument("--resume", action="store_true",
+                   help="continue the run in --out from its newest checkpoint (or start it, if --out is empty)")
+    r.add_argument("--max-memory", default=None, help="refuse a scene whose estimate exceeds this (e.g. 4G, 500M; "
+                   "default: the memory available)")
     r.set_defaults(func=cmd_run)
+    rs = sub.add_parser("resume", help="continue a run folder from its newest checkpoint")
+    rs.add_argument("out", help="the run folder")
+    rs.add_argument("--steps", type=int, default=None, help="a new total number of steps")
+    rs.add_argument("--max-memory", default=None)
+    rs.set_defaults(func=cmd_resume)
     i = sub.add_parser("info", help="counts, stable steps and effects of a scene")
     i.add_argument("scene")
     i.add_argument("--json", action="store_true")
+    i.add_argument("--max-memory", default=None)
     i.set_defaults(func=cmd_info)
     v = sub.add_parser("verify", help="run the verification catalogue and write the report")
     v.add_argument("--quick", action="store_true", help="coarse resolutions only (what CI runs)")
@@ -134,12 +220,26 @@ def build_parser():
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _on_sigterm)
     from .errors import SceneError
+    from .runfolder import RunFolderError, file_error
     try:
         return args.func(args)
     except SceneError as e:
         print(f"fdem: error: {e}", file=sys.stderr)
         return 2
+    except RunFolderError as e:
+        print(f"fdem: file error: {e}", file=sys.stderr)
+        return 4
+    except KeyboardInterrupt:
+        print("fdem: interrupted", file=sys.stderr)
+        return 130
+    except OSError as e:
+        print(f"fdem: file error: {file_error(e)}", file=sys.stderr)
+        return 4
 
 
 if __name__ == "__main__":

@@ -206,6 +206,13 @@ class Contact(Effect):
         self.stale = False
         self.builds += 1
 
+    def after_restore(self, sim):
+        """After a checkpoint's arrays are restored: the scratch that hangs on the restored pair list."""
+        if not self.stale:
+            m = sim.model
+            self.scratch = PairScratch(len(self.pairs), m.n_triangles, m.n_nodes)
+            self.scratch.scatter_ranges(self.pairs, m.tri_nodes)
+
     def after_step(self, sim):
         """Accumulate the work of this step's contact forces, f . (v_old + v_new) dt / 2."""
         if self._power_old is not None:

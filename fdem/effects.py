@@ -103,6 +103,7 @@ class Damping(Effect):
 class Cohesion(Effect):
     """Cohesive joints: pre-peak penalty, Mohr-Coulomb strength, Munjiza softening, mixed-mode damage, breakage."""
     name = "cohesion"
+    checkpoint_lists = ("events",)   # (step, joint, mode, x, y) rows: part of the state a checkpoint keeps
 
     def __init__(self, sim):
         m = sim.model

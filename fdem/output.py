@@ -1,59 +1,125 @@
-"""Run outputs: PVD+VTU time series (solid, cracks, fluid), history.csv, summary.json and PNG pictures.
+"""Run outputs: PVD+VTU time series (solid, cracks, fluid), history.csv, summary.json, checkpoints and PNG pictures.
 
-Every file is flushed as it is written, so a run that fails midway keeps all it had written; the
-PVD index is rewritten after each frame and stays valid.
+Every file is flushed as it is written, so a run that fails midway keeps all it had written. Frames, the PVD
+indexes, summary.json and checkpoints are written to a temporary name and renamed, so no file a reader can reach
+is ever half-written; summary.json says "running" from the start and is rewritten at every output.
 """
 from __future__ import annotations
 
 import csv
-import json
+import io
 import os
 import platform
 import time
 
 import numpy as np
 
+from . import checkpoint as ckpt
+from .runfolder import RunFolder, atomic_write_bytes, atomic_write_json, atomic_write_text
+
 
 class RunWriter:
-    """Writes one run folder: scene.resolved.toml, solid/cracks/fluid .pvd + frames/, history.csv, summary.json, *.png."""
+    """Writes one run folder: scene.resolved.toml, solid/cracks/fluid .pvd + frames/, history.csv, summary.json,
+    checkpoints/, *.png. `mode` is the folder policy ('new', 'overwrite', 'resume'; fdem.runfolder); `resume` is the
+    writer state stored in the checkpoint a run resumes from: the files are cut back to it and appended to."""
 
-    def __init__(self, out_dir, scene):
-        self.out = os.path.abspath(out_dir)
-        os.makedirs(os.path.join(self.out, "frames"), exist_ok=True)
-        with open(os.path.join(self.out, "scene.resolved.toml"), "w") as f:
-            f.write(f"# resolved from {os.path.abspath(scene.path)}: every default filled in\n")
-            f.write(scene.to_toml())
-        self.fields = set(scene["output"]["fields"])
+    def __init__(self, out_dir, scene, mode="new", resume=None):
+        self.folder = out_dir if isinstance(out_dir, RunFolder) else RunFolder(out_dir, mode, scene.path)
+        self.out = self.folder.out
+        out = scene["output"]
+        self.fields = set(out["fields"])
+        self.checkpoint_interval = out["checkpoint_interval"]
+        self.checkpoint_time = out["checkpoint_time_interval"]
+        self.checkpoint_keep = out["checkpoint_keep"]
+        self.target_steps = None
         self.pvd = {"solid": [], "cracks": [], "fluid": []}
         self._hist_file = None
-        self._hist_writer = None
         self._hist_keys = None
+        self._hist_rows = 0
         self.frame_index = 0
         self._events_written = 0
         self._events_file = None
+        self._next_checkpoint_time = self.checkpoint_time if self.checkpoint_time > 0 else float("inf")
+        self.resumed_from = None
+        self.summary_extra = {}
+        if resume is None:
+            atomic_write_text(os.path.join(self.out, "scene.resolved.toml"),
+                              f"# resolved from {os.path.abspath(scene.path)}: every default filled in\n" + scene.to_toml())
+        else:
+            self._cut_back(resume)
+        self.status(None, "running", "starting")
 
-    # -- history -------------------------------------------------------------------------------------------
+    # -- checkpoint and resume -----------------------------------------------------------------------------
+    def state(self):
+        """Where the writer is in its files (stored in each checkpoint)."""
+        return {"pvd": self.pvd, "frame_index": self.frame_index, "hist_keys": self._hist_keys, "hist_rows": self._hist_rows,
+                "events_written": self._events_written, "next_checkpoint_time": self._next_checkpoint_time}
+
+    def _cut_back(self, st):
+        """Cut every file back to the checkpoint's position: later history rows, events and frames are removed."""
+        self.pvd = {k: [tuple(x) for x in v] for k, v in st["pvd"].items()}
+        self.frame_index = st["frame_index"]
+        self._next_checkpoint_time = st["next_checkpoint_time"]
+        self._hist_keys, self._hist_rows = st["hist_keys"], st["hist_rows"]
+        keep = {name for v in self.pvd.values() for _, name in v}
+        for f in os.listdir(os.path.join(self.out, "frames")):
+            if f"frames/{f}" not in keep:
+                os.unlink(os.path.join(self.out, "frames", f))
+        for kind, entries in self.pvd.items():
+            if entries:
+                self._write_pvd(kind)
+            elif os.path.exists(os.path.join(self.out, f"{kind}.pvd")):
+                os.unlink(os.path.join(self.out, f"{kind}.pvd"))
+        if self._hist_keys is not None:
+            self._hist_file = _truncate_lines(os.path.join(self.out, "history.csv"), 1 + self._hist_rows)
+        self._events_written = st["events_written"]
+        if os.path.exists(os.path.join(self.out, "events.csv")):
+            self._events_file = _truncate_lines(os.path.join(self.out, "events.csv"), 1 + self._events_written)
+
+    def after_step(self, sim):
+        """Write a checkpoint when one is due (output.checkpoint_interval steps or checkpoint_time_interval seconds)."""
+        due = self.checkpoint_interval > 0 and sim.step_count % self.checkpoint_interval == 0
+        if sim.time >= self._next_checkpoint_time * (1.0 - 1e-12):
+            due = True
+            while self._next_checkpoint_time <= sim.time * (1.0 + 1e-12):
+                self._next_checkpoint_time += self.checkpoint_time
+        if due:
+            self.checkpoint(sim)
+
+    def checkpoint(self, sim):
+        """Write checkpoints/step_NNNNNNNNN.npz atomically and keep the newest output.checkpoint_keep."""
+        d = os.path.join(self.out, "checkpoints")
+        os.makedirs(d, exist_ok=True)
+        self.events(sim)
+        path = os.path.join(d, f"step_{sim.step_count:09d}.npz")
+        atomic_write_bytes(path, ckpt.checkpoint_bytes(sim, self.state(), self.target_steps))
+        for old in ckpt.list_checkpoints(self.out)[:-self.checkpoint_keep]:
+            os.unlink(old)
+        return path
+
+    # -- history ------------------------------------------------------------------------------------------------
     def history(self, row):
-        if self._hist_writer is None:
+        """Append one row to history.csv (the header with the first row)."""
+        text = ""
+        if self._hist_keys is None:
             self._hist_keys = list(row)
-            self._hist_file = open(os.path.join(self.out, "history.csv"), "w", newline="")
-            self._hist_writer = csv.DictWriter(self._hist_file, fieldnames=self._hist_keys, extrasaction="ignore")
-            self._hist_writer.writeheader()
-        self._hist_writer.writerow({k: row.get(k, "") for k in self._hist_keys})
-        self._hist_file.flush()
+            text = ",".join(self._hist_keys) + "\r\n"
+        buf = io.StringIO()
+        csv.DictWriter(buf, fieldnames=self._hist_keys, extrasaction="ignore").writerow(
+            {k: row.get(k, "") for k in self._hist_keys})
+        self._hist_file = _append(self._hist_file, os.path.join(self.out, "history.csv"), text + buf.getvalue())
+        self._hist_rows += 1
 
     def events(self, sim):
         """Append the breakage events since the last call to events.csv (step, joint, mode, x, y)."""
         if not sim.has("cohesion"):
             return
         ev = sim.effect("cohesion").events
-        if self._events_file is None:
-            self._events_file = open(os.path.join(self.out, "events.csv"), "w")
-            self._events_file.write("step,joint,mode,x,y\n")
-        for e in ev[self._events_written:]:
-            self._events_file.write(f"{e[0]},{e[1]},{e[2]},{e[3]:.9g},{e[4]:.9g}\n")
+        text = "step,joint,mode,x,y\n" if self._events_file is None and self._events_written == 0 else ""
+        text += "".join(f"{e[0]},{e[1]},{e[2]},{e[3]:.9g},{e[4]:.9g}\n" for e in ev[self._events_written:])
+        if text or self._events_file is None:
+            self._events_file = _append(self._events_file, os.path.join(self.out, "events.csv"), text)
         self._events_written = len(ev)
-        self._events_file.flush()
 
     # -- frames ----------------------------------------------------------------------------------------------
     def frame(self, sim):
@@ -109,37 +175,58 @@ class RunWriter:
             verts = np.arange(len(pts)).reshape(-1, 1)
             pd = {"pressure": fl.p.copy(), "saturation": fl.s.copy(), "in_network": fl.in_network.astype(np.int32)}
             self._write("fluid", k, sim.time, meshio.Mesh(_pad3(pts), [("vertex", verts)], point_data=pd))
+        self.status(sim, "running", f"at step {sim.step_count}")
 
     def _write(self, kind, k, t, m):
         name = f"frames/{kind}_{k:05d}.vtu"
-        m.write(os.path.join(self.out, name))
+        path = os.path.join(self.out, name)
+        tmp = f"{path}.tmp{os.getpid()}"
+        try:
+            m.write(tmp, file_format="vtu")
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
         self.pvd[kind].append((t, name))
-        with open(os.path.join(self.out, f"{kind}.pvd"), "w") as f:
-            f.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n')
-            for tt, nn in self.pvd[kind]:
-                f.write(f'<DataSet timestep="{tt:.9g}" part="0" file="{nn}"/>\n')
-            f.write("</Collection>\n</VTKFile>\n")
+        self._write_pvd(kind)
+
+    def _write_pvd(self, kind):
+        lines = ['<?xml version="1.0"?>', '<VTKFile type="Collection" version="0.1">', "<Collection>"]
+        lines += [f'<DataSet timestep="{tt:.9g}" part="0" file="{nn}"/>' for tt, nn in self.pvd[kind]]
+        atomic_write_text(os.path.join(self.out, f"{kind}.pvd"), "\n".join(lines + ["</Collection>", "</VTKFile>", ""]))
+
+    def status(self, sim, status, reason):
+        """Rewrite summary.json atomically (a killed run's summary says where it got to)."""
+        summary = run_summary(sim, status, reason)
+        summary.update(self.summary_extra)
+        if self.resumed_from is not None:
+            summary["resumed_from"] = self.resumed_from
+        atomic_write_json(os.path.join(self.out, "summary.json"), summary, default=_json_default)
+        return summary
 
     # -- the end --------------------------------------------------------------------------------------------------
-    def finish(self, sim, status, reason, extra=None):
-        if self._hist_file:
-            self._hist_file.close()
-        if sim is not None:
-            self.events(sim)
-        if self._events_file:
-            self._events_file.close()
-        summary = run_summary(sim, status, reason)
-        if extra:
-            summary.update(extra)
-        if sim is not None and sim.scene["output"]["pictures"]:
-            try:
-                from .pictures import draw_run
-                summary["pictures"] = draw_run(sim, self.out)
-            except Exception as e:  # a picture must never lose the run's results
-                summary["pictures_error"] = f"{type(e).__name__}: {e}"
-        with open(os.path.join(self.out, "summary.json"), "w") as f:
-            json.dump(summary, f, indent=2, default=_json_default)
-        return summary
+    def finish(self, sim, status, reason, extra=None, pictures=True):
+        """Close the files, draw the pictures, write the final summary.json and release the folder's lock."""
+        try:
+            if self._hist_file:
+                self._hist_file.close()
+            if sim is not None:
+                self.events(sim)
+            if self._events_file:
+                self._events_file.close()
+            if extra:
+                self.summary_extra.update(extra)
+            if pictures and sim is not None and sim.scene["output"]["pictures"]:
+                try:
+                    from .pictures import draw_run
+                    self.summary_extra["pictures"] = draw_run(sim, self.out)
+                except OSError:
+                    raise
+                except Exception as e:  # a picture must never lose the run's results
+                    self.summary_extra["pictures_error"] = f"{type(e).__name__}: {e}"
+            return self.status(sim, status, reason)
+        finally:
+            self.folder.release()
 
 
 def run_summary(sim, status, reason):
@@ -173,6 +260,40 @@ def run_summary(sim, status, reason):
     if sim.has("cohesion"):
         s["breakage_events"] = len(sim.effect("cohesion").events)
     return s
+
+
+def _append(f, path, text):
+    """Append whole lines to the binary file f (opened on first use) and flush; on a write error (a full disk) cut
+    the file back to where it was, so no half-written row is left, and re-raise."""
+    if f is None:
+        f = open(path, "ab")
+    pos = f.tell()
+    try:
+        f.write(text.encode("utf-8"))
+        f.flush()
+    except OSError:
+        try:
+            f.truncate(pos)
+        except OSError:
+            pass
+        raise
+    return f
+
+
+def _truncate_lines(path, n_lines):
+    """Keep the first n_lines lines of a file and return it opened for binary appending."""
+    with open(path, "rb") as f:
+        data = f.read()
+    pos = 0
+    for _ in range(n_lines):
+        nxt = data.find(b"\n", pos)
+        if nxt < 0:
+            pos = len(data)
+            break
+        pos = nxt + 1
+    with open(path, "r+b") as f:
+        f.truncate(pos)
+    return open(path, "ab")
 
 
 def _pad3(a):

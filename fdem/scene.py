@@ -137,6 +137,12 @@ SECTIONS = {
                    "fields written to the VTU files"),
         "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node"),
         "pictures": ("bool", True, None, "-", "draw PNG pictures at the end"),
+        "checkpoint_interval": ("int", 0, (lambda v: 0 <= v <= 2**53, "an integer >= 0"), "steps",
+                                "steps between checkpoints (the whole state, for `fdem resume`; docs/runs.md); 0 = none by steps"),
+        "checkpoint_time_interval": ("float", 0.0, (_nonneg, "a number >= 0"), "s",
+                                     "simulated time between checkpoints; 0 = none by time (either interval, or both, may be set)"),
+        "checkpoint_keep": ("int", 3, (lambda v: 1 <= v <= 1000, "an integer in [1, 1000]"), "-",
+                            "how many of the newest checkpoints a run folder keeps"),
     },
 }
 

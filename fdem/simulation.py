@@ -271,12 +271,7 @@ class Simulation:
         what = "non-finite position or velocity" if not (np.isfinite(x).all() and np.isfinite(v).all()) else \
             "a non-finite force at a held component" if not np.isfinite(self.node_f[n]).all() else \
             f"speed {np.hypot(*v):.4g} m/s above the P-wave speed {self.vmax:.4g} m/s"
-        causes = []
-        if self.dt > self.dt_stable:
-            causes.append(f"dt = {self.dt:.3e} s above the stable step {self.dt_stable:.3e} s ({self.dt_reason})")
-        if "cohesion" in self.dt_candidates:
-            causes.append(f"dt above the stable step of joint penalty pf ({self.dt_candidates['cohesion'][0]:.3e} s)")
-        causes.append("loads or fluid pressure too large for the mesh")
+        causes = [self._load_cause()]
         raise NumericalError(f"step {self.step_count}: node {n} (triangle {tri}, vertex {int(self.model.node_vertex[n])}) has {what}; "
                              f"likely cause: {causes[0]}", step=self.step_count, entity=f"node {n}", cause=causes[0])
 
@@ -352,6 +347,7 @@ class Simulation:
                     if writer:
                         writer.history(row)
                         writer.frame(self)
+                    self._check_finite(row)
                     if self.has("fluid_flow"):
                         err = row.get("fluid_mass_error", 0.0)
                         if abs(err) > 1e-9:
@@ -366,12 +362,46 @@ class Simulation:
                         if q_in > 0 and abs(q_in - q_out) / q_in < steady_tol:
                             self.stop_reason = f"steady state: |inflow - outflow| / inflow < {steady_tol}"
                             break
+                if writer:
+                    writer.after_step(self)       # a checkpoint when one is due, after this step's output
             else:
                 self.stop_reason = self.stop_reason or "completed"
         finally:
             if bar is not None:
                 bar.close()
         return self
+
+    def _check_finite(self, row):
+        """Stop on any non-finite monitor value: no run ends 'completed' with inf or nan in its history."""
+        bad = [k for k, v in row.items() if isinstance(v, float) and not math.isfinite(v)]
+        if bad:
+            raise NumericalError(f"step {self.step_count}: monitor {bad[0]} = {row[bad[0]]} is not finite"
+                                 f"{' (also ' + ', '.join(bad[1:]) + ')' if len(bad) > 1 else ''}; likely cause: "
+                                 f"{self._load_cause()}", step=self.step_count, entity=f"monitor {bad[0]}", cause="non-finite value")
+
+    def _load_cause(self):
+        """The likely cause of a blow-up that the numbers support: dt above a stable step only when it is; else the load."""
+        for name, (dt_k, why) in sorted(self.dt_candidates.items(), key=lambda kv: kv[1][0]):
+            if self.dt > dt_k and not (name == "fluid_flow" and self.solid):   # a solid scene sub-cycles the fluid
+                return f"dt = {self.dt:.3e} s above the stable step {dt_k:.3e} s of {name} ({why})"
+        parts = []
+        if self.solid:
+            fext = np.abs(self.node_fext).max(initial=0.0)
+            if fext > 0:
+                parts.append(f"external nodal forces up to {fext:.4g} N/m")
+            v0 = [iv["value"] for iv in self.scene["initial_velocity"]]
+            if v0:
+                parts.append(f"initial velocity {max(math.hypot(*v) for v in v0):.4g} m/s against a P-wave speed "
+                             f"{self.vmax:.4g} m/s")
+        if self.has("fluid_flow"):
+            fl = self.effect("fluid_flow")
+            pmax = np.abs(fl.p).max(initial=0.0)
+            if np.isfinite(pmax) and pmax > 0:
+                parts.append(f"fluid pressure up to {pmax:.4g} Pa")
+        if any(math.isfinite(v) and abs(v) > 1e30 for v in self.scene["in_situ_stress"].values()):
+            parts.append("an in-situ stress beyond 1e30 Pa")
+        return ("loads too large for the mesh and materials: " + ", ".join(parts)) if parts else \
+            "material parameters or loads beyond the floating-point range (check the scene's magnitudes)"
 
     def residual(self):
         """Largest free nodal force over the largest external nodal force (quasi-static convergence measure)."""

@@ -15,12 +15,14 @@ def test_there_are_at_least_20_bad_scenes():
 
 
 @pytest.mark.parametrize("path", BAD, ids=[os.path.basename(p) for p in BAD])
-def test_bad_scene_is_refused_clearly(path):
+def test_bad_scene_is_refused_clearly(path, tmp_path):
     expect = open(path).readline().split("expect:", 1)[1].strip()
-    for cmd in (["info", path], ["run", path, "--out", os.path.join(os.path.dirname(path), "..", "..", "runs", "bad")]):
+    folder = tmp_path / "run"
+    for cmd in (["info", path], ["run", path, "--out", str(folder)]):
         r = subprocess.run([sys.executable, "-m", "fdem.cli", *cmd], capture_output=True, text=True, timeout=120)
         out = r.stdout + r.stderr
         assert r.returncode == 2, out
         assert expect in out, out
         assert "Traceback" not in out
         assert os.path.basename(path) in out   # the message names the file
+    assert not folder.exists()                  # refused before the run folder is claimed
