@@ -125,14 +125,19 @@ def _threads():
     return get_num_threads()
 
 
-def read(path):
-    """(meta, arrays) of a checkpoint file; a SceneError names the file when it is not one this fdem can read."""
+def _read_raw(path):
     try:
         with np.load(path, allow_pickle=False) as z:
             meta = json.loads(str(z["meta"]))
             arrays = {k: z[k] for k in z.files if k != "meta"}
-    except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
+    except (OSError, ValueError, KeyError, EOFError, json.JSONDecodeError) as e:
         raise SceneError(path, "<checkpoint>", None, message=f"{path}: not a readable fdem checkpoint ({type(e).__name__}: {e})")
+    return meta, arrays
+
+
+def read(path):
+    """(meta, arrays) of a checkpoint file; a SceneError names the file when it is not one this fdem can read."""
+    meta, arrays = _read_raw(path)
     if meta.get("format") != FORMAT or meta.get("format_version") != FORMAT_VERSION:
         raise SceneError(path, "<checkpoint>", None, message=f"{path}: checkpoint format {meta.get('format')!r} version "
                          f"{meta.get('format_version')!r}; this fdem reads {FORMAT!r} version {FORMAT_VERSION}")
@@ -196,10 +201,11 @@ def list_checkpoints(out):
 
 
 def newest_checkpoint(out):
-    """The newest checkpoint that reads whole (a kill during a rename cannot leave a partial one, but be sure)."""
+    """The newest checkpoint that reads whole (a kill during a rename cannot leave a partial one, but a copied folder
+    can); its format and version are checked when it is read for the resume."""
     for path in reversed(list_checkpoints(out)):
         try:
-            read(path)
+            _read_raw(path)
         except SceneError:
             continue
         return path

@@ -24,6 +24,13 @@ def _on_sigterm(signum, frame):
     raise _Terminated()
 
 
+def _handle_sigterm():
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _on_sigterm)
+
+
 def cmd_run(args):
     from .scene import load_scene
     return _run(load_scene(args.scene), args)
@@ -66,6 +73,7 @@ def _run(scene, args):
         check_size(scene, max_memory=args.max_memory)
         sim = Simulation(scene)
     target = args.steps if args.steps is not None else (meta["target_steps"] if meta and meta["target_steps"] else sim.n_steps)
+    _handle_sigterm()            # again: gmsh's library resets the signal handlers when it meshes
     folder = RunFolder(out, mode, scene.path)
     writer = None
     try:
@@ -220,10 +228,7 @@ def build_parser():
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    import signal
-    import threading
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, _on_sigterm)
+    _handle_sigterm()
     from .errors import SceneError
     from .runfolder import RunFolderError, file_error
     try:
