@@ -52,29 +52,37 @@ def _strip_zone(L, hs, h, g):
 
 def estimate_triangles(scene):
     """Estimated triangle count of the scene's mesh, or None for a mesh file (its size is the file's)."""
+    parts = triangle_parts(scene)
+    return None if parts is None else sum(parts.values())
+
+
+def triangle_parts(scene):
+    """{scene key: estimated triangles it adds}: the background (geometry.mesh_size or geometry.grid) and each
+    refined feature's graded zone; None for a mesh file."""
     g = scene["geometry"]
     if g["mesh_file"]:
         return None
     shapes = g["rectangles"] + g["polygons"]
     if g["structured"]:
         if g["grid"]:
-            return 2.0 * g["grid"][0] * g["grid"][1]
+            return {"geometry.grid": 2.0 * g["grid"][0] * g["grid"][1]}
         w, hgt = shapes[0]["size"]
-        return 2.0 * math.ceil(w / g["mesh_size"]) * math.ceil(hgt / g["mesh_size"])
+        return {"geometry.mesh_size": 2.0 * math.ceil(w / g["mesh_size"]) * math.ceil(hgt / g["mesh_size"])}
     h, grading = g["mesh_size"], g["grading"]
     area = sum(_shape_area(s) for s in shapes) - sum(math.pi * z["radius"] ** 2 for z in g["holes"])
-    n = TRIANGLES_PER_H2 * max(area, 0.0) / h ** 2
-    for s in shapes:
-        if s.get("mesh_size"):
-            n += TRIANGLES_PER_H2 * _shape_area(s) * max(1.0 / s["mesh_size"] ** 2 - 1.0 / h ** 2, 0.0)
-    for z in g["holes"]:
-        n += _disc_zone(z["radius"], z["mesh_size"] or h, h, grading, inside=False)
-    for z in g["refine"]:
-        n += _disc_zone(z["radius"], z["mesh_size"], h, grading, inside=True)
-    for c in g["cracks"]:
-        L = math.dist(c["start"], c["end"])
-        n += _strip_zone(L, c["mesh_size"] or h, h, grading)
-    return n
+    parts = {"geometry.mesh_size": TRIANGLES_PER_H2 * max(area, 0.0) / h ** 2}
+    for kind in ("rectangles", "polygons"):
+        for i, s in enumerate(g[kind]):
+            if s.get("mesh_size"):
+                parts[f"geometry.{kind}[{i}].mesh_size"] = TRIANGLES_PER_H2 * _shape_area(s) * \
+                    max(1.0 / s["mesh_size"] ** 2 - 1.0 / h ** 2, 0.0)
+    for i, z in enumerate(g["holes"]):
+        parts[f"geometry.holes[{i}].mesh_size"] = _disc_zone(z["radius"], z["mesh_size"] or h, h, grading, inside=False)
+    for i, z in enumerate(g["refine"]):
+        parts[f"geometry.refine[{i}].mesh_size"] = _disc_zone(z["radius"], z["mesh_size"], h, grading, inside=True)
+    for i, c in enumerate(g["cracks"]):
+        parts[f"geometry.cracks[{i}].mesh_size"] = _strip_zone(math.dist(c["start"], c["end"]), c["mesh_size"] or h, h, grading)
+    return parts
 
 
 def available_memory():
@@ -115,9 +123,19 @@ def parse_memory(text, key="--max-memory"):
 
 
 def size_estimate(scene):
-    n = estimate_triangles(scene)
+    """{triangles, memory_bytes, meshing_s, largest_part}: the estimate before meshing (None for a mesh file)."""
+    parts = triangle_parts(scene)
+    n = None if parts is None else sum(parts.values())
     return {"triangles": n, "memory_bytes": None if n is None else n * BYTES_PER_TRIANGLE,
-            "meshing_s": None if n is None else n / GMSH_TRIANGLES_PER_S}
+            "meshing_s": None if n is None else n / GMSH_TRIANGLES_PER_S,
+            "largest_part": None if parts is None else max(parts, key=parts.get)}
+
+
+def _value_at(scene, key):
+    v = scene.data
+    for part in key.replace("]", "").replace("[", ".").split("."):
+        v = v[int(part)] if part.isdigit() else v[part]
+    return v
 
 
 def check_size(scene, max_memory=None):
@@ -131,13 +149,12 @@ def check_size(scene, max_memory=None):
     source = "--max-memory" if limit is not None else "the memory available"
     if limit is None:
         limit = available_memory()
-    g = scene["geometry"]
     if limit is not None and est["memory_bytes"] > limit:
-        key = "geometry.grid" if g["structured"] and g["grid"] else "geometry.mesh_size"
-        raise SceneError(scene.path, key, g["grid"] if key == "geometry.grid" else g["mesh_size"],
-                         message=f"{scene.path}: the mesh would hold about {n:.3g} triangles and need about "
-                                 f"{est['memory_bytes'] / 2 ** 30:.3g} GiB, more than {source} ({limit / 2 ** 30:.3g} GiB); "
-                                 f"coarsen geometry.mesh_size (or the mesh_size of a hole, crack or refine disc)")
+        key = est["largest_part"]
+        raise SceneError(scene.path, key, None,
+                         message=f"{scene.path}: key '{key}' = {_value_at(scene, key)!r}: the mesh would hold about "
+                                 f"{n:.3g} triangles (most from {key}) and need about {est['memory_bytes'] / 2 ** 30:.3g} "
+                                 f"GiB, more than {source} ({limit / 2 ** 30:.3g} GiB); expected a coarser size")
     if n > NOTICE_TRIANGLES and not os.environ.get("FDEM_QUIET"):
         print(f"fdem: meshing about {n:.3g} triangles (about {est['meshing_s']:.0f} s)", flush=True)
     return est

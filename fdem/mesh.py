@@ -39,7 +39,13 @@ def build_mesh(scene) -> Mesh:
     elif g["structured"]:
         mesh = _structured(scene, mats)
     else:
-        mesh = _gmsh(scene, mats)
+        try:
+            mesh = _gmsh(scene, mats)
+        except SceneError:
+            raise
+        except Exception as e:          # gmsh and OpenCASCADE raise plain Exceptions with their own words
+            raise SceneError(scene.path, "geometry", None, message=f"{scene.path}: gmsh could not mesh the geometry "
+                             f"(rectangles, polygons, holes, cracks, refine): {e}") from None
     check_quality(mesh, scene.path)
     if not g["mesh_file"]:
         _name_edges(mesh, scene)

@@ -107,7 +107,7 @@ SECTIONS = {
         "initial_pressure": ("float", 0.0, (_nonneg, "a number >= 0"), "Pa",
                              "pressure of the fluid in the network at the start (with initial_saturation = 1): e.g. the "
                              "confining stress, so that a seed crack starts open to it, in equilibrium (docs/propagation.md)"),
-        "subcycles": ("int", 0, (_nonneg, "an integer >= 0"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),
+        "subcycles": ("int", 0, (lambda v: 0 <= v <= 10 ** 6, "an integer in [0, 1000000]"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),
         "enter_joints": ("str", "broken", (lambda v: v in ("broken", "softening"), "'broken' or 'softening'"), "-",
                          "when a joint becomes a crack element for the fluid: 'broken' (D = 1, Yan et al. 2016) or "
                          "'softening' (past its peak, D > 0: the fluid fills the cohesive zone, as cohesive-zone "
@@ -172,19 +172,33 @@ LIST_SECTIONS = {
     },
 }
 
+_POS_LENGTH = (_pos, "a positive length in m")
 TABLE_KEYS = {
     ("geometry", "rectangles"): {"name": ("str", REQUIRED), "corner": ("point", REQUIRED), "size": ("point", REQUIRED),
-                                 "material": ("str", REQUIRED), "mesh_size": ("float", None)},
+                                 "material": ("str", REQUIRED), "mesh_size": ("float", None, _POS_LENGTH)},
     ("geometry", "polygons"): {"name": ("str", REQUIRED), "points": ("points", REQUIRED), "material": ("str", REQUIRED),
-                               "mesh_size": ("float", None)},
+                               "mesh_size": ("float", None, _POS_LENGTH)},
     ("geometry", "holes"): {"name": ("str", REQUIRED), "center": ("point", REQUIRED), "radius": ("float", REQUIRED),
-                            "mesh_size": ("float", None)},
+                            "mesh_size": ("float", None, _POS_LENGTH)},
     ("geometry", "cracks"): {"name": ("str", REQUIRED), "start": ("point", REQUIRED), "end": ("point", REQUIRED),
-                             "mesh_size": ("float", None)},
+                             "mesh_size": ("float", None, _POS_LENGTH)},
     ("geometry", "refine"): {"name": ("str", REQUIRED), "center": ("point", REQUIRED), "radius": ("float", REQUIRED),
-                             "mesh_size": ("float", REQUIRED)},
+                             "mesh_size": ("float", REQUIRED, _POS_LENGTH)},
     ("output", "probes"): {"name": ("str", REQUIRED), "point": ("point", REQUIRED)},
 }
+
+# Limits that keep every accepted scene runnable (docs/runs.md, "What a scene may hold"): numbers within the
+# floating-point range the kernels' products stay finite in, coordinates within 10,000 km, and table lengths a
+# scene file (not a mesh file) is for; past them a run would overflow, lose precision or mesh for hours.
+MAX_MAGNITUDE = 1e30          # |v| of any number; squares and products of two stay below the float64 limit 1.8e308
+MIN_MAGNITUDE = 1e-30         # the smallest non-zero |v| (a density or modulus below makes dt or energies degenerate)
+MAX_INT = 2 ** 53             # the largest integer (exact in float64, within int64)
+MAX_COORDINATE = 1e7          # m
+MAX_FILE_BYTES = 16 * 2 ** 20
+MAX_ITEMS = {"geometry.cracks": 20000, "geometry.holes": 10000, "geometry.polygons": 10000, "geometry.rectangles": 10000,
+             "geometry.refine": 1000, "output.probes": 1000, "boundaries": 1000, "mechanical_bc": 1000,
+             "hydraulic_bc": 1000, "initial_velocity": 1000}
+MAX_POLYGON_POINTS = 5000
 
 TOP_KEYS = set(SECTIONS) | set(LIST_SECTIONS) | {"materials", "effects"}
 
@@ -268,16 +282,61 @@ def load_scene(path) -> Scene:
     if not os.path.isfile(path):
         raise SceneError(path, "<file>", path, "an existing scene file")
     try:
+        size = os.path.getsize(path)
+        if size > MAX_FILE_BYTES:
+            raise SceneError(path, "<file>", f"{size} bytes", f"a scene file of at most {MAX_FILE_BYTES // 2 ** 20} MiB "
+                             f"(give large geometry as geometry.mesh_file)")
         with open(path, "rb") as f:
-            raw = tomllib.load(f)
+            data = f.read()
+    except OSError as e:
+        raise SceneError(path, "<file>", path, f"a readable scene file ({e.strerror})")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[:e.start].count(b"\n") + 1
+        raise SceneError(path, "<encoding>", None, message=f"{path}: not UTF-8 text (byte {data[e.start]:#04x} at line "
+                         f"{line}); TOML files are UTF-8: save it as UTF-8")
+    try:
+        raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise SceneError(path, "<toml>", None, message=f"{path}: not valid TOML: {e}")
+    except RecursionError:
+        raise SceneError(path, "<toml>", None, message=f"{path}: arrays or tables nested too deeply to be a scene")
     return parse_scene(raw, path)
+
+
+def _check_count(file, key, items):
+    if isinstance(items, list) and key in MAX_ITEMS and len(items) > MAX_ITEMS[key]:
+        raise SceneError(file, key, f"<{len(items)} entries>", f"at most {MAX_ITEMS[key]} entries (a scene file is for "
+                         f"geometry a person writes; give a larger geometry as geometry.mesh_file)")
+
+
+def _check_magnitudes(file, v, key=""):
+    """Every number in the raw scene within [MIN_MAGNITUDE, MAX_MAGNITUDE] in size (or 0), every integer <= MAX_INT."""
+    stack = [(key, v)]
+    while stack:
+        k, x = stack.pop()
+        if isinstance(x, dict):
+            stack += [(f"{k}.{kk}" if k else str(kk), xx) for kk, xx in x.items()]
+        elif isinstance(x, list):
+            stack += [(f"{k}[{i}]", xx) for i, xx in enumerate(x)]
+        elif isinstance(x, bool):
+            continue
+        elif isinstance(x, int):
+            if abs(x) > MAX_INT:
+                raise SceneError(file, k, x, f"an integer of at most {MAX_INT} in size")
+        elif isinstance(x, float):
+            if math.isfinite(x) and (abs(x) > MAX_MAGNITUDE or 0 < abs(x) < MIN_MAGNITUDE):
+                raise SceneError(file, k, x, f"a number between {MIN_MAGNITUDE:g} and {MAX_MAGNITUDE:g} in size (or 0): "
+                                 f"beyond that the products in the kernels overflow or vanish (SI units: Pa, m, kg/m^3, s)")
 
 
 def parse_scene(raw: dict, path="<scene>") -> Scene:
     """Validate a scene given as a dict (as tomllib returns it); `path` is used in messages and for relative files."""
     file = path
+    if not isinstance(raw, dict):
+        raise SceneError(file, "<scene>", type(raw).__name__, "a table of sections")
+    _check_magnitudes(file, raw)
     for k in raw:
         if k not in TOP_KEYS:
             raise SceneError(file, k, raw[k], f"one of the known sections {sorted(TOP_KEYS)}")
@@ -289,9 +348,11 @@ def parse_scene(raw: dict, path="<scene>") -> Scene:
         if not isinstance(items, list):
             raise SceneError(file, sec, items, f"an array of tables [[{sec}]]")
         data[sec] = [_resolve_table(file, f"{sec}[{i}]", it, spec) for i, it in enumerate(items)]
+    for sec in LIST_SECTIONS:
+        _check_count(file, sec, raw.get(sec, []))
     for (sec, key), spec in TABLE_KEYS.items():
-        data[sec][key] = [_resolve_table(file, f"{sec}.{key}[{i}]", it, {k: (t, d) for k, (t, d) in spec.items()})
-                          for i, it in enumerate(data[sec][key])]
+        _check_count(file, f"{sec}.{key}", data[sec][key])
+        data[sec][key] = [_resolve_table(file, f"{sec}.{key}[{i}]", it, spec) for i, it in enumerate(data[sec][key])]
 
     # materials
     mats_raw = raw.get("materials", {})
@@ -360,6 +421,7 @@ def _check_semantics(file, raw, data):
     if g["structured"]:
         if len(g["rectangles"]) != 1 or g["polygons"] or g["holes"]:
             raise SceneError(file, "geometry.structured", True, "exactly one rectangle and no holes or polygons")
+    _check_geometry(file, g, data)
 
     # materials named in model.joints
     j = data["model"]["joints"]
@@ -418,6 +480,125 @@ def _check_semantics(file, raw, data):
                 raise SceneError(file, f"hydraulic_bc[{i}].type", bc["type"], "'pressure' or 'ramp' in a quasi-static scene (no flow in pseudo-time)")
     if data["time"]["dt"] == "auto" and data["model"]["rigid"] and "fluid" not in raw:
         raise SceneError(file, "model.rigid", True, "a [fluid] section (a rigid scene without fluid has nothing to simulate)")
+
+
+def _check_geometry(file, g, data):
+    """Geometry gmsh can mesh: coordinates in range, no degenerate or self-intersecting shapes, holes inside the
+    domain and apart, cracks long enough to be a line and outside the holes, unique names."""
+    seen = {}
+    for key in ("rectangles", "polygons", "holes", "cracks", "refine"):
+        for i, item in enumerate(g[key]):
+            where = f"geometry.{key}[{i}]"
+            if item["name"] in seen:
+                raise SceneError(file, f"{where}.name", item["name"], f"a name not used before (also {seen[item['name']]})")
+            seen[item["name"]] = where
+            for k in ("corner", "size", "center", "start", "end", "radius", "mesh_size"):
+                vals = item.get(k)
+                vals = [] if vals is None else (vals if isinstance(vals, list) else [vals])
+                if any(abs(x) > MAX_COORDINATE for x in vals):
+                    raise SceneError(file, f"{where}.{k}", item[k], f"coordinates and lengths within {MAX_COORDINATE:g} m")
+            if key == "polygons":
+                _check_polygon(file, where, item["points"])
+    for i, pr in enumerate(data["output"]["probes"]):
+        if pr["name"] in seen:
+            raise SceneError(file, f"output.probes[{i}].name", pr["name"], f"a name not used before (also {seen[pr['name']]})")
+        seen[pr["name"]] = f"output.probes[{i}]"
+    names = [b["name"] for b in data["boundaries"]]
+    for i, n in enumerate(names):
+        if n in names[:i]:
+            raise SceneError(file, f"boundaries[{i}].name", n, "a name not used before")
+    if abs(g["mesh_size"] or 0) > MAX_COORDINATE:
+        raise SceneError(file, "geometry.mesh_size", g["mesh_size"], f"a length within {MAX_COORDINATE:g} m")
+    shapes = g["rectangles"] + g["polygons"]
+    if not shapes or g["mesh_file"]:
+        return
+    outlines = [_outline(s) for s in shapes]
+    bbox = _shapes_bbox(shapes)
+    diag = math.hypot(bbox[2] - bbox[0], bbox[3] - bbox[1])
+    ang = [2 * math.pi * k / 64 for k in range(64)]
+    for i, h in enumerate(g["holes"]):
+        rim = [(h["center"][0] + h["radius"] * math.cos(a), h["center"][1] + h["radius"] * math.sin(a)) for a in ang]
+        if not all(any(_inside_polygon(p, o) for o in outlines) for p in rim):
+            raise SceneError(file, f"geometry.holes[{i}].radius", h["radius"],
+                             f"a hole inside the domain: the circle about {h['center']} must lie within the shapes {bbox}")
+        for j, o in enumerate(g["holes"][:i]):
+            if math.dist(h["center"], o["center"]) <= h["radius"] + o["radius"]:
+                raise SceneError(file, f"geometry.holes[{i}]", h["name"], f"a hole apart from geometry.holes[{j}] "
+                                 f"('{o['name']}'): they overlap or touch")
+    for i, c in enumerate(g["cracks"]):
+        L = math.dist(c["start"], c["end"])
+        if L < 1e-6 * diag:
+            raise SceneError(file, f"geometry.cracks[{i}]", [c["start"], c["end"]],
+                             f"a crack at least 1e-6 of the domain's size long ({1e-6 * diag:.3g} m); it is {L:.3g} m")
+        for end in ("start", "end"):
+            for h in g["holes"]:
+                if math.dist(c[end], h["center"]) < h["radius"] * (1 - 1e-6):
+                    raise SceneError(file, f"geometry.cracks[{i}].{end}", c[end],
+                                     f"a point outside hole '{h['name']}' (a crack may start on its rim)")
+
+
+def _outline(s):
+    if "corner" in s:
+        (x, y), (w, h) = s["corner"], s["size"]
+        return [(x, y), (x + w, y), (x + w, y + h), (x, y + h)]
+    return [tuple(p) for p in s["points"]]
+
+
+def _inside_polygon(p, poly, tol=1e-9):
+    """Point in (or on, within tol of the polygon's size) a polygon, by the crossing rule."""
+    xs, ys = [q[0] for q in poly], [q[1] for q in poly]
+    t = tol * max(max(xs) - min(xs), max(ys) - min(ys))
+    if not (min(xs) - t <= p[0] <= max(xs) + t and min(ys) - t <= p[1] <= max(ys) + t):
+        return False
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        (x1, y1), (x2, y2) = poly[i], poly[(i + 1) % n]
+        # on the edge
+        dx, dy = x2 - x1, y2 - y1
+        L2 = dx * dx + dy * dy
+        if L2 > 0:
+            u = max(0.0, min(1.0, ((p[0] - x1) * dx + (p[1] - y1) * dy) / L2))
+            if math.hypot(p[0] - x1 - u * dx, p[1] - y1 - u * dy) <= t:
+                return True
+        if (y1 > p[1]) != (y2 > p[1]) and p[0] < x1 + (p[1] - y1) * dx / dy:
+            inside = not inside
+    return inside
+
+
+def _check_polygon(file, where, pts):
+    n = len(pts)
+    if n > MAX_POLYGON_POINTS:
+        raise SceneError(file, f"{where}.points", f"<{n} points>", f"at most {MAX_POLYGON_POINTS} points")
+    area = 0.5 * sum(pts[i][0] * pts[i - 1][1] - pts[i - 1][0] * pts[i][1] for i in range(n))
+    size = max(max(p[0] for p in pts) - min(p[0] for p in pts), max(p[1] for p in pts) - min(p[1] for p in pts))
+    if not abs(area) > 1e-12 * size * size:
+        raise SceneError(file, f"{where}.points", pts if n < 8 else f"<{n} points>", "a polygon of non-zero area")
+    for i in range(n):
+        if math.dist(pts[i], pts[(i + 1) % n]) <= 1e-9 * size:
+            raise SceneError(file, f"{where}.points[{i}]", pts[i], "a point apart from the next (no repeated points)")
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    for i in range(n):
+        a, b = pts[i], pts[(i + 1) % n]
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue          # adjacent through the closing edge
+            c, d = pts[j], pts[(j + 1) % n]
+            d1, d2, d3, d4 = cross(c, d, a), cross(c, d, b), cross(a, b, c), cross(a, b, d)
+            if ((d1 > 0) != (d2 > 0) and (d3 > 0) != (d4 > 0)) or 0.0 in (d1, d2, d3, d4) and _touch(a, b, c, d):
+                raise SceneError(file, f"{where}.points", pts if n < 8 else f"<{n} points>",
+                                 f"a simple polygon: edge {i} crosses edge {j}")
+
+
+def _touch(a, b, c, d):
+    """Segments ab and cd share a point (collinear or end-on cases)."""
+    def on(p, q, r):
+        return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1]) and \
+            (q[0] - p[0]) * (r[1] - p[1]) == (q[1] - p[1]) * (r[0] - p[0])
+    return on(a, b, c) or on(a, b, d) or on(c, d, a) or on(c, d, b)
 
 
 def _geometry_boundary_names(data):
@@ -564,7 +745,7 @@ def schema_markdown() -> str:
         parts.append(f"### `[{sec}]`\n\n{rows(spec)}\n")
         for (s2, key), tspec in TABLE_KEYS.items():
             if s2 == sec:
-                parts.append(f"#### `{sec}.{key}` entries\n\n" + rows({k: (t, d) for k, (t, d) in tspec.items()}) + "\n")
+                parts.append(f"#### `{sec}.{key}` entries\n\n" + rows({k: v[:2] for k, v in tspec.items()}) + "\n")
     parts.append(f"### `[materials.NAME]`\n\n{rows(MATERIAL_KEYS)}\n")
     for sec, spec in LIST_SECTIONS.items():
         parts.append(f"### `[[{sec}]]`\n\n{rows(spec)}\n")

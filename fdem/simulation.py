@@ -16,6 +16,9 @@ from .mesh import build_mesh
 from .model import boundary_nodes, build_model
 from .scene import Scene
 
+# the smallest step a scene may run at: far below any rock-mechanics scene (a 1 um mesh of steel steps about 1e-10 s);
+# below it the parameters are out of scale, and a run would step forever
+MIN_DT = 1e-15
 SOLID_EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "coupling")
 
 
@@ -90,6 +93,10 @@ class Simulation:
                 raise SceneError(scene.path, "time.dt", self.dt,
                                  f"a step <= the stable step {self.dt_stable:.4g} s ({self.dt_reason}); use dt = \"auto\" "
                                  f"or a value below it")
+        if not self.dt >= MIN_DT:
+            raise SceneError(scene.path, "time.dt", self.dt, f"a step of at least {MIN_DT:g} s; the stable step is "
+                             f"{self.dt_stable:.4g} s ({self.dt_reason}): check the magnitudes of the density, the moduli "
+                             f"and the penalties (SI units)")
         self.n_steps = tcfg["steps"] if tcfg["steps"] is not None else int(math.ceil(tcfg["end_time"] / self.dt))
         self.fluid_scheme = scene["fluid"]["scheme"] if self.has("fluid_flow") else None
         self.setup_s = time.perf_counter() - t0

@@ -16,7 +16,7 @@ def test_there_are_at_least_20_bad_scenes():
 
 @pytest.mark.parametrize("path", BAD, ids=[os.path.basename(p) for p in BAD])
 def test_bad_scene_is_refused_clearly(path, tmp_path):
-    expect = open(path).readline().split("expect:", 1)[1].strip()
+    expect = open(path, errors="replace").readline().split("expect:", 1)[1].strip()
     folder = tmp_path / "run"
     for cmd in (["info", path], ["run", path, "--out", str(folder)]):
         r = subprocess.run([sys.executable, "-m", "fdem.cli", *cmd], capture_output=True, text=True, timeout=120)
