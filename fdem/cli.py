@@ -12,6 +12,11 @@ import sys
 import traceback
 
 
+# the cost of a coupled step (Example 3, 2 threads: 97 ns per element-step, docs/performance.md), for `fdem info`'s
+# wall-time estimate; a solid-only scene is about twice as fast
+NS_PER_ELEMENT_STEP = 100
+
+
 def _progress_wanted():
     return sys.stderr.isatty() and not os.environ.get("CI")
 
@@ -142,6 +147,8 @@ def scene_info(path, max_memory=None):
     scene = load_scene(path)
     est = check_size(scene, max_memory=max_memory)
     sim = Simulation(scene)
+    est = dict(est, wall_time_s=sim.elements() * sim.n_steps * NS_PER_ELEMENT_STEP * 1e-9,
+               ns_per_element_step_assumed=NS_PER_ELEMENT_STEP)
     return {"estimate": est, "scene": os.path.abspath(path), "name": scene["scene"]["name"], "counts": sim.counts(),
             "effects": list(sim._effects), "effects_inferred": scene.effects_inferred,
             "dt_stable": sim.dt_stable, "dt_limited_by": sim.dt_reason, "dt": sim.dt, "steps": sim.n_steps,
@@ -164,6 +171,11 @@ def cmd_info(args):
     for k, v in info["dt_estimates"].items():
         print(f"dt {k:<11s} {v['dt']:.4e} s  ({v['reason']})")
     print(f"dt         {info['dt']:.4e} s, {info['steps']} steps")
+    e = info["estimate"]
+    if e["triangles"] is not None:
+        print(f"estimate   {e['triangles']:.3g} triangles before meshing, about {e['memory_bytes'] / 2 ** 20:.0f} MiB")
+    print(f"wall time  about {e['wall_time_s']:.3g} s of stepping (at {NS_PER_ELEMENT_STEP} ns per element-step, "
+          f"the coupled Example 3 on 2 threads, docs/performance.md)")
     return 0
 
 

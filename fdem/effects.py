@@ -559,8 +559,7 @@ class FluidFlow(Effect):
             raise NumericalError(
                 f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}, y = {self.y[n]:.4g} m) has "
                 f"{'non-finite pressure' if not np.isfinite(self.p[n]) else 'negative stored volume %.3e m^2' % stored[n]}; "
-                f"likely cause: time step {sim.dt:.3e} s above the fluid stable step (Eq. 10)",
-                step=sim.step_count, entity=f"fluid node {n}", cause="dt above the fluid stable step")
+                f"likely cause: {self._cause(sim)}", step=sim.step_count, entity=f"fluid node {n}", cause=self._cause(sim))
         if not sim.solid and not any(bc["type"] == "injection" for bc, _ in self.bc):
             # rigid network, no sources: the true solution obeys a maximum principle; a scheme above its
             # stable step overshoots it first
@@ -578,9 +577,24 @@ class FluidFlow(Effect):
         if pmax > sim.pressure_limit:
             n = int(np.argmax(np.abs(self.p)))
             raise NumericalError(
-                f"step {sim.step_count}: fluid node {n} pressure {self.p[n]:.4g} Pa beyond the bound {sim.pressure_limit:.3g} Pa; "
-                f"likely cause: a crack closing to zero volume (negative volume change) or dt above the fluid stable step",
-                step=sim.step_count, entity=f"fluid node {n}", cause="runaway pressure")
+                f"step {sim.step_count}: fluid node {n} pressure {self.p[n]:.4g} Pa beyond the bound {sim.pressure_limit:.3g} Pa "
+                f"(fluid.bulk_modulus); likely cause: {self._cause(sim)}",
+                step=sim.step_count, entity=f"fluid node {n}", cause=self._cause(sim))
+
+    def _cause(self, sim):
+        """The likely cause of a fluid blow-up that the numbers support: a boundary pressure beyond the bound, a
+        sub-step above the fluid's stable step, or else a crack closing faster than its fluid can leave."""
+        held = self.bc_kind == 1
+        pb = float(np.abs(self.bc_p[held]).max(initial=0.0))
+        if pb > sim.pressure_limit:
+            return f"a hydraulic boundary pressure of {pb:.4g} Pa, above the bound fluid.bulk_modulus = {sim.pressure_limit:.3g} Pa"
+        if self.implicit:
+            return "a crack closing to zero volume faster than its fluid can leave (negative volume change)"
+        h = sim.dt / max(self.subcycles_used, 1)
+        dtf = fluid.stable_step(self.V, self.ksum, self.in_network & (self.bc_kind != 1), self.Kw_node)
+        if h > dtf:
+            return f"the fluid step {h:.3e} s above its stable step {dtf:.3e} s (Eq. 10)"
+        return "a crack closing to zero volume faster than its fluid can leave (negative volume change)"
 
     def mass_balance(self):
         stored = self.stored()

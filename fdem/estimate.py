@@ -15,9 +15,12 @@ import re
 from .errors import SceneError
 
 TRIANGLES_PER_H2 = 4.0 / math.sqrt(3.0)       # 2.31: equilateral triangles of edge h per unit area
-# measured peak resident memory per triangle of a fractured, fluid-filled jointed block (scripts/measure_memory.py,
-# docs/runs.md): the mesh, the model, every effect's arrays and the contact pair lists
-BYTES_PER_TRIANGLE = 6000
+# peak resident memory of a run: a fixed part (Python, NumPy, the compiled kernels) and a part per triangle. Measured
+# on Example 3 (jointed, fluid-filled, in contact) by scripts/measure_memory.py: 272 MiB at 3,235 triangles, and a
+# slope of 1.65-1.88 kB per triangle from 3k to 165k (docs/runs.md). The estimate takes about twice the slope, for
+# the contact pair lists of a fragmenting scene (several pairs per triangle) and gmsh's own arrays while it meshes.
+BASE_BYTES = 300 * 2 ** 20
+BYTES_PER_TRIANGLE = 4000
 GMSH_TRIANGLES_PER_S = 2.0e5                  # order of gmsh's 2D meshing speed, for the notice before a long mesh
 NOTICE_TRIANGLES = 300_000
 
@@ -27,6 +30,13 @@ def _shape_area(s):
         return abs(s["size"][0] * s["size"][1])
     p = s["points"]
     return 0.5 * abs(sum(p[i][0] * p[i - 1][1] - p[i - 1][0] * p[i][1] for i in range(len(p))))
+
+
+def _perimeter(s):
+    p = [(s["corner"][0], s["corner"][1]), (s["corner"][0] + s["size"][0], s["corner"][1]),
+         (s["corner"][0] + s["size"][0], s["corner"][1] + s["size"][1]), (s["corner"][0], s["corner"][1] + s["size"][1])] \
+        if "corner" in s else s["points"]
+    return sum(math.dist(p[i], p[i - 1]) for i in range(len(p)))
 
 
 def _disc_zone(R, hs, h, g, inside):
@@ -74,8 +84,10 @@ def triangle_parts(scene):
     for kind in ("rectangles", "polygons"):
         for i, s in enumerate(g[kind]):
             if s.get("mesh_size"):
+                # the shape at its size, and the graded zone outside its outline (one side of a strip)
                 parts[f"geometry.{kind}[{i}].mesh_size"] = TRIANGLES_PER_H2 * _shape_area(s) * \
-                    max(1.0 / s["mesh_size"] ** 2 - 1.0 / h ** 2, 0.0)
+                    max(1.0 / s["mesh_size"] ** 2 - 1.0 / h ** 2, 0.0) + \
+                    _strip_zone(0.5 * _perimeter(s), s["mesh_size"], h, grading)
     for i, z in enumerate(g["holes"]):
         parts[f"geometry.holes[{i}].mesh_size"] = _disc_zone(z["radius"], z["mesh_size"] or h, h, grading, inside=False)
     for i, z in enumerate(g["refine"]):
@@ -126,7 +138,7 @@ def size_estimate(scene):
     """{triangles, memory_bytes, meshing_s, largest_part}: the estimate before meshing (None for a mesh file)."""
     parts = triangle_parts(scene)
     n = None if parts is None else sum(parts.values())
-    return {"triangles": n, "memory_bytes": None if n is None else n * BYTES_PER_TRIANGLE,
+    return {"triangles": n, "memory_bytes": None if n is None else BASE_BYTES + n * BYTES_PER_TRIANGLE,
             "meshing_s": None if n is None else n / GMSH_TRIANGLES_PER_S,
             "largest_part": None if parts is None else max(parts, key=parts.get)}
 

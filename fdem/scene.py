@@ -499,14 +499,14 @@ def _check_geometry(file, g, data):
                     raise SceneError(file, f"{where}.{k}", item[k], f"coordinates and lengths within {MAX_COORDINATE:g} m")
             if key == "polygons":
                 _check_polygon(file, where, item["points"])
-    for i, pr in enumerate(data["output"]["probes"]):
-        if pr["name"] in seen:
-            raise SceneError(file, f"output.probes[{i}].name", pr["name"], f"a name not used before (also {seen[pr['name']]})")
-        seen[pr["name"]] = f"output.probes[{i}]"
-    names = [b["name"] for b in data["boundaries"]]
-    for i, n in enumerate(names):
-        if n in names[:i]:
-            raise SceneError(file, f"boundaries[{i}].name", n, "a name not used before")
+    # probes (history columns p_NAME) and [[boundaries]] each have a namespace of their own
+    for key, names in (("output.probes", [pr["name"] for pr in data["output"]["probes"]]),
+                       ("boundaries", [b["name"] for b in data["boundaries"]])):
+        first = {}
+        for i, n in enumerate(names):
+            if n in first:
+                raise SceneError(file, f"{key}[{i}].name", n, f"a name not used before (also {key}[{first[n]}])")
+            first[n] = i
     if abs(g["mesh_size"] or 0) > MAX_COORDINATE:
         raise SceneError(file, "geometry.mesh_size", g["mesh_size"], f"a length within {MAX_COORDINATE:g} m")
     shapes = g["rectangles"] + g["polygons"]
