@@ -33,3 +33,16 @@ def test_committed_report_covers_every_case_and_the_stability_suite():
     md = open(os.path.join(ROOT, "docs", "verification", "report.md")).read()
     for c in res["cases"]:
         assert f"## {c['name']}" in md
+
+
+def test_runs_doc_states_the_limits_the_code_applies():
+    """docs/runs.md's table of limits and memory model quote the constants the validator and estimate use."""
+    from fdem import estimate, scene, simulation
+    text = open(os.path.join(ROOT, "docs", "runs.md")).read()
+    for quoted in (f"1e{int(round(__import__('math').log10(scene.MIN_MAGNITUDE)))} to 1e{int(round(__import__('math').log10(scene.MAX_MAGNITUDE)))}",
+                   "2^53" if scene.MAX_INT == 2 ** 53 else str(scene.MAX_INT), f"within {scene.MAX_COORDINATE:.0e}".replace("+0", ""),
+                   f"at least {simulation.MIN_DT:.0e} s".replace("-", "-"), f"{scene.MAX_FILE_BYTES // 2 ** 20} MiB",
+                   f"{scene.MAX_ITEMS['geometry.cracks']:,} cracks", f"{scene.MAX_POLYGON_POINTS:,} points",
+                   f"{estimate.BASE_BYTES // 2 ** 20} MiB plus {estimate.BYTES_PER_TRIANGLE:,} bytes per triangle",
+                   f"{estimate.NOTICE_TRIANGLES:,} estimated triangles"):
+        assert quoted in text, quoted

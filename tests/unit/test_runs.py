@@ -90,7 +90,7 @@ def test_resume_extends_a_fragmenting_run_bit_identically(tmp_path):
     assert "from step 1400 to 4000" in r.stdout
     hist = open(full / "history.csv").read().splitlines()
     last = dict(zip(hist[0].split(","), hist[-1].split(",")))
-    assert int(last["broken_joints"]) > 50 and int(last["contact_pairs"]) > 50     # fragments in contact
+    assert int(last["broken_joints"]) > 100 and int(last["contact_pairs"]) > 100     # fragments in contact (docs/runs.md)
     same_run(full, split)
 
 
