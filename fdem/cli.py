@@ -74,6 +74,11 @@ def _run(scene, args):
             print(f"fdem: resuming from {path}", flush=True)
             sim, meta = ckpt.simulation_from(path, scene)
             scene = sim.scene
+            from numba import get_num_threads
+            if meta.get("threads") not in (None, get_num_threads()):
+                print(f"fdem: warning: the checkpoint was written on {meta['threads']} threads, this run has "
+                      f"{get_num_threads()}: the contact scatter's partition differs, so the bits may too "
+                      f"(NUMBA_NUM_THREADS={meta['threads']} gives the same bits)", file=sys.stderr, flush=True)
     if meta is None:
         check_size(scene, max_memory=args.max_memory)
         sim = Simulation(scene)

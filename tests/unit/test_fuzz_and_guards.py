@@ -62,6 +62,10 @@ def test_table_caps_and_steps_are_validated(tmp_path):
                  text + f"\n[output]\nprobes = [{probes}]\n")
     with pytest.raises(SceneError, match=r"output.probes.*at most 1000"):
         load_scene(str(p))
+    big = tmp_path / "big.toml"
+    big.write_bytes(text.encode() + b"# padding\n" * (17 * 2 ** 20 // 10))      # 17 MiB, past the 16 MiB cap
+    with pytest.raises(SceneError, match=r"at most 16 MiB"):
+        load_scene(str(big))
     r = subprocess.run([sys.executable, "-m", "fdem.cli", "run", os.path.join(ROOT, "examples", "example2_crack.toml"),
                         "--out", str(tmp_path / "r"), "--steps", "-5"], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and "--steps" in r.stderr and not (tmp_path / "r").exists()

@@ -170,6 +170,8 @@ def test_sigterm_is_an_interruption_with_a_summary(tmp_path):
         except (OSError, ValueError):
             pass
         time.sleep(0.02)
+    second = fdem("run", scene, "--out", run, "--overwrite")      # a second run into the same folder
+    assert second.returncode == 2 and f"pid {p.pid}" in second.stderr, second.stderr
     p.send_signal(signal.SIGTERM)
     out, err = p.communicate(timeout=120)
     assert p.returncode == 130, err
