@@ -61,22 +61,40 @@ def test_resume_after_kill_9_is_bit_identical_on_example3(tmp_path):
     assert int(dict(zip(cols, hist[26].split(",")))["broken_joints"]) > 0   # joints broke before the checkpoint
 
     killed = tmp_path / "killed"
-    p = subprocess.Popen([sys.executable, "-m", "fdem.cli", "run", str(scene), "--out", str(killed)], cwd=ROOT,
+    kill_9_after_checkpoint(scene, killed, 2500)
+    r = fdem("resume", killed)
+    assert r.returncode == 0, r.stdout + r.stderr
+    s = json.loads((killed / "summary.json").read_text())
+    assert s["status"] == "completed" and s["steps"] == 4000 and s["resumed_from"]["step"] == 2500
+    same_run(full, killed)
+
+
+def kill_9_after_checkpoint(scene, out, step):
+    """Start `fdem run scene --out out`, kill -9 it as soon as the checkpoint of `step` is written."""
+    p = subprocess.Popen([sys.executable, "-m", "fdem.cli", "run", str(scene), "--out", str(out)], cwd=ROOT,
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    ck = killed / "checkpoints" / "step_000002500.npz"
+    ck = out / "checkpoints" / f"step_{step:09d}.npz"
     t0 = time.time()
     while not ck.exists() and p.poll() is None and time.time() - t0 < 240:
         time.sleep(0.01)
     p.send_signal(signal.SIGKILL)
     p.wait()
-    s = json.loads((killed / "summary.json").read_text())
+    s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "running", "the run ended before it could be killed"
-    assert (killed / ".fdem.lock").exists()       # a stale lock: its pid is gone, so resume takes the folder
+    assert (out / ".fdem.lock").exists()       # a stale lock: its pid is gone, so resume takes the folder
 
+
+def test_resume_after_kill_9_is_bit_identical_on_a_fragmenting_scene(tmp_path):
+    scene = tmp_path / "frag.toml"
+    scene.write_text(open(FRAGMENTING).read().replace("steps = 4000", "steps = 12000"))
+    full, killed = tmp_path / "full", tmp_path / "killed"
+    assert fdem("run", scene, "--out", full).returncode == 0
+    hist = open(full / "history.csv").read().splitlines()
+    at_ck = dict(zip(hist[0].split(","), hist[1 + 2100 // 100].split(",")))
+    assert at_ck["step"] == "2100" and int(at_ck["broken_joints"]) > 100 and int(at_ck["contact_pairs"]) > 100
+    kill_9_after_checkpoint(scene, killed, 2100)
     r = fdem("resume", killed)
     assert r.returncode == 0, r.stdout + r.stderr
-    s = json.loads((killed / "summary.json").read_text())
-    assert s["status"] == "completed" and s["steps"] == 4000 and s["resumed_from"]["step"] == 2500
     same_run(full, killed)
 
 
