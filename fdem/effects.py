@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from . import schedule
 from .errors import NumericalError, SceneError
 from .kernels import elastic, fluid, integrate, joints, network
 from .model import boundary_faces, boundary_nodes, csr_from_pairs
@@ -238,33 +239,49 @@ class Loads(Effect):
         m = sim.model
         self.traction = np.zeros((m.n_nodes, 2))
         faces, p, rate = [], [], []
+        self.traction_schedules = []      # (node weight (nn,) m, Schedule of [tx, ty] Pa): scheduled tractions
+        self.pressure_schedules = []      # (faces slice, Schedule of [p] Pa): scheduled pressures
+        n_faces = 0
         for bc in sim.scene["mechanical_bc"]:
             edges = sim.edges_named(bc["boundary"])
             if bc["type"] == "traction":
                 f = boundary_faces(m, edges)
                 L = np.linalg.norm(m.node_x0[f[:, 1]] - m.node_x0[f[:, 0]], axis=1)
+                if bc.get("schedule"):
+                    w = np.zeros(m.n_nodes)
+                    np.add.at(w, f[:, 0], 0.5 * L)
+                    np.add.at(w, f[:, 1], 0.5 * L)
+                    self.traction_schedules.append((w, schedule.of_bc(bc, 2)))
+                    continue
                 for col in range(2):
                     np.add.at(self.traction[:, col], f[:, 0], 0.5 * L * bc["value"][col])
                     np.add.at(self.traction[:, col], f[:, 1], 0.5 * L * bc["value"][col])
             elif bc["type"] == "pressure":
                 f = boundary_faces(m, edges)
                 faces.append(f)
-                p.append(np.full(len(f), bc["value"][0]))
-                rate.append(np.full(len(f), bc.get("rate", 0.0)))
+                if bc.get("schedule"):
+                    self.pressure_schedules.append((slice(n_faces, n_faces + len(f)), schedule.of_bc(bc, 1)))
+                p.append(np.full(len(f), 0.0 if bc.get("schedule") else bc["value"][0]))
+                rate.append(np.full(len(f), bc.get("pressure_rate") or 0.0))
+                n_faces += len(f)
         self.face_nodes = np.vstack(faces) if faces else np.zeros((0, 2), dtype=np.int64)
         self.face_pressure0 = np.concatenate(p) if p else np.zeros(0)
-        self.face_rate = np.concatenate(rate) if rate else np.zeros(0)
+        self.face_rate = np.concatenate(rate) if rate else np.zeros(0)      # Pa/s
         self.face_pressure = self.face_pressure0.copy()
         self.ramped = bool(np.any(self.face_rate != 0))
         self.has_traction = bool(self.traction.any())
-        self.writes_fext = self.has_traction or len(self.face_nodes) > 0
+        self.writes_fext = self.has_traction or len(self.face_nodes) > 0 or bool(self.traction_schedules)
 
     def solid_forces(self, sim):
         if self.has_traction:
             sim.node_fext += self.traction
+        for w, sch in self.traction_schedules:
+            sim.node_fext += w[:, None] * sch.at(sim.time)[None, :]
         if self.ramped:
-            # the same convention as the hydraulic ramp: the value at step n is value + rate n
-            self.face_pressure[:] = self.face_pressure0 + self.face_rate * sim.step_count
+            # the same convention as the hydraulic ramp: the value at the start of the step, value + rate t
+            self.face_pressure[:] = self.face_pressure0 + self.face_rate * sim.time
+        for sl, sch in self.pressure_schedules:
+            self.face_pressure[sl] = sch.at(sim.time)[0]
         if len(self.face_nodes):
             integrate.face_pressure_forces(sim.node_x, self.face_nodes, self.face_pressure, self.face_pressure, sim.node_fext)
 
@@ -333,16 +350,18 @@ class FluidFlow(Effect):
         self.bc_kind = np.zeros(nf, dtype=np.int64)
         self.bc_p = np.zeros(nf)
         self.bc = []
+        self.bc_schedules = []      # the Schedule of each boundary condition with a schedule, else None
         for bc in sim.scene["hydraulic_bc"]:
             nodes = vmap[np.unique(sim.edges_named(bc["boundary"]))]
             self.bc.append((bc, nodes))
+            self.bc_schedules.append(schedule.of_bc(bc, 1) if bc.get("schedule") else None)
             self.in_network[nodes] = True
         self.injected = 0.0
         self.boundary_in = 0.0
         self.boundary_out = 0.0
         self.mass0 = 0.0
         self.subcycles_used = 1
-        self.apply_boundaries(sim, 0)
+        self.apply_boundaries(sim, 0.0)
         if self.fixed_aperture:
             self.crack_aperture[:] = self.a0
         network.grow_network(np.flatnonzero(self.crack_active), self.crack_f0, self.crack_f1, self.crack_active,
@@ -362,14 +381,18 @@ class FluidFlow(Effect):
         self.fill_boundary_nodes()
 
     # -- boundaries ---------------------------------------------------------------------------------------
-    def apply_boundaries(self, sim, step):
+    def apply_boundaries(self, sim, t, dt=None):
+        """Boundary pressures at time t (s, the start of the step) and injection rates averaged over [t, t + dt], so
+        that the volume injected in a step is the schedule's integral over it."""
         self.inject[:] = 0.0
-        for bc, nodes in self.bc:
+        for (bc, nodes), sch in zip(self.bc, self.bc_schedules):
             kind = bc["type"]
-            if kind == "pressure":
+            if sch is not None and kind in ("pressure", "ramp"):
+                self.bc_kind[nodes], self.bc_p[nodes] = 1, float(sch.at(t)[0])
+            elif kind == "pressure":
                 self.bc_kind[nodes], self.bc_p[nodes] = 1, bc["value"]
             elif kind == "ramp":
-                self.bc_kind[nodes], self.bc_p[nodes] = 1, bc["value"] + bc["rate"] * step
+                self.bc_kind[nodes], self.bc_p[nodes] = 1, bc["value"] + (bc.get("pressure_rate") or 0.0) * t
             elif kind == "hydrostatic":
                 p = self.rho_g * (bc["level"] - self.y[nodes])
                 wet = p > 0
@@ -380,7 +403,8 @@ class FluidFlow(Effect):
             elif kind == "injection":
                 live = nodes[self.in_network[nodes]]
                 if len(live):
-                    self.inject[live] += bc["rate"] / len(live)
+                    q = bc["rate"] if sch is None else float((sch.at(t) if dt is None else sch.mean(t, t + dt))[0])
+                    self.inject[live] += q / len(live)
 
     def fill_boundary_nodes(self):
         held = (self.bc_kind == 1) & self.in_network
@@ -477,7 +501,7 @@ class FluidFlow(Effect):
         self.subcycles_used = max(self.subcycles_used, nsub)
         h = dt / nsub
         # boundaries change between solid steps only (ramps count steps; injection follows the network)
-        self.apply_boundaries(sim, sim.step_count)
+        self.apply_boundaries(sim, sim.time, dt)
         if not fresh:
             self.refresh(sim)
         added, removed = fluid.advance_network(
@@ -495,7 +519,7 @@ class FluidFlow(Effect):
         update then applies the flows, so mass is conserved as in the explicit scheme."""
         import scipy.sparse as sp
         from scipy.sparse.linalg import spsolve
-        self.apply_boundaries(sim, sim.step_count)
+        self.apply_boundaries(sim, sim.time, dt)
         if not fresh:
             self.refresh(sim)
         if len(self.crack_w) != len(self.crack_q):

@@ -132,7 +132,12 @@ SECTIONS = {
                            "stop early when |inflow - outflow| / inflow falls below this (0 = never)"),
     },
     "output": {
-        "interval": ("int", 100, (_pos, "a positive integer"), "steps", "steps between VTU frames and history rows"),
+        "interval": ("int", None, (_nonneg, "an integer >= 0"), "steps",
+                     "steps between VTU frames and history rows (0 = none by steps; default 100, or 0 when "
+                     "time_interval or times is given)"),
+        "time_interval": ("float", 0.0, (_nonneg, "a number >= 0"), "s",
+                          "simulated time between frames and history rows (the first step at or past each multiple); 0 = none"),
+        "times": ("floats_or_empty", [], None, "s", "simulated times at which to write a frame and a history row (the first step at or past each)"),
         "fields": ("strs", ["displacement", "velocity", "stress", "damage", "aperture", "pressure", "saturation"], None, "-",
                    "fields written to the VTU files"),
         "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node"),
@@ -156,7 +161,12 @@ LIST_SECTIONS = {
         "type": ("str", REQUIRED, (lambda v: v in ("fixed", "velocity", "traction", "pressure"), "'fixed', 'velocity', 'traction' or 'pressure'"), "-", "kind of condition"),
         "value": ("floats", [0.0, 0.0], None, "m/s, Pa", "velocity [vx, vy], traction [tx, ty], or pressure [p] (compression positive, along -n)"),
         "components": ("strs", ["x", "y"], None, "-", "which components a 'fixed' or 'velocity' condition holds"),
-        "rate": ("float", 0.0, None, "Pa/step", "for 'pressure': increase per step, p = value + rate x step (a ramp, as the hydraulic 'ramp')"),
+        "pressure_rate": ("float", None, None, "Pa/s", "for 'pressure': p = value + pressure_rate x t, t in s of simulated time (a ramp; default 0)"),
+        "schedule": ("rows", [], None, "s, then the value's units",
+                     "a table of rows [t, value...] ([t, p] for 'pressure', [t, vx, vy] for 'velocity', [t, tx, ty] for "
+                     "'traction'), linear between rows, the first value before the first row and the last after the last; "
+                     "two rows at one time make a jump; replaces value (docs/scene-format.md, Schedules)"),
+        "rate": ("float", None, None, "-", "no longer accepted: it was per step; write pressure_rate in Pa/s"),
     },
     "initial_velocity": {
         "material": ("str", REQUIRED, None, "-", "the material whose triangles start moving"),
@@ -167,7 +177,12 @@ LIST_SECTIONS = {
         "type": ("str", REQUIRED, (lambda v: v in ("pressure", "ramp", "hydrostatic", "injection", "seepage"),
                                    "'pressure', 'ramp', 'hydrostatic', 'injection' or 'seepage'"), "-", "kind of condition"),
         "value": ("float", 0.0, None, "Pa", "pressure (pressure), start pressure (ramp)"),
-        "rate": ("float", 0.0, None, "Pa/step (ramp), m^2/s (injection)", "ramp rate per step, or total injection rate Q0"),
+        "rate": ("float", None, None, "m^2/s", "for 'injection': the total injection rate Q0 (per m of thickness; default 0)"),
+        "pressure_rate": ("float", None, None, "Pa/s", "for 'ramp': p = value + pressure_rate x t, t in s of simulated time (default 0)"),
+        "schedule": ("rows", [], None, "s, then Pa or m^2/s",
+                     "a table of rows [t, p] ('pressure', 'ramp') or [t, Q] ('injection'), linear between rows, the first "
+                     "value before the first row and the last after the last; two rows at one time make a jump, so "
+                     "[[0, Q], [t1, Q], [t1, 0]] shuts in at t1; replaces value, rate and pressure_rate"),
         "level": ("float", 0.0, None, "m", "water level for 'hydrostatic': p = rho_w g (level - y) below it, a seepage face above"),
     },
 }
@@ -239,6 +254,8 @@ def _check_type(file, key, v, typ):
         "strs": isinstance(v, list) and all(isinstance(x, str) for x in v),
         "strs_or_str": isinstance(v, str) or (isinstance(v, list) and all(isinstance(x, str) for x in v)),
         "number_or_auto": v == "auto" or (_is_num(v) and v > 0),
+        "rows": isinstance(v, list) and all(isinstance(r, list) and len(r) >= 2 and all(_is_num(x) for x in r) for r in v),
+        "floats_or_empty": isinstance(v, list) and all(_is_num(x) for x in v),
         "tables": isinstance(v, list) and all(isinstance(x, dict) for x in v),
     }[typ]
     if not ok:
@@ -247,9 +264,12 @@ def _check_type(file, key, v, typ):
             "point": "a pair of numbers [x, y]", "points": "a list of at least 3 points [[x, y], ...]",
             "floats": "a list of numbers", "strs": "a list of strings", "strs_or_str": "a string or a list of strings",
             "number_or_auto": "a positive number or \"auto\"", "tables": "an array of tables",
+            "rows": "a list of rows [t, value...] of numbers", "floats_or_empty": "a list of numbers",
         }[typ]
         raise SceneError(file, key, v, expected)
-    return float(v) if typ == "float" else ([float(x) for x in v] if typ in ("point", "floats") else v)
+    if typ == "rows":
+        return [[float(x) for x in r] for r in v]
+    return float(v) if typ == "float" else ([float(x) for x in v] if typ in ("point", "floats", "floats_or_empty") else v)
 
 
 def _resolve_table(file, prefix, given, spec):
@@ -448,6 +468,15 @@ def _check_semantics(file, raw, data):
     if t["steps"] is not None and t["end_time"] is not None:
         raise SceneError(file, "time.end_time", t["end_time"], "only one of time.steps and time.end_time")
 
+    _check_rates_and_schedules(file, raw, data)
+    out = data["output"]
+    if out["interval"] is None:
+        out["interval"] = 0 if (out["time_interval"] > 0 or out["times"]) else 100
+    if out["interval"] == 0 and not (out["time_interval"] > 0 or out["times"]):
+        raise SceneError(file, "output.interval", 0, "a positive number of steps, unless output.time_interval or output.times is given")
+    if any(b < a for a, b in zip(out["times"], out["times"][1:])) or any(x < 0 for x in out["times"]):
+        raise SceneError(file, "output.times", out["times"], "times >= 0 in increasing order")
+
     names = {b["name"] for b in data["boundaries"]} | _geometry_boundary_names(data)
     for sec in ("mechanical_bc", "hydraulic_bc"):
         for i, bc in enumerate(data[sec]):
@@ -455,7 +484,7 @@ def _check_semantics(file, raw, data):
                 raise SceneError(file, f"{sec}[{i}].boundary", bc["boundary"], f"a known boundary name (have {sorted(names)})")
             if sec == "mechanical_bc":
                 need = {"fixed": None, "velocity": 2, "traction": 2, "pressure": 1}[bc["type"]]
-                if need and len(bc["value"]) != need:
+                if need and not bc["schedule"] and len(bc["value"]) != need:
                     raise SceneError(file, f"{sec}[{i}].value", bc["value"], f"{need} number(s) for type '{bc['type']}'")
                 for c in bc["components"]:
                     if c not in ("x", "y"):
@@ -599,6 +628,60 @@ def _touch(a, b, c, d):
         return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1]) and \
             (q[0] - p[0]) * (r[1] - p[1]) == (q[1] - p[1]) * (r[0] - p[0])
     return on(a, b, c) or on(a, b, d) or on(c, d, a) or on(c, d, b)
+
+
+SCHEDULE_WIDTH = {("mechanical_bc", "pressure"): 2, ("mechanical_bc", "velocity"): 3, ("mechanical_bc", "traction"): 3,
+                  ("hydraulic_bc", "pressure"): 2, ("hydraulic_bc", "ramp"): 2, ("hydraulic_bc", "injection"): 2}
+
+
+def _check_rates_and_schedules(file, raw, data):
+    """Rates are per second of simulated time; the per-step `rate` of a pressure ramp is refused with what to write."""
+    dt = data["time"]["dt"]
+    for sec in ("mechanical_bc", "hydraulic_bc"):
+        for i, (bc, given) in enumerate(zip(data[sec], raw.get(sec, []))):
+            key = f"{sec}[{i}]"
+            per_step = (sec == "mechanical_bc" and "rate" in given) or (sec == "hydraulic_bc" and "rate" in given
+                                                                           and bc["type"] != "injection")
+            if per_step:
+                r = given["rate"]
+                eq = (f"{r} Pa per step at dt = {dt:g} s is pressure_rate = {r / dt:.6g} Pa/s" if dt != "auto" and _is_num(r)
+                      else "pressure_rate = the old rate / the dt your runs used")
+                raise SceneError(file, f"{key}.rate", r, message=f"{file}: key '{key}.rate' = {r!r}: a per-step rate is no "
+                                 f"longer accepted (refining the mesh changed dt and so the loading rate); rates are per "
+                                 f"second of simulated time: write pressure_rate in Pa/s ({eq})"
+                                 + ("; 'rate' is the injection rate of type 'injection'" if sec == "hydraulic_bc" else ""))
+            if "pressure_rate" in given and bc["type"] not in ("pressure", "ramp"):
+                raise SceneError(file, f"{key}.pressure_rate", given["pressure_rate"], "no pressure_rate except for type "
+                                 "'pressure' (mechanical) or 'ramp' (hydraulic)")
+            if sec == "hydraulic_bc" and bc["type"] == "pressure" and "pressure_rate" in given:
+                raise SceneError(file, f"{key}.pressure_rate", given["pressure_rate"], "type 'ramp' for a hydraulic pressure ramp")
+            # resolved: the rate keys a type uses get their default 0, the others stay out of the resolved scene
+            if sec == "hydraulic_bc":
+                bc["rate"] = (bc["rate"] or 0.0) if bc["type"] == "injection" and not bc["schedule"] else None
+            if bc["type"] in ("pressure", "ramp") and not (sec == "hydraulic_bc" and bc["type"] == "pressure") and not bc["schedule"]:
+                bc["pressure_rate"] = bc["pressure_rate"] or 0.0
+            else:
+                bc["pressure_rate"] = None
+            rows = bc["schedule"]
+            if not rows:
+                continue
+            width = SCHEDULE_WIDTH.get((sec, bc["type"]))
+            if width is None:
+                raise SceneError(file, f"{key}.schedule", "<rows>", f"no schedule for type '{bc['type']}' (schedules are "
+                                 f"for {sorted({t for s_, t in SCHEDULE_WIDTH if s_ == sec})})")
+            for j, r in enumerate(rows):
+                if len(r) != width:
+                    raise SceneError(file, f"{key}.schedule[{j}]", r, f"{width} numbers [t, value{'s' if width > 2 else ''}] "
+                                     f"for type '{bc['type']}'")
+                if r[0] < 0 or (j and r[0] < rows[j - 1][0]):
+                    raise SceneError(file, f"{key}.schedule[{j}]", r, "times >= 0 in non-decreasing order")
+                if j > 1 and r[0] == rows[j - 1][0] == rows[j - 2][0]:
+                    raise SceneError(file, f"{key}.schedule[{j}]", r, "at most two rows at one time (a jump)")
+            for k in ("value", "rate", "pressure_rate"):
+                if k in given:
+                    raise SceneError(file, f"{key}.{k}", given[k], "no value, rate or pressure_rate with a schedule "
+                                     "(the schedule gives the values)")
+            bc["value"] = None
 
 
 def _geometry_boundary_names(data):

@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from . import effects as fx
-from . import fracture
+from . import fracture, schedule
 from .errors import NumericalError, SceneError
 from .kernels import integrate
 from .mesh import build_mesh
@@ -55,13 +55,16 @@ class Simulation:
             for iv in scene["initial_velocity"]:
                 tris = np.flatnonzero(m.tri_material == self.mesh.material_names.index(iv["material"]))
                 self.node_v[m.tri_nodes[tris].ravel()] = iv["value"]
+            self.velocity_schedules = []    # (nodes, components, Schedule of [vx, vy] m/s) of scheduled velocities
             for bc in scene["mechanical_bc"]:
                 if bc["type"] in ("fixed", "velocity"):
                     nodes = boundary_nodes(m, self.edges_named(bc["boundary"]))
-                    for c in bc["components"]:
-                        d = 0 if c == "x" else 1
+                    comps = [0 if c == "x" else 1 for c in bc["components"]]
+                    for d in comps:
                         self.node_fixed[nodes, d] = True
-                        self.node_vfix[nodes, d] = 0.0 if bc["type"] == "fixed" else bc["value"][d]
+                        self.node_vfix[nodes, d] = 0.0 if bc["type"] == "fixed" or bc.get("schedule") else bc["value"][d]
+                    if bc["type"] == "velocity" and bc.get("schedule"):
+                        self.velocity_schedules.append((nodes, comps, schedule.of_bc(bc, 2)))
         order = ["elasticity", "damping", "cohesion", "gravity", "loads", "fluid_flow", "coupling", "contact"]
         for name in order:
             if name in self.enabled:
@@ -239,6 +242,10 @@ class Simulation:
                 self._effects["contact"].solid_forces(self)
                 if clock:
                     t0 = self._clock("contact", t0)
+            for nodes, comps, sch in self.velocity_schedules:
+                v = sch.mean(self.time, self.time + dt)     # the step's displacement is the schedule's integral
+                for d in comps:
+                    self.node_vfix[nodes, d] = v[d]
             joint_force = self._effects["cohesion"].node_force if "cohesion" in self._effects else self._no_joint_force
             work, damped, speed2 = integrate.central_difference(self.node_x, self.node_v, self.node_f, joint_force,
                                                                 self.node_fext, self.model.node_mass, self.node_fixed,
@@ -349,7 +356,7 @@ class Simulation:
                 if bar is not None:
                     bar.update(1)
                 last = i == n - 1
-                if self.step_count % interval == 0 or last:
+                if (interval and self.step_count % interval == 0) or last or self._output_time_reached():
                     row = self.monitors()
                     if writer:
                         writer.history(row)
@@ -377,6 +384,16 @@ class Simulation:
             if bar is not None:
                 bar.close()
         return self
+
+    def _output_time_reached(self):
+        """Whether this step is the first at or past a multiple of output.time_interval or one of output.times."""
+        out = self.scene["output"]
+        t1, t0 = self.time, self.time - self.dt
+        eps = 1e-9 * self.dt
+        T = out["time_interval"]
+        if T > 0 and math.floor((t1 + eps) / T) > math.floor((t0 + eps) / T):
+            return True
+        return any(t0 + eps < x <= t1 + eps for x in out["times"])
 
     def _check_finite(self, row):
         """Stop on any non-finite monitor value: no run ends 'completed' with inf or nan in its history."""

@@ -55,7 +55,7 @@ def kirchhoff_solve(n, f0, f1, k, grav, fixed, p_fixed):
 def solve_steady(sim, max_iter=1000):
     """Steady state of the rigid network of sim's fluid effect; fills p, s, m and returns a result dict."""
     fl = sim.effect("fluid_flow")
-    fl.apply_boundaries(sim, 0)
+    fl.apply_boundaries(sim, 0.0)
     fl.refresh(sim)
     n = len(fl.p)
     on = fl.crack_in_network

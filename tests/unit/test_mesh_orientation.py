@@ -188,9 +188,9 @@ def test_example4_ramp_changes_rate_without_a_jump():
     import fdem
     from verification.cases import _example4 as ex
     sim = fdem.Simulation(ex.scene_for(0, 0.008, 5e7))
-    ex.set_ramp(sim, 0.0, 5.0)
+    ex.set_ramp(sim, 0.0, 5.0 / sim.dt)
     sim.run(steps=30)
-    ex.set_ramp(sim, 150.0, 0.5)
+    ex.set_ramp(sim, 150.0, 0.5 / sim.dt)
     sim.run(steps=10)
     loads, fluid = sim.effect("loads"), sim.effect("fluid_flow")
     assert np.allclose(loads.face_pressure, 150.0 + 0.5 * 9, rtol=1e-12)       # the forces of step 40 used step 39

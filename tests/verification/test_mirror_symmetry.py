@@ -34,8 +34,9 @@ def _mirrored(mesh):
 
 def _run(sim):
     for bc, _ in sim.effect("fluid_flow").bc:
-        bc["rate"] = PER_STEP
-    sim.effect("loads").face_rate[:] = PER_STEP
+        bc["pressure_rate"] = PER_STEP / sim.dt
+    sim.effect("loads").face_rate[:] = PER_STEP / sim.dt
+    sim.effect("loads").ramped = True
     sim.run(steps=STEPS)
     return sim
 

@@ -231,15 +231,16 @@ def path_midpoints(sim):
     return 0.5 * (sim.mesh.points[ev[:, 0]] + sim.mesh.points[ev[:, 1]]), int(detached.sum())
 
 
-def set_ramp(sim, p_start, per_step):
-    """From the simulation's current step on, the borehole wall's pressure and the network's boundary pressure at
-    p_start + per_step x (steps from now), Pa (both are value + rate x step in the effects)."""
-    base = p_start - per_step * sim.step_count
+def set_ramp(sim, p_start, rate):
+    """From the simulation's current time on, the borehole wall's pressure and the network's boundary pressure at
+    p_start + rate x (t - now): Pa and Pa/s (both are value + pressure_rate x t in the effects)."""
+    base = p_start - rate * sim.time
     for bc, _ in sim.effect("fluid_flow").bc:
-        bc["value"], bc["rate"] = base, per_step
+        bc["value"], bc["pressure_rate"] = base, rate
     loads = sim.effect("loads")
     loads.face_pressure0[:] = base
-    loads.face_rate[:] = per_step
+    loads.face_rate[:] = rate
+    loads.ramped = True
 
 
 def run(task):
@@ -253,16 +254,15 @@ def run(task):
     coh = sim.effect("cohesion")
     p_start = 0.0
     if task.get("preramp_Pa"):
-        fast = PAPER_RATE * sim.dt
-        set_ramp(sim, 0.0, fast)
-        sim.run(steps=int(math.ceil(task["preramp_Pa"] / fast)))
-        p_start = fast * sim.step_count
+        set_ramp(sim, 0.0, PAPER_RATE)
+        sim.run(steps=int(math.ceil(task["preramp_Pa"] / (PAPER_RATE * sim.dt))))
+        p_start = PAPER_RATE * sim.time
         if (coh.broken & ~sim.model.joint_preset).any():
             raise RuntimeError(f"example 4: a joint broke during the fast ramp to {p_start:.4g} Pa: preramp_Pa is "
                                "not below initiation")
     per_step = rate * sim.dt
-    n0 = sim.step_count
-    set_ramp(sim, p_start, per_step)
+    n0, t0 = sim.step_count, sim.time
+    set_ramp(sim, p_start, rate)
     broke_at = np.full(len(coh.broken), np.nan)             # s, the end of the tenth of a chunk in which each joint broke
     p_init = p_break = None
     max_steps = n0 + int(math.ceil((0.8e6 - p_start) / per_step))          # give up at 0.8 MPa
@@ -271,7 +271,7 @@ def run(task):
         for part in np.diff(np.linspace(0, chunk, 11).astype(int)):     # break times to a tenth of a chunk
             sim.run(steps=int(part))
             broke_at[coh.broken & np.isnan(broke_at)] = sim.step_count * sim.dt
-        p = p_start + per_step * (sim.step_count - n0)
+        p = p_start + rate * (sim.time - t0)
         if p_init is None and (coh.broken & ~sim.model.joint_preset).any():
             p_init = p
         if p_init is not None and pieces(sim) >= 2:

@@ -95,12 +95,12 @@ def reference_K_over_p(n=160):
     return notched_borehole(radius=R, crack_length=L, angle_deg=0.0, E=E, nu=NU, width=W, h_tip=L / n)
 
 
-def scene(h, rate_per_step=None, path_line=False, pf_ratio=10.0):
+def scene(h, pressure_rate=None, path_line=False, pf_ratio=10.0):
     """The scene at crack mesh size h (m); path_line: strips of width h along the crack line from each tip to
     0.8 of the way to the edge, so that a row of mesh edges lies on the path; pf_ratio: pf / E (and pn / E)."""
     from fdem.scene import parse_scene
     c = W / 2
-    bc = [{"boundary": name, "type": "pressure", "value": [0.0], "rate": rate_per_step or 0.0}
+    bc = [{"boundary": name, "type": "pressure", "value": [0.0], "pressure_rate": pressure_rate or 0.0}
           for name in ("borehole", "crack_a", "crack_b")]
     rects = [{"name": "specimen", "corner": [0.0, 0.0], "size": [W, W], "material": "plaster"}]
     if path_line:
@@ -146,8 +146,8 @@ def run(task):
     probe = fdem.Simulation(scene(task["h"], **opts))
     transit = W / float(probe.effect("elasticity").p_wave.max())
     steps = int(math.ceil(TRANSITS * transit / probe.dt))
-    rate = 2 * p_lefm / steps
-    sim = fdem.Simulation(scene(task["h"], rate, **opts))
+    rate = 2 * p_lefm / steps           # Pa per step, at the probe's dt (the same scene's dt)
+    sim = fdem.Simulation(scene(task["h"], rate / probe.dt, **opts))
     coh = sim.effect("cohesion")
     p_init = None
     while sim.step_count < steps:
