@@ -203,7 +203,11 @@ def cmd_bench(args):
 
 
 def build_parser():
+    from . import __version__
     p = argparse.ArgumentParser(prog="fdem", description="FDEM hydraulic-fracturing simulator (after Yan et al. 2016)")
+    p.add_argument("--version", action="version", version=f"fdem {__version__}")
+    p.add_argument("--threads", type=int, default=None,
+                   help="threads of the Numba kernels (default: NUMBA_NUM_THREADS, or every core)")
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a scene file")
     r.add_argument("scene")
@@ -249,6 +253,12 @@ def main(argv=None):
     from .errors import SceneError
     from .runfolder import RunFolderError, file_error
     try:
+        if args.threads is not None:
+            import numba
+            if not 1 <= args.threads <= numba.config.NUMBA_NUM_THREADS:
+                raise SceneError("<command line>", "--threads", args.threads,
+                                 f"a number of threads in [1, {numba.config.NUMBA_NUM_THREADS}]")
+            numba.set_num_threads(args.threads)
         return args.func(args)
     except SceneError as e:
         print(f"fdem: error: {e}", file=sys.stderr)

@@ -95,3 +95,18 @@ def test_the_likely_cause_is_one_the_numbers_support(tmp_path):
     with pytest.raises(NumericalError) as e:
         sim.run(steps=2000)
     assert "above the stable step" in e.value.cause
+
+
+def test_version_python_m_and_threads(tmp_path):
+    from fdem import __version__
+    r = subprocess.run([sys.executable, "-m", "fdem", "--version"], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0 and r.stdout.strip() == f"fdem {__version__}"
+    r = subprocess.run([sys.executable, "-m", "fdem", "--threads", "0", "info", FRAGMENTING], capture_output=True,
+                       text=True, cwd=ROOT)
+    assert r.returncode == 2 and "--threads" in r.stderr
+    out = tmp_path / "one"
+    r = subprocess.run([sys.executable, "-m", "fdem", "--threads", "1", "run", FRAGMENTING, "--out", str(out), "--steps",
+                        "20"], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    import json
+    assert json.loads((out / "summary.json").read_text())["threads"] == 1

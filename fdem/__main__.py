@@ -1,0 +1,6 @@
+"""`python -m fdem ...` is the `fdem` command."""
+import sys
+
+from .cli import main
+
+sys.exit(main())
