@@ -13,6 +13,7 @@ check_environment(verbose=False)
 from .errors import SceneError, NumericalError  # noqa: E402
 from .scene import load_scene, parse_scene  # noqa: E402
 from .simulation import Simulation  # noqa: E402
+from .results import load_run  # noqa: E402
 
 __version__ = "0.1.0"
-__all__ = ["load_scene", "parse_scene", "Simulation", "SceneError", "NumericalError"]
+__all__ = ["load_scene", "parse_scene", "Simulation", "load_run", "SceneError", "NumericalError"]

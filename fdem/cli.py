@@ -92,7 +92,7 @@ def _run(scene, args):
         if meta:
             writer.resumed_from = {"step": meta["step"], "time": meta["time"], "commit": meta["commit"]}
         print(f"fdem: {scene['scene']['name']}: {sim.model.n_triangles} triangles, {sim.model.n_joints} joints, "
-              f"effects {', '.join(sim._effects)}; dt = {sim.dt:.3e} s ({sim.dt_reason})"
+              f"effects {', '.join(sim.effect_names)}; dt = {sim.dt:.3e} s ({sim.dt_reason})"
               + (f"; from step {sim.step_count} to {target}" if meta else ""), flush=True)
         sim.run(steps=max(target - sim.step_count, 0), writer=writer, progress=_progress_wanted())
         summary = writer.finish(sim, "completed", sim.stop_reason or "completed")
@@ -155,7 +155,7 @@ def scene_info(path, max_memory=None):
     est = dict(est, wall_time_s=sim.elements() * sim.n_steps * NS_PER_ELEMENT_STEP * 1e-9,
                ns_per_element_step_assumed=NS_PER_ELEMENT_STEP)
     return {"estimate": est, "scene": os.path.abspath(path), "name": scene["scene"]["name"], "counts": sim.counts(),
-            "effects": list(sim._effects), "effects_inferred": scene.effects_inferred,
+            "effects": sim.effect_names, "effects_inferred": scene.effects_inferred,
             "dt_stable": sim.dt_stable, "dt_limited_by": sim.dt_reason, "dt": sim.dt, "steps": sim.n_steps,
             "dt_estimates": {k: {"dt": v[0], "reason": v[1]} for k, v in sim.dt_candidates.items()}}
 

@@ -238,7 +238,7 @@ def run_summary(sim, status, reason):
     steps = sim.step_count
     timed = max(steps - 1, 0)
     elements = sim.elements()
-    s.update(scene=os.path.abspath(sim.scene.path), effects=list(sim._effects), counts=sim.counts(), steps=steps,
+    s.update(scene=os.path.abspath(sim.scene.path), effects=sim.effect_names, counts=sim.counts(), steps=steps,
              time=sim.time, dt=sim.dt, dt_stable=sim.dt_stable, dt_limited_by=sim.dt_reason,
              dt_candidates={k: v[0] for k, v in sim.dt_candidates.items()}, threads=get_num_threads(),
              setup_s=sim.setup_s, first_step_s=sim.first_step_s, stepping_wall_s=sim.stepping_s,

@@ -225,6 +225,17 @@ class Scene:
     data: dict
     effects: list = field(default_factory=list)
     effects_inferred: bool = True
+    raw: dict = None          # the scene as written (before defaults), from which with_changes() re-validates
+
+    def with_changes(self, changes: dict) -> "Scene":
+        """A new Scene with `changes` applied to the scene as written and validated again, as a file would be:
+        keys are dotted paths, list items by index, e.g. {"fluid.viscosity": 1e-3, "materials.rock.GI": 20.0,
+        "hydraulic_bc[0].rate": 2e-3}; a value of None removes the key (its default applies). Derived defaults
+        follow (pn = 10 E when E changes and pn was not written). Raises SceneError naming the key."""
+        raw = copy.deepcopy(self.raw if self.raw is not None else self.data)
+        for path, value in changes.items():
+            _set_path(raw, path, value, self.path)
+        return parse_scene(raw, self.path)
 
     @property
     def base_dir(self):
@@ -325,6 +336,37 @@ def load_scene(path) -> Scene:
     return parse_scene(raw, path)
 
 
+def _set_path(raw, path, value, file):
+    """Set raw[a][b][i]... = value for the dotted path 'a.b[i]...', making tables on the way; None deletes."""
+    import re
+    parts = []
+    for name in path.split("."):
+        m = re.fullmatch(r"([^\[\]]+)((?:\[\d+\])*)", name)
+        if not m:
+            raise SceneError(file, path, value, "a dotted key path such as fluid.viscosity or hydraulic_bc[0].rate")
+        parts.append(m.group(1))
+        parts += [int(i) for i in re.findall(r"\[(\d+)\]", m.group(2))]
+    d = raw
+    for k, nxt in zip(parts[:-1], parts[1:]):
+        if isinstance(k, int):
+            if not isinstance(d, list) or k >= len(d):
+                raise SceneError(file, path, value, f"an existing list item (index {k})")
+            d = d[k]
+        else:
+            if not isinstance(d, dict):
+                raise SceneError(file, path, value, f"a table at '{k}'")
+            d = d.setdefault(k, [] if isinstance(nxt, int) else {})
+    last = parts[-1]
+    if isinstance(last, int):
+        if not isinstance(d, list) or last >= len(d):
+            raise SceneError(file, path, value, f"an existing list item (index {last})")
+        d[last] = value
+    elif value is None:
+        d.pop(last, None)
+    else:
+        d[last] = value
+
+
 def _check_count(file, key, items):
     if isinstance(items, list) and key in MAX_ITEMS and len(items) > MAX_ITEMS[key]:
         raise SceneError(file, key, f"<{len(items)} entries>", f"at most {MAX_ITEMS[key]} entries (a scene file is for "
@@ -392,7 +434,7 @@ def parse_scene(raw: dict, path="<scene>") -> Scene:
     _check_semantics(file, raw, data)
     effects, inferred = _effects(file, raw, data)
     data["effects"] = effects
-    return Scene(path=path, data=data, effects=effects, effects_inferred=inferred)
+    return Scene(path=path, data=data, effects=effects, effects_inferred=inferred, raw=copy.deepcopy(raw))
 
 
 def _check_semantics(file, raw, data):

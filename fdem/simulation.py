@@ -29,6 +29,9 @@ class Simulation:
     edge sets must carry the boundary and crack names the scene refers to."""
 
     def __init__(self, scene: Scene, check_dt=None, mesh=None):
+        if isinstance(scene, dict):          # a scene built in Python: validated as a file would be
+            from .scene import parse_scene
+            scene = parse_scene(scene, "<python>")
         self.scene = scene
         t0 = time.perf_counter()
         self.mesh = build_mesh(scene) if mesh is None else mesh
@@ -120,6 +123,11 @@ class Simulation:
     @property
     def effects(self):
         return list(self._effects.values())
+
+    @property
+    def effect_names(self):
+        """The effects this simulation runs, in the order of a step."""
+        return list(self._effects)
 
     def edges_named(self, name):
         mesh = self.mesh
