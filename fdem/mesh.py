@@ -157,6 +157,36 @@ def _structured(scene, mats):
 # gmsh's 2D algorithm numbers; frontal-delaunay gives the best shapes but rows of edges along a few directions
 MESH_ALGORITHMS = {"frontal-delaunay": 6, "delaunay": 5, "meshadapt": 1}
 
+class _meshing_notices:
+    """While gmsh meshes, a line every MESHING_NOTICE_S seconds on stderr, so a long mesh never runs silent."""
+
+    def __init__(self, path):
+        import threading
+        self.path, self.stop, self.t0 = path, threading.Event(), None
+        self.thread = threading.Thread(target=self._watch, daemon=True)
+
+    def _watch(self):
+        import sys
+        import time
+        while not self.stop.wait(MESHING_NOTICE_S):
+            print(f"fdem: {os.path.basename(self.path)}: gmsh still meshing after {time.perf_counter() - self.t0:.0f} s "
+                  f"(fdem info SCENE gives the size estimate; Ctrl-C stops it)", file=sys.stderr, flush=True)
+
+    def __enter__(self):
+        import time
+        self.t0 = time.perf_counter()
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        self.thread.join()
+        return False
+
+
+MESHING_NOTICE_S = 30.0
+
+
 def _gmsh(scene, mats):
     import gmsh
 
@@ -237,7 +267,8 @@ def _gmsh(scene, mats):
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
         gmsh.option.setNumber("Mesh.MeshSizeMin", min([h] + [x["mesh_size"] for x in g["holes"] + g["cracks"] + g["rectangles"] + g["polygons"] + g["refine"] if x["mesh_size"]]))
         gmsh.option.setNumber("Mesh.Algorithm", MESH_ALGORITHMS[g["mesh_algorithm"]])
-        gmsh.model.mesh.generate(2)
+        with _meshing_notices(scene.path):
+            gmsh.model.mesh.generate(2)
         node_tags, coords, _ = gmsh.model.mesh.getNodes()
         tag_to_idx = {int(t): i for i, t in enumerate(node_tags)}
         points = coords.reshape(-1, 3)[:, :2].copy()
