@@ -6,9 +6,10 @@ Python API (docs/api.md):
     sim.run(steps=1000)
     sim.fields()["fluid_pressure"]
 """
-from ._env import check_environment
+from ._env import check_environment, numba_cache_dir
 
 check_environment(verbose=False)
+numba_cache_dir()          # before Numba is imported: compiled kernels in the user's cache folder
 
 from .errors import SceneError, NumericalError  # noqa: E402
 from .scene import load_scene, parse_scene  # noqa: E402

@@ -9,7 +9,10 @@ import argparse
 import json
 import os
 import sys
+import logging
 import traceback
+
+log = logging.getLogger("fdem")
 
 
 # the cost of a coupled step (Example 3, 2 threads: 97 ns per element-step, docs/performance.md), for `fdem info`'s
@@ -17,8 +20,25 @@ import traceback
 NS_PER_ELEMENT_STEP = 100
 
 
-def _progress_wanted():
-    return sys.stderr.isatty() and not os.environ.get("CI")
+def _progress_wanted(args=None):
+    """'bar' on a terminal, 'lines' (every 5%, with an ETA, on stdout) in a batch log, None with --quiet."""
+    if args is not None and getattr(args, "quiet", False):
+        return None
+    return "bar" if sys.stderr.isatty() and not os.environ.get("CI") else "lines"
+
+
+def _setup_logging(args):
+    level = logging.WARNING if args.quiet else (logging.DEBUG if args.verbose else logging.INFO)
+    log.setLevel(level)
+    if not any(getattr(h, "_fdem", False) for h in log.handlers):
+        h = logging.StreamHandler(sys.stdout)
+        h.setFormatter(logging.Formatter("fdem: %(message)s"))
+        h._fdem = True
+        log.addHandler(h)
+    for h in log.handlers:
+        if getattr(h, "_fdem", False):
+            h.stream = sys.stdout      # the current stdout (a caller may have redirected it)
+    log.propagate = False
 
 
 class _Terminated(KeyboardInterrupt):
@@ -71,7 +91,7 @@ def _run(scene, args):
                                  f"{'use --overwrite to start again' if scene is not None else 'nothing to resume'})")
             mode = "new"          # nothing there yet: a job script may always pass --resume
         else:
-            print(f"fdem: resuming from {path}", flush=True)
+            log.info(f"resuming from {path}")
             sim, meta = ckpt.simulation_from(path, scene)
             scene = sim.scene
             from numba import get_num_threads
@@ -79,6 +99,7 @@ def _run(scene, args):
                 print(f"fdem: warning: the checkpoint was written on {meta['threads']} threads, this run has "
                       f"{get_num_threads()}: the contact scatter's partition differs, so the bits may too "
                       f"(NUMBA_NUM_THREADS={meta['threads']} gives the same bits)", file=sys.stderr, flush=True)
+    _compile_notice()
     if meta is None:
         check_size(scene, max_memory=args.max_memory)
         sim = Simulation(scene)
@@ -91,10 +112,12 @@ def _run(scene, args):
         writer.target_steps = target
         if meta:
             writer.resumed_from = {"step": meta["step"], "time": meta["time"], "commit": meta["commit"]}
-        print(f"fdem: {scene['scene']['name']}: {sim.model.n_triangles} triangles, {sim.model.n_joints} joints, "
-              f"effects {', '.join(sim.effect_names)}; dt = {sim.dt:.3e} s ({sim.dt_reason})"
-              + (f"; from step {sim.step_count} to {target}" if meta else ""), flush=True)
-        sim.run(steps=max(target - sim.step_count, 0), writer=writer, progress=_progress_wanted())
+        log.info(f"{scene['scene']['name']}: {sim.model.n_triangles} triangles, {sim.model.n_joints} joints, "
+                 f"effects {', '.join(sim.effect_names)}; dt = {sim.dt:.3e} s ({sim.dt_reason})"
+                 + (f"; from step {sim.step_count} to {target}" if meta else ""))
+        for k, (dt_k, why) in sim.dt_candidates.items():
+            log.debug(f"stable step of {k}: {dt_k:.4e} s ({why})")
+        sim.run(steps=max(target - sim.step_count, 0), writer=writer, progress=_progress_wanted(args))
         summary = writer.finish(sim, "completed", sim.stop_reason or "completed")
     except NumericalError as e:
         _finish_quietly(writer, sim, "failed", str(e))
@@ -129,9 +152,16 @@ def _run(scene, args):
         return 1
     finally:
         folder.release()
-    print(f"fdem: {sim.step_count} steps in {sim.stepping_s:.2f} s stepping "
-          f"({summary.get('ns_per_element_step') or 0:.1f} ns per element-step); results in {out}")
+    log.info(f"{sim.step_count} steps in {sim.stepping_s:.2f} s stepping "
+             f"({summary.get('ns_per_element_step') or 0:.1f} ns per element-step); results in {out}")
     return 0
+
+
+def _compile_notice():
+    from ._env import kernels_compiled
+    if not kernels_compiled():
+        log.info("compiling the kernels (first run only, up to about two minutes on 2 cores; cached in "
+                 f"{os.environ.get('NUMBA_CACHE_DIR') or 'fdem/kernels/__pycache__'})")
 
 
 def _finish_quietly(writer, sim, status, reason, pictures=True):
@@ -206,6 +236,8 @@ def build_parser():
     from . import __version__
     p = argparse.ArgumentParser(prog="fdem", description="FDEM hydraulic-fracturing simulator (after Yan et al. 2016)")
     p.add_argument("--version", action="version", version=f"fdem {__version__}")
+    p.add_argument("--quiet", action="store_true", help="only warnings and errors (no progress)")
+    p.add_argument("--verbose", action="store_true", help="also the stable steps and other details")
     p.add_argument("--threads", type=int, default=None,
                    help="threads of the Numba kernels (default: NUMBA_NUM_THREADS, or every core)")
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -250,6 +282,7 @@ def build_parser():
 def main(argv=None):
     args = build_parser().parse_args(argv)
     _handle_sigterm()
+    _setup_logging(args)
     from .errors import SceneError
     from .runfolder import RunFolderError, file_error
     try:

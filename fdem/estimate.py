@@ -8,8 +8,8 @@ so the estimate errs high; it is a guard against runs 10-1000x too large, not a 
 """
 from __future__ import annotations
 
+import logging
 import math
-import os
 import re
 
 from .errors import SceneError
@@ -167,6 +167,6 @@ def check_size(scene, max_memory=None):
                          message=f"{scene.path}: key '{key}' = {_value_at(scene, key)!r}: the mesh would hold about "
                                  f"{n:.3g} triangles (most from {key}) and need about {est['memory_bytes'] / 2 ** 30:.3g} "
                                  f"GiB, more than {source} ({limit / 2 ** 30:.3g} GiB); expected a coarser size")
-    if n > NOTICE_TRIANGLES and not os.environ.get("FDEM_QUIET"):
-        print(f"fdem: meshing about {n:.3g} triangles (about {est['meshing_s']:.0f} s)", flush=True)
+    if n > NOTICE_TRIANGLES:
+        logging.getLogger("fdem").info(f"meshing about {n:.3g} triangles (about {est['meshing_s']:.0f} s)")
     return est

@@ -346,7 +346,8 @@ class Simulation:
             self.stop_reason = "steady solve converged"
             return self
         bar = None
-        if progress:
+        lines = _ProgressLines(self, n) if progress == "lines" else None
+        if progress and progress != "lines":
             from tqdm import tqdm
             bar = tqdm(total=n, unit="step", mininterval=0.5)
         if writer and self.step_count == 0:
@@ -363,6 +364,8 @@ class Simulation:
                     self.stepping_s += dt_wall
                 if bar is not None:
                     bar.update(1)
+                elif lines is not None:
+                    lines.update(i + 1)
                 last = i == n - 1
                 if (interval and self.step_count % interval == 0) or last or self._output_time_reached():
                     row = self.monitors()
@@ -469,3 +472,23 @@ class Simulation:
         if self.has("fluid_flow"):
             n += len(self.effect("fluid_flow").crack_edge)
         return n
+
+
+class _ProgressLines:
+    """Progress for batch logs (no terminal): a line every 5% of the steps with the simulated time and an ETA."""
+
+    def __init__(self, sim, n, every=0.05):
+        import logging
+        self.sim, self.n, self.log = sim, n, logging.getLogger("fdem")
+        self.next = max(1, int(math.ceil(every * n)))
+        self.step = self.next
+        self.t0 = time.perf_counter()
+
+    def update(self, done):
+        if done < self.next or self.n <= 0:
+            return
+        self.next += self.step
+        wall = time.perf_counter() - self.t0
+        eta = wall / done * (self.n - done)
+        self.log.info(f"{100.0 * done / self.n:3.0f}%  step {self.sim.step_count} ({done}/{self.n} of this run), "
+                      f"t = {self.sim.time:.4g} s, {wall:.0f} s so far, ETA {eta:.0f} s")
