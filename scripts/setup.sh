@@ -31,7 +31,15 @@ stamp=.venv/.fdem-installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ] || [ constraints.txt -nt "$stamp" ]; then
   echo "setup: pip-installing the project and its dependencies (numpy<2 kept by constraints.txt)"
   .venv/bin/python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
-  .venv/bin/python -m pip install -q -c constraints.txt -e ".[dev]"
+  # the distribution was called fdem-hf before; two names for one source tree would confuse pip
+  .venv/bin/python -m pip uninstall -y -q fdem-hf >/dev/null 2>&1 || true
+  # pip's build backend prints notices about editable installs that are not ours to act on: keep its log, show it
+  # only when the install fails
+  if ! .venv/bin/python -m pip install -q -c constraints.txt -e ".[dev]" > .venv/pip-install.log 2>&1; then
+    cat .venv/pip-install.log >&2
+    echo "setup: pip install failed (log above, also in .venv/pip-install.log)" >&2
+    exit 1
+  fi
   touch "$stamp"
 fi
 .venv/bin/python -c "import fdem._env as e; e.check_environment(verbose=False)"
