@@ -40,6 +40,7 @@ class RunWriter:
         self._events_written = 0
         self._events_file = None
         self._next_checkpoint_time = self.checkpoint_time if self.checkpoint_time > 0 else float("inf")
+        self._fields_written = False
         self.resumed_from = None
         self.summary_extra = {}
         if resume is None:
@@ -103,7 +104,7 @@ class RunWriter:
         text = ""
         if self._hist_keys is None:
             self._hist_keys = list(row)
-            text = ",".join(self._hist_keys) + "\r\n"
+            text = ",".join(f"{k} [{history_unit(k)}]" for k in self._hist_keys) + "\r\n"
         buf = io.StringIO()
         csv.DictWriter(buf, fieldnames=self._hist_keys, extrasaction="ignore").writerow(
             {k: row.get(k, "") for k in self._hist_keys})
@@ -123,59 +124,81 @@ class RunWriter:
 
     # -- frames ----------------------------------------------------------------------------------------------
     def frame(self, sim):
+        """Write one VTU frame of each kind. Points are at the reference coordinates and every frame of a deforming
+        scene carries `displacement`, so ParaView's Warp By Vector (scale 1) shows the deformed state."""
         import meshio
 
         self.events(sim)
-
+        if not self._fields_written:
+            self._write_fields_json(sim)
         k = self.frame_index
         self.frame_index += 1
         fields = sim.fields()
         mesh, model = sim.mesh, sim.model
+        want = self.fields
+        vertex_u = None
         if sim.solid:
-            x = sim.node_x
-            pdata, cdata = {}, {"material": [model.tri_material.astype(np.int32)]}
-            if "displacement" in self.fields:
-                pdata["displacement"] = _pad3(fields["displacement"])
-            if "velocity" in self.fields:
+            pdata = {"displacement": _pad3(fields["displacement"])}
+            cdata = {"material": [model.tri_material.astype(np.int32)]}
+            if "velocity" in want:
                 pdata["velocity"] = _pad3(sim.node_v)
-            if "stress" in self.fields and "stress" in fields:
-                cdata["stress"] = [fields["stress"].copy()]
-            self._write("solid", k, sim.time, meshio.Mesh(_pad3(x), [("triangle", model.tri_nodes)], point_data=pdata, cell_data=cdata))
-            vx = np.zeros((len(mesh.points), 2))
-            np.add.at(vx, model.node_vertex, x)
-            vx /= np.bincount(model.node_vertex, minlength=len(mesh.points))[:, None]
+            if "stress" in want and "stress" in fields:
+                tensor, s_max, s_min = stress_tensor(sim, fields["stress"])
+                cdata.update(stress=[tensor], stress_principal_max=[s_max], stress_principal_min=[s_min])
+            self._write("solid", k, sim.time, meshio.Mesh(_pad3(model.node_x0), [("triangle", model.tri_nodes)],
+                                                          point_data=pdata, cell_data=cdata))
+            vertex_u = np.zeros((len(mesh.points), 2))
+            np.add.at(vertex_u, model.node_vertex, fields["displacement"])
+            vertex_u /= np.bincount(model.node_vertex, minlength=len(mesh.points))[:, None]
         else:
-            vx = mesh.points
-            self._write("solid", k, sim.time, meshio.Mesh(_pad3(vx), [("triangle", mesh.triangles)],
+            self._write("solid", k, sim.time, meshio.Mesh(_pad3(mesh.points), [("triangle", mesh.triangles)],
                                                           cell_data={"material": [mesh.tri_material.astype(np.int32)]}))
+        pts = _pad3(mesh.points)
+        vpd = {} if vertex_u is None else {"displacement": _pad3(vertex_u)}
         # crack lines: joints (solid) or crack elements (fluid)
         if model.joint_nodes is not None:
             lines = model.edge_vertices[model.joint_edge]
-            cd = {"broken": [fields.get("joint_broken", model.joint_preset).astype(np.int32)]}
-            if "damage" in self.fields and "joint_damage" in fields:
-                cd["damage"] = [fields["joint_damage"]]
+            cd = {"joint_broken": [fields.get("joint_broken", model.joint_preset).astype(np.int32)]}
+            if "joint_damage" in want and "joint_damage" in fields:
+                cd["joint_damage"] = [fields["joint_damage"]]
             if sim.has("fluid_flow"):
                 fl = sim.effect("fluid_flow")
-                ap = np.zeros(len(lines))
-                pr = np.zeros(len(lines))
+                ap, pr = np.zeros(len(lines)), np.zeros(len(lines))
                 ok = fl.crack_joint >= 0
                 ap[fl.crack_joint[ok]] = fl.crack_aperture[ok]
                 pr[fl.crack_joint[ok]] = 0.5 * (fl.p[fl.crack_f0[ok]] + fl.p[fl.crack_f1[ok]]) * fl.crack_in_network[ok]
-                cd["aperture"], cd["pressure"] = [ap], [pr]
-            self._write("cracks", k, sim.time, meshio.Mesh(_pad3(vx), [("line", lines)], cell_data=cd))
+                cd["fluid_pressure"] = [pr]
+                if "crack_aperture" in want:
+                    cd["crack_aperture"] = [ap]
+            self._write("cracks", k, sim.time, meshio.Mesh(pts, [("line", lines)], point_data=vpd, cell_data=cd))
         elif sim.has("fluid_flow"):
             fl = sim.effect("fluid_flow")
             lines = model.edge_vertices[fl.crack_edge]
-            cd = {"aperture": [fl.crack_aperture], "in_network": [fl.crack_in_network.astype(np.int32)],
-                  "pressure": [0.5 * (fl.p[fl.crack_f0] + fl.p[fl.crack_f1])], "flow": [fl.crack_q]}
-            self._write("cracks", k, sim.time, meshio.Mesh(_pad3(vx), [("line", lines)], cell_data=cd))
+            cd = {"crack_in_network": [fl.crack_in_network.astype(np.int32)],
+                  "fluid_pressure": [0.5 * (fl.p[fl.crack_f0] + fl.p[fl.crack_f1])], "crack_flow": [fl.crack_q]}
+            if "crack_aperture" in want:
+                cd["crack_aperture"] = [fl.crack_aperture]
+            self._write("cracks", k, sim.time, meshio.Mesh(pts, [("line", lines)], point_data=vpd, cell_data=cd))
         if sim.has("fluid_flow"):
             fl = sim.effect("fluid_flow")
-            pts = vx[fl.vertex]
-            verts = np.arange(len(pts)).reshape(-1, 1)
-            pd = {"pressure": fl.p.copy(), "saturation": fl.s.copy(), "in_network": fl.in_network.astype(np.int32)}
-            self._write("fluid", k, sim.time, meshio.Mesh(_pad3(pts), [("vertex", verts)], point_data=pd))
+            verts = np.arange(len(fl.vertex)).reshape(-1, 1)
+            pd = {"fluid_pressure": fl.p.copy(), "fluid_in_network": fl.in_network.astype(np.int32)}
+            if "fluid_saturation" in want:
+                pd["fluid_saturation"] = fl.s.copy()
+            if vertex_u is not None:
+                pd["displacement"] = _pad3(vertex_u[fl.vertex])
+            self._write("fluid", k, sim.time, meshio.Mesh(pts[fl.vertex], [("vertex", verts)], point_data=pd))
         self.status(sim, "running", f"at step {sim.step_count}")
+
+    def _write_fields_json(self, sim):
+        """fields.json: every array of the frames with its unit, where it lives and what it means, and the material
+        names of the `material` ids: the legend ParaView's files cannot carry."""
+        names = list(sim.mesh.material_names)
+        atomic_write_json(os.path.join(self.out, "fields.json"), {
+            "convention": "points at the reference coordinates; Warp By Vector with `displacement` (scale 1) gives "
+                          "the deformed shape",
+            "fields": FIELDS, "materials": {str(i): n for i, n in enumerate(names)}})
+        self._fields_written = True
 
     def _write(self, kind, k, t, m):
         name = f"frames/{kind}_{k:05d}.vtu"
@@ -278,6 +301,56 @@ def _append(f, path, text):
             pass
         raise
     return f
+
+
+# every array of the VTU frames: {name: (frame kinds, point or cell, unit, meaning)}; the names are the API's
+# (Simulation.fields()) and the scene's output.fields
+FIELDS = {
+    "displacement": {"in": ["solid", "cracks", "fluid"], "at": "point", "unit": "m", "meaning": "displacement from the reference position (vertex mean on cracks and fluid)"},
+    "velocity": {"in": ["solid"], "at": "point", "unit": "m/s", "meaning": "node velocity"},
+    "material": {"in": ["solid"], "at": "cell", "unit": "-", "meaning": "material id; the names are under 'materials'"},
+    "stress": {"in": ["solid"], "at": "cell", "unit": "Pa", "meaning": "Cauchy stress, symmetric tensor [xx, yy, zz, xy, yz, xz], tension positive; zz = nu (xx + yy) in plane strain, 0 in plane stress"},
+    "stress_principal_max": {"in": ["solid"], "at": "cell", "unit": "Pa", "meaning": "the larger in-plane principal stress (tension positive)"},
+    "stress_principal_min": {"in": ["solid"], "at": "cell", "unit": "Pa", "meaning": "the smaller in-plane principal stress (the most compressive)"},
+    "joint_broken": {"in": ["cracks"], "at": "cell", "unit": "-", "meaning": "1 for a broken joint or pre-set crack"},
+    "joint_damage": {"in": ["cracks"], "at": "cell", "unit": "-", "meaning": "joint damage D in [0, 1] (mean of its two ends)"},
+    "crack_aperture": {"in": ["cracks"], "at": "cell", "unit": "m", "meaning": "hydraulic aperture of a crack element"},
+    "crack_in_network": {"in": ["cracks"], "at": "cell", "unit": "-", "meaning": "1 for a crack element in the hydraulic network"},
+    "crack_flow": {"in": ["cracks"], "at": "cell", "unit": "m^2/s", "meaning": "cubic-law flow rate along a crack element (per m of thickness)"},
+    "fluid_pressure": {"in": ["cracks", "fluid"], "at": "cell (cracks), point (fluid)", "unit": "Pa", "meaning": "fluid pressure (the mean of the two ends on a crack; 0 outside the network)"},
+    "fluid_saturation": {"in": ["fluid"], "at": "point", "unit": "-", "meaning": "saturation s of a fluid node"},
+    "fluid_in_network": {"in": ["fluid"], "at": "point", "unit": "-", "meaning": "1 for a fluid node in the hydraulic network"},
+}
+# what output.fields may list (the rest is always written)
+OPTIONAL_FIELDS = ("displacement", "velocity", "stress", "joint_damage", "crack_aperture", "fluid_pressure", "fluid_saturation")
+
+HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks": "-", "contact_pairs": "-",
+                 "active_contact_triangles": "-", "fluid_mass_error": "-", "energy_balance_error": "-",
+                 "max_pressure": "Pa", "inlet_pressure": "Pa", "fracture_half_length": "m", "inlet_opening": "m",
+                 "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2"}
+
+
+def history_unit(name):
+    """The unit of a history.csv column: energies and works in J/m (per m of thickness), probes in Pa."""
+    if name in HISTORY_UNITS:
+        return HISTORY_UNITS[name]
+    if name.startswith("p_"):
+        return "Pa"
+    if name.endswith(("_energy", "_work", "_dissipated")):
+        return "J/m"
+    raise KeyError(f"history column {name!r} has no unit in fdem.output.HISTORY_UNITS")
+
+
+def stress_tensor(sim, stress):
+    """(nt, 6) [xx, yy, zz, xy, yz, xz] Pa, and the in-plane principal stresses (nt,), (nt,) of the (nt, 3) stress."""
+    from .effects import _material_array
+    sxx, syy, sxy = stress[:, 0], stress[:, 1], stress[:, 2]
+    out = np.zeros((len(stress), 6))
+    out[:, 0], out[:, 1], out[:, 3] = sxx, syy, sxy
+    if sim.scene["model"]["plane"] == "strain":
+        out[:, 2] = _material_array(sim, "poisson_ratio") * (sxx + syy)
+    mean, radius = 0.5 * (sxx + syy), np.hypot(0.5 * (sxx - syy), sxy)
+    return out, mean + radius, mean - radius
 
 
 def _truncate_lines(path, n_lines):

@@ -13,7 +13,8 @@ from .errors import SceneError
 
 
 class Run:
-    """A run folder (docs/runs.md): `summary` (dict), `history` {column: (n_rows,) array}, `events` {column: array},
+    """A run folder (docs/runs.md): `summary` (dict), `history` {column: (n_rows,) array} and `units` {column: unit},
+    `events` {column: array},
     `status`, and `frame(kind, time)` for the VTU frame nearest a time."""
 
     def __init__(self, path):
@@ -23,7 +24,8 @@ class Run:
             raise SceneError(path, "<run folder>", path, "a run folder with a summary.json (written by fdem run)")
         with open(summary) as f:
             self.summary = json.load(f)
-        self.history = _read_columns(os.path.join(self.path, "history.csv"))
+        self.units = {}
+        self.history = _read_columns(os.path.join(self.path, "history.csv"), units=self.units)
         self.events = _read_columns(os.path.join(self.path, "events.csv"), text=("mode",))
 
     def __repr__(self):
@@ -75,8 +77,9 @@ class Run:
         return [(float(t), name) for t, name in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', text)]
 
 
-def _read_columns(path, text=()):
-    """{column: array} of a CSV file with a header row (floats; NaN where a cell is empty); {} if there is none."""
+def _read_columns(path, text=(), units=None):
+    """{column: array} of a CSV file with a header row (floats; NaN where a cell is empty); {} if there is none.
+    A header `name [unit]` gives the column `name`, and its unit in `units`."""
     if not os.path.exists(path):
         return {}
     with open(path, newline="") as f:
@@ -84,6 +87,12 @@ def _read_columns(path, text=()):
     if not rows:
         return {}
     header, body = rows[0], rows[1:]
+    if units is not None:
+        for h in header:
+            m = re.fullmatch(r"(.*) \[(.*)\]", h)
+            if m:
+                units[m.group(1)] = m.group(2)
+    header = [re.sub(r" \[.*\]$", "", h) for h in header]
     out = {}
     for j, name in enumerate(header):
         col = [r[j] if j < len(r) else "" for r in body]

@@ -138,8 +138,11 @@ SECTIONS = {
         "time_interval": ("float", 0.0, (_nonneg, "a number >= 0"), "s",
                           "simulated time between frames and history rows (the first step at or past each multiple); 0 = none"),
         "times": ("floats_or_empty", [], None, "s", "simulated times at which to write a frame and a history row (the first step at or past each)"),
-        "fields": ("strs", ["displacement", "velocity", "stress", "damage", "aperture", "pressure", "saturation"], None, "-",
-                   "fields written to the VTU files"),
+        "fields": ("strs", ["displacement", "velocity", "stress", "joint_damage", "crack_aperture", "fluid_pressure",
+                            "fluid_saturation"], None, "-",
+                   "optional arrays of the VTU files, by the names of the files and of Simulation.fields() (units and "
+                   "meanings in each run's fields.json, docs/runs.md); displacement, fluid_pressure, material and the "
+                   "network flags are always written"),
         "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node"),
         "pictures": ("bool", True, None, "-", "draw PNG pictures at the end"),
         "checkpoint_interval": ("int", 0, (lambda v: 0 <= v <= 2**53, "an integer >= 0"), "steps",
@@ -511,6 +514,15 @@ def _check_semantics(file, raw, data):
         raise SceneError(file, "time.end_time", t["end_time"], "only one of time.steps and time.end_time")
 
     _check_rates_and_schedules(file, raw, data)
+    renamed = {"damage": "joint_damage", "aperture": "crack_aperture", "pressure": "fluid_pressure",
+               "saturation": "fluid_saturation"}
+    known = ("displacement", "velocity", "stress", "joint_damage", "crack_aperture", "fluid_pressure", "fluid_saturation")
+    for f in data["output"]["fields"]:
+        if f in renamed:
+            raise SceneError(file, "output.fields", f, f"'{renamed[f]}' (the files, the scene and the API now share one "
+                             f"set of names)")
+        if f not in known:
+            raise SceneError(file, "output.fields", f, f"names from {list(known)}")
     out = data["output"]
     if out["interval"] is None:
         out["interval"] = 0 if (out["time_interval"] > 0 or out["times"]) else 100

@@ -322,7 +322,8 @@ class Simulation:
         """Arrays of the current state: node_x, node_v, displacement, and every effect's fields."""
         out = {}
         if self.solid:
-            out.update(node_x=self.node_x, node_v=self.node_v, displacement=self.node_x - self.model.node_x0)
+            out.update(node_x=self.node_x, node_v=self.node_v, velocity=self.node_v,
+                       displacement=self.node_x - self.model.node_x0)
         for e in self.effects:
             f = getattr(e, "fields", None)
             if f is not None:

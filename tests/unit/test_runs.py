@@ -55,7 +55,7 @@ def test_resume_after_kill_9_is_bit_identical_on_example3(tmp_path):
     r = fdem("run", scene, "--out", full)
     assert r.returncode == 0, r.stderr
     hist = open(full / "history.csv").read().splitlines()
-    cols = hist[0].split(",")
+    cols = [c.split(" [")[0] for c in hist[0].split(",")]
     last = dict(zip(cols, hist[-1].split(",")))
     assert int(last["broken_joints"]) > 0 and int(last["contact_pairs"]) > 0 and float(last["max_pressure"]) > 0
     assert int(dict(zip(cols, hist[26].split(",")))["broken_joints"]) > 0   # joints broke before the checkpoint
@@ -90,7 +90,7 @@ def test_resume_after_kill_9_is_bit_identical_on_a_fragmenting_scene(tmp_path):
     full, killed = tmp_path / "full", tmp_path / "killed"
     assert fdem("run", scene, "--out", full).returncode == 0
     hist = open(full / "history.csv").read().splitlines()
-    at_ck = dict(zip(hist[0].split(","), hist[1 + 2100 // 100].split(",")))
+    at_ck = dict(zip([c.split(" [")[0] for c in hist[0].split(",")], hist[1 + 2100 // 100].split(",")))
     assert at_ck["step"] == "2100" and int(at_ck["broken_joints"]) > 100 and int(at_ck["contact_pairs"]) > 100
     kill_9_after_checkpoint(scene, killed, 2100)
     r = fdem("resume", killed)
@@ -107,7 +107,7 @@ def test_resume_extends_a_fragmenting_run_bit_identically(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert "from step 1400 to 4000" in r.stdout
     hist = open(full / "history.csv").read().splitlines()
-    last = dict(zip(hist[0].split(","), hist[-1].split(",")))
+    last = dict(zip([c.split(" [")[0] for c in hist[0].split(",")], hist[-1].split(",")))
     assert int(last["broken_joints"]) > 100 and int(last["contact_pairs"]) > 100     # fragments in contact (docs/runs.md)
     same_run(full, split)
 

@@ -19,7 +19,8 @@ def run(tmp_path_factory, examples_dir=os.path.join(os.path.dirname(__file__), "
     # for each far crack: whether it is in the network and its largest pressure, every 100 steps
     sim, track, _ = track_run(scene, writer)
     writer.finish(sim, "completed", sim.stop_reason)
-    rows = list(csv.DictReader(open(out / "history.csv")))
+    # history.csv headers carry units ("p_J1 [Pa]"): keyed here by the name alone
+    rows = [{k.split(" [")[0]: v for k, v in r.items()} for r in csv.DictReader(open(out / "history.csv"))]
     sim.track = track
     return sim, rows
 

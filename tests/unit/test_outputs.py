@@ -1,0 +1,113 @@
+"""Outputs that follow VTK conventions (docs/runs.md, The run folder): reference points plus displacement, the
+stress as a symmetric tensor with its principal values, units for every array and history column, one set of
+field names for the scene, the API and the files."""
+import glob
+import json
+import os
+
+import meshio
+import numpy as np
+import pytest
+
+import fdem
+from fdem.output import FIELDS, RunWriter, history_unit
+from tests.conftest import scene_from_text
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+EXAMPLES = sorted(glob.glob(os.path.join(ROOT, "examples", "*.toml")))
+
+STRETCH = """
+[geometry]
+mesh_size = 0.25
+rectangles = [{ name = "block", corner = [0.0, 0.0], size = [1.0, 0.5], material = "rock" }]
+[materials.rock]
+density = 2500.0
+youngs_modulus = 20e9
+poisson_ratio = 0.31
+[model]
+joints = "nowhere"
+[[mechanical_bc]]
+boundary = "left"
+type = "fixed"
+[[mechanical_bc]]
+boundary = "right"
+type = "velocity"
+value = [0.3, 0.1]
+[time]
+dt = "auto"
+steps = 40
+[output]
+interval = 20
+pictures = false
+"""
+
+
+@pytest.fixture(scope="module")
+def stretched(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("out")
+    sim = fdem.Simulation(scene_from_text(tmp, STRETCH))
+    w = RunWriter(str(tmp / "run"), sim.scene)
+    sim.run(writer=w)
+    w.finish(sim, "completed", sim.stop_reason)
+    return sim, tmp / "run"
+
+
+def test_warp_by_vector_gives_the_deformed_shape(stretched):
+    sim, run = stretched
+    m = meshio.read(run / "frames" / "solid_00002.vtu")
+    assert np.array_equal(m.points[:, :2], sim.model.node_x0)
+    assert np.allclose(m.points[:, :2] + m.point_data["displacement"][:, :2], sim.node_x, rtol=0, atol=1e-15)
+    assert np.abs(m.point_data["displacement"]).max() > 1e-6
+
+
+def test_stress_is_a_symmetric_tensor_with_principal_values(stretched):
+    """[xx, yy, zz, xy, yz, xz] with zz = nu (xx + yy) in plane strain (nu = 0.31 from the scene), and principal
+    stresses checked through the invariants: s1 + s2 = sxx + syy, s1 s2 = sxx syy - sxy^2."""
+    sim, run = stretched
+    m = meshio.read(run / "frames" / "solid_00002.vtu")
+    t = m.cell_data["stress"][0]
+    s = sim.fields()["stress"]
+    assert t.shape == (sim.model.n_triangles, 6)
+    assert np.array_equal(t[:, [0, 1, 3]], s) and not t[:, 4:].any()
+    assert np.allclose(t[:, 2], 0.31 * (s[:, 0] + s[:, 1]), rtol=1e-14, atol=0)
+    s1, s2 = m.cell_data["stress_principal_max"][0], m.cell_data["stress_principal_min"][0]
+    scale = np.abs(s).max()
+    assert (s1 >= s2).all() and np.abs(s).max() > 1e3
+    assert np.allclose(s1 + s2, s[:, 0] + s[:, 1], atol=1e-9 * scale)
+    assert np.allclose(s1 * s2, s[:, 0] * s[:, 1] - s[:, 2] ** 2, atol=1e-9 * scale ** 2)
+
+
+def test_every_array_and_material_is_named_in_fields_json(stretched):
+    _, run = stretched
+    doc = json.loads((run / "fields.json").read_text())
+    assert doc["materials"] == {"0": "rock"}
+    for f in glob.glob(str(run / "frames" / "*.vtu")):
+        m = meshio.read(f)
+        for name in list(m.point_data) + list(m.cell_data):
+            assert name in doc["fields"] and doc["fields"][name]["unit"], name
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[os.path.basename(p) for p in EXAMPLES])
+def test_every_history_column_has_a_unit(path):
+    sim = fdem.Simulation(fdem.load_scene(path))
+    for k in sim.monitors():
+        assert history_unit(k)
+
+
+def test_history_units_and_load_run(stretched):
+    _, run = stretched
+    header = (run / "history.csv").read_text().splitlines()[0].split(",")
+    assert header[:2] == ["step [-]", "time [s]"] and "kinetic_energy [J/m]" in header
+    r = fdem.load_run(str(run))
+    assert r.units["kinetic_energy"] == "J/m" and list(r.history["step"]) == [0, 20, 40]
+
+
+def test_one_set_of_field_names(tmp_path):
+    from fdem.errors import SceneError
+    with pytest.raises(SceneError) as e:
+        scene_from_text(tmp_path, STRETCH.replace("pictures = false", 'pictures = false\nfields = ["damage"]'))
+    assert "joint_damage" in str(e.value)
+    sim = fdem.Simulation(fdem.load_scene(os.path.join(ROOT, "examples", "example3_network.toml")))
+    api = set(sim.fields())
+    for name in sim.scene["output"]["fields"]:
+        assert name in FIELDS and (name in api or name == "displacement"), name
