@@ -28,25 +28,30 @@ def draw_run(sim, out_dir):
     ax.triplot(pts[:, 0], pts[:, 1], tris, lw=0.2, color="0.4")
     for name, e in sim.mesh.crack_edges.items():
         ax.add_collection(LineCollection(pts[e], colors="r", lw=1.2))
-    ax.set_aspect("equal")
-    ax.set_title(f"{sim.scene['scene']['name']}: mesh ({len(tris)} triangles)")
+    _axes(ax)
+    ax.set_title(f"{sim.scene['scene']['name']}: mesh ({len(tris)} triangles; red: pre-set cracks)")
     paths.append(_save(fig, out_dir, "mesh.png"))
 
-    fig, ax = plt.subplots(figsize=(6, 6 * np.ptp(pts[:, 1]) / max(np.ptp(pts[:, 0]), 1e-30) + 0.5))
-    ax.triplot(pts[:, 0], pts[:, 1], tris, lw=0.1, color="0.8")
+    damaged = broken = None
     if sim.has("cohesion"):
         m, coh = sim.model, sim.effect("cohesion")
         e = m.edge_vertices[m.joint_edge]
-        dmg = coh.damage.mean(axis=1)
-        sel = (dmg > 0) & ~coh.broken
-        if sel.any():
-            ax.add_collection(LineCollection(pts[e[sel]], colors="orange", lw=0.8, label="damaged"))
-        ax.add_collection(LineCollection(pts[e[coh.broken & ~m.joint_preset]], colors="k", lw=1.2, label="broken"))
-    for name, ce in sim.mesh.crack_edges.items():
-        ax.add_collection(LineCollection(pts[ce], colors="r", lw=1.2))
-    ax.set_aspect("equal")
-    ax.set_title(f"cracks at step {sim.step_count} (red: pre-set, black: broken, orange: damaged)")
-    paths.append(_save(fig, out_dir, "cracks.png"))
+        damaged = e[(coh.damage.mean(axis=1) > 0) & ~coh.broken]
+        broken = e[coh.broken & ~m.joint_preset]
+    if (damaged is not None and (len(damaged) or len(broken))) or sim.mesh.crack_edges:
+        # a picture of the cracks only where there are any: an uncracked run draws none
+        fig, ax = plt.subplots(figsize=(6, 6 * np.ptp(pts[:, 1]) / max(np.ptp(pts[:, 0]), 1e-30) + 0.5))
+        ax.triplot(pts[:, 0], pts[:, 1], tris, lw=0.1, color="0.8")
+        if damaged is not None:
+            if len(damaged):
+                ax.add_collection(LineCollection(pts[damaged], colors="orange", lw=0.8, label="damaged"))
+            if len(broken):
+                ax.add_collection(LineCollection(pts[broken], colors="k", lw=1.2, label="broken"))
+        for name, ce in sim.mesh.crack_edges.items():
+            ax.add_collection(LineCollection(pts[ce], colors="r", lw=1.2))
+        _axes(ax)
+        ax.set_title(f"cracks at t = {sim.time:.4g} s (red: pre-set, black: broken, orange: damaged)")
+        paths.append(_save(fig, out_dir, "cracks.png"))
 
     if sim.has("fluid_flow"):
         fl = sim.effect("fluid_flow")
@@ -61,10 +66,17 @@ def draw_run(sim, out_dir):
         if off.any():
             ax.add_collection(LineCollection(pts[e[off]], colors="0.5", lw=1.0, linestyles="dashed"))
         fig.colorbar(lc, ax=ax, label="fluid pressure (Pa)")
-        ax.set_aspect("equal")
+        _axes(ax)
         ax.set_title(f"fluid pressure at t = {sim.time:.4g} s (dashed: isolated cracks)")
         paths.append(_save(fig, out_dir, "pressure.png"))
     return paths
+
+
+def _axes(ax):
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.autoscale_view()
 
 
 def _save(fig, out_dir, name):

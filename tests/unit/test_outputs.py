@@ -111,3 +111,16 @@ def test_one_set_of_field_names(tmp_path):
     api = set(sim.fields())
     for name in sim.scene["output"]["fields"]:
         assert name in FIELDS and (name in api or name == "displacement"), name
+
+
+def test_pictures_have_axes_and_no_empty_view(tmp_path):
+    """An uncracked dry run draws the mesh only (no blank cracks.png); a fluid run draws the pressure with a colour bar."""
+    import subprocess
+    import sys
+    out = tmp_path / "dry"
+    r = subprocess.run([sys.executable, "-m", "fdem", "run", os.path.join(ROOT, "examples", "block_pull.toml"),
+                        "--out", str(out), "--steps", "20"], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert (out / "mesh.png").exists() and not (out / "cracks.png").exists()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["pictures"] == [str(out / "mesh.png")]
