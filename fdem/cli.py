@@ -236,11 +236,23 @@ def build_parser():
     from . import __version__
     p = argparse.ArgumentParser(prog="fdem", description="FDEM hydraulic-fracturing simulator (after Yan et al. 2016)")
     p.add_argument("--version", action="version", version=f"fdem {__version__}")
-    p.add_argument("--quiet", action="store_true", help="only warnings and errors (no progress)")
-    p.add_argument("--verbose", action="store_true", help="also the stable steps and other details")
-    p.add_argument("--threads", type=int, default=None,
-                   help="threads of the Numba kernels (default: NUMBA_NUM_THREADS, or every core)")
+    def common(parser, default):
+        # the same options before or after the command: `fdem --quiet run ...` and `fdem run ... --quiet`
+        kw = {} if default else {"default": argparse.SUPPRESS}
+        parser.add_argument("--quiet", action="store_true", help="only warnings and errors (no progress)", **kw)
+        parser.add_argument("--verbose", action="store_true", help="also the stable steps and other details", **kw)
+        parser.add_argument("--threads", type=int, help="threads of the Numba kernels (default: NUMBA_NUM_THREADS, "
+                            "or every core)", **({"default": None} if default else kw))
+
+    common(p, True)
     sub = p.add_subparsers(dest="cmd", required=True)
+    _add_parser = sub.add_parser
+
+    def add_parser(*a, **k):
+        sp = _add_parser(*a, **k)
+        common(sp, False)
+        return sp
+    sub.add_parser = add_parser
     r = sub.add_parser("run", help="run a scene file")
     r.add_argument("scene")
     r.add_argument("--out", required=True, help="run folder")

@@ -213,8 +213,9 @@ class Cohesion(Effect):
         return float(2.0 / np.sqrt(w2[n])), f"joint penalty pf = {self.pf.max():.3g} Pa with triangle stiffness at node {n}"
 
     def energies(self, sim):
+        grown = self.broken & ~sim.model.joint_preset
         return {"joint_work": float(self.work.sum()), "fracture_dissipated": float(self.soft_work.sum()),
-                "broken_joints": int((self.broken & ~sim.model.joint_preset).sum())}
+                "broken_joints": int(grown.sum()), "fracture_length": float(self.h[grown].sum())}
 
     def fields(self, sim):
         return {"joint_damage": self.damage.mean(axis=1), "joint_broken": self.broken}
@@ -630,7 +631,17 @@ class FluidFlow(Effect):
         stored, err = self.mass_balance()
         return {"fluid_stored": stored, "fluid_injected": self.injected, "fluid_inflow": self.boundary_in,
                 "fluid_outflow": self.boundary_out, "fluid_mass_error": err,
-                "max_pressure": float(self.p.max(initial=0.0)), "network_cracks": int(self.crack_in_network.sum())}
+                "max_pressure": float(self.p.max(initial=0.0)), "network_cracks": int(self.crack_in_network.sum()),
+                **self.geometry()}
+
+    def geometry(self):
+        """The fracture network's geometry: the length of its wetted crack elements (both ends' saturation above 0),
+        the mean and largest hydraulic aperture over its crack elements (m)."""
+        net = self.crack_in_network
+        wet = net & (self.s[self.crack_f0] > 0) & (self.s[self.crack_f1] > 0)
+        ap = self.crack_aperture[net]
+        return {"wetted_length": float(self.crack_length[wet].sum()),
+                "mean_aperture": float(ap.mean()) if len(ap) else 0.0, "max_aperture": float(ap.max(initial=0.0))}
 
     def fields(self, sim):
         return {"fluid_pressure": self.p, "fluid_saturation": self.s, "fluid_in_network": self.in_network,

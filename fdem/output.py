@@ -327,6 +327,7 @@ OPTIONAL_FIELDS = ("displacement", "velocity", "stress", "joint_damage", "crack_
 HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks": "-", "contact_pairs": "-",
                  "active_contact_triangles": "-", "fluid_mass_error": "-", "energy_balance_error": "-",
                  "max_pressure": "Pa", "inlet_pressure": "Pa", "fracture_half_length": "m", "inlet_opening": "m",
+                 "fracture_length": "m", "wetted_length": "m", "mean_aperture": "m", "max_aperture": "m",
                  "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2"}
 
 

@@ -124,3 +124,21 @@ def test_pictures_have_axes_and_no_empty_view(tmp_path):
     assert (out / "mesh.png").exists() and not (out / "cracks.png").exists()
     s = json.loads((out / "summary.json").read_text())
     assert s["pictures"] == [str(out / "mesh.png")]
+
+
+def test_fracture_geometry_over_time():
+    """fracture_length is the length of the broken joints, measured here from the mesh's vertices; the wetted
+    length of Example 2's filled 1 m crack is 1 m, its apertures a0 = 3e-5 m."""
+    sim = fdem.Simulation(fdem.load_scene(os.path.join(ROOT, "tests", "scenes", "fragmenting.toml")))
+    sim.run(steps=2000)
+    m, coh = sim.model, sim.effect("cohesion")
+    grown = coh.broken & ~m.joint_preset
+    ev = m.edge_vertices[m.joint_edge[grown]]
+    L = np.linalg.norm(sim.mesh.points[ev[:, 1]] - sim.mesh.points[ev[:, 0]], axis=1).sum()
+    row = sim.monitors()
+    assert grown.sum() > 50 and row["fracture_length"] == pytest.approx(L, rel=1e-12)
+    sim = fdem.Simulation(fdem.load_scene(os.path.join(ROOT, "examples", "example2_crack.toml")))
+    sim.run(steps=10)
+    row = sim.monitors()
+    assert row["wetted_length"] == pytest.approx(1.0, rel=1e-12)
+    assert row["mean_aperture"] == pytest.approx(3e-5, rel=1e-12) and row["max_aperture"] == pytest.approx(3e-5, rel=1e-12)
