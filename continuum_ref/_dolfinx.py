@@ -6,6 +6,9 @@ create_vector/create_matrix helpers of dolfinx.fem.petsc.
 """
 from __future__ import annotations
 
+import logging
+import warnings
+
 import numpy as np
 import ufl
 from mpi4py import MPI
@@ -14,6 +17,18 @@ from petsc4py import PETSc
 import dolfinx
 import dolfinx.fem.petsc  # noqa: F401  (registers the petsc submodule)
 from dolfinx import fem, mesh
+
+# Debian's dolfinx 0.5.2 stack is noisy where it is not ours to fix: ffcx calls numpy.product (deprecated in NumPy
+# 1.25) in its code generation, and cffi's build of each form sets the root logger to INFO and logs every compiler
+# line. Both are filtered here, at their source, so that our own warnings and logs stay visible.
+warnings.filterwarnings("ignore", message="`product` is deprecated", category=DeprecationWarning, module=r"ffcx")
+
+
+def _not_a_build_line(record):
+    return record.levelno >= logging.WARNING
+
+
+logging.getLogger().addFilter(_not_a_build_line)   # records logged on the root logger itself (distutils' build lines)
 
 COMM = MPI.COMM_WORLD
 MPI_SUM = MPI.SUM
