@@ -36,7 +36,7 @@ ax1.set_xlabel("time (ms)")
 ax1.set_ylabel("fluid pressure (MPa)")
 ax1.legend(title="probe at x (m)")
 last = run.frame("fluid")
-x, p = last.points[:, 0], last.point_data["pressure"]
+x, p = last.points[:, 0], last.point_data["fluid_pressure"]
 order = np.argsort(x)
 ax2.plot(x[order], p[order] / 1e6, "o-", ms=3)
 ax2.set_xlabel("x along the crack (m)")
