@@ -125,11 +125,11 @@ def _threads():
     return get_num_threads()
 
 
-def _read_raw(path):
+def _read_raw(path, arrays=True):
     try:
         with np.load(path, allow_pickle=False) as z:
             meta = json.loads(str(z["meta"]))
-            arrays = {k: z[k] for k in z.files if k != "meta"}
+            arrays = {k: z[k] for k in z.files if k != "meta"} if arrays else None
     except (OSError, ValueError, KeyError, EOFError, json.JSONDecodeError) as e:
         raise SceneError(path, "<checkpoint>", None, message=f"{path}: not a readable fdem checkpoint ({type(e).__name__}: {e})")
     return meta, arrays
@@ -205,7 +205,7 @@ def newest_checkpoint(out):
     can); its format and version are checked when it is read for the resume."""
     for path in reversed(list_checkpoints(out)):
         try:
-            _read_raw(path)
+            _read_raw(path, arrays=False)
         except SceneError:
             continue
         return path

@@ -170,7 +170,7 @@ def _finish_quietly(writer, sim, status, reason, pictures=True):
         return
     try:
         writer.finish(sim, status, reason, pictures=pictures)
-    except (OSError, Exception):
+    except Exception:
         pass
 
 
@@ -236,24 +236,18 @@ def build_parser():
     from . import __version__
     p = argparse.ArgumentParser(prog="fdem", description="FDEM hydraulic-fracturing simulator (after Yan et al. 2016)")
     p.add_argument("--version", action="version", version=f"fdem {__version__}")
-    def common(parser, default):
-        # the same options before or after the command: `fdem --quiet run ...` and `fdem run ... --quiet`
-        kw = {} if default else {"default": argparse.SUPPRESS}
-        parser.add_argument("--quiet", action="store_true", help="only warnings and errors (no progress)", **kw)
-        parser.add_argument("--verbose", action="store_true", help="also the stable steps and other details", **kw)
-        parser.add_argument("--threads", type=int, help="threads of the Numba kernels (default: NUMBA_NUM_THREADS, "
-                            "or every core)", **({"default": None} if default else kw))
-
-    common(p, True)
+    # the same options before or after the command: `fdem --quiet run ...` and `fdem run ... --quiet`; after the
+    # command they default to SUPPRESS, so that they do not overwrite what was given before it
+    p.add_argument("--quiet", action="store_true", help="only warnings and errors (no progress)")
+    p.add_argument("--verbose", action="store_true", help="also the stable steps and other details")
+    p.add_argument("--threads", type=int, default=None,
+                   help="threads of the Numba kernels (default: NUMBA_NUM_THREADS, or every core)")
+    after = argparse.ArgumentParser(add_help=False, argument_default=argparse.SUPPRESS)
+    after.add_argument("--quiet", action="store_true")
+    after.add_argument("--verbose", action="store_true")
+    after.add_argument("--threads", type=int)
     sub = p.add_subparsers(dest="cmd", required=True)
-    _add_parser = sub.add_parser
-
-    def add_parser(*a, **k):
-        sp = _add_parser(*a, **k)
-        common(sp, False)
-        return sp
-    sub.add_parser = add_parser
-    r = sub.add_parser("run", help="run a scene file")
+    r = sub.add_parser("run", help="run a scene file", parents=[after])
     r.add_argument("scene")
     r.add_argument("--out", required=True, help="run folder")
     r.add_argument("--steps", type=int, default=None, help="override the number of steps (the run's total)")
@@ -263,17 +257,17 @@ def build_parser():
     r.add_argument("--max-memory", default=None, help="refuse a scene whose estimate exceeds this (e.g. 4G, 500M; "
                    "default: the memory available)")
     r.set_defaults(func=cmd_run)
-    rs = sub.add_parser("resume", help="continue a run folder from its newest checkpoint")
+    rs = sub.add_parser("resume", help="continue a run folder from its newest checkpoint", parents=[after])
     rs.add_argument("out", help="the run folder")
     rs.add_argument("--steps", type=int, default=None, help="a new total number of steps")
     rs.add_argument("--max-memory", default=None)
     rs.set_defaults(func=cmd_resume)
-    i = sub.add_parser("info", help="counts, stable steps and effects of a scene")
+    i = sub.add_parser("info", help="counts, stable steps and effects of a scene", parents=[after])
     i.add_argument("scene")
     i.add_argument("--json", action="store_true")
     i.add_argument("--max-memory", default=None)
     i.set_defaults(func=cmd_info)
-    v = sub.add_parser("verify", help="run the verification catalogue and write the report")
+    v = sub.add_parser("verify", help="run the verification catalogue and write the report", parents=[after])
     v.add_argument("--quick", action="store_true", help="coarse resolutions only (what CI runs)")
     v.add_argument("--cases", nargs="*", default=None, help="case names (default: all, and the stability suite)")
     v.add_argument("--out", required=True)
@@ -282,7 +276,7 @@ def build_parser():
                    help="local Dask workers (default: one per core); 0 runs every task in this process")
     v.add_argument("--no-progress", action="store_true", help="no progress bar")
     v.set_defaults(func=cmd_verify)
-    b = sub.add_parser("bench", help="time the solid kernels on a family of scenes")
+    b = sub.add_parser("bench", help="time the solid kernels on a family of scenes", parents=[after])
     b.add_argument("--quick", action="store_true")
     b.add_argument("--json", default=None)
     b.add_argument("--repeat", type=int, default=1,

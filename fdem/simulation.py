@@ -335,6 +335,7 @@ class Simulation:
         """Advance `steps` steps (default: the scene's), writing frames and history every output interval."""
         n = self.n_steps if steps is None else int(steps)
         interval = self.scene["output"]["interval"]
+        timed = self.scene["output"]["time_interval"] > 0 or bool(self.scene["output"]["times"])
         steady_tol = self.scene["time"]["stop_at_steady"]
         if self.fluid_scheme == "steady":
             from .steady import solve_steady
@@ -368,7 +369,7 @@ class Simulation:
                 elif lines is not None:
                     lines.update(i + 1)
                 last = i == n - 1
-                if (interval and self.step_count % interval == 0) or last or self._output_time_reached():
+                if (interval and self.step_count % interval == 0) or last or (timed and self._output_time_reached()):
                     row = self.monitors()
                     if writer:
                         writer.history(row)

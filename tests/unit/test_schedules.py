@@ -9,6 +9,7 @@ import fdem
 from fdem.errors import SceneError
 from fdem.schedule import Schedule
 from tests.conftest import scene_from_text
+from tests.verification.test_fluid_exact import CRACK
 
 ROWS = [[0.0, 0.0], [2.0, 4.0], [3.0, 4.0], [3.0, -1.0], [5.0, 1.0]]
 
@@ -50,25 +51,9 @@ def test_a_ramp_is_per_second():
     assert s.at(0.5)[0] == 3.5 and s.mean(1.0, 3.0)[0] == pytest.approx(2.0 + 3.0 * 2.0, rel=1e-15)
 
 
-CRACK = """
-[geometry]
-mesh_size = 0.05
-structured = true
-rectangles = [{ name = "band", corner = [0.0, 0.0], size = [0.5, 0.1], material = "rock" }]
-cracks = [{ name = "crack", start = [0.0, 0.05], end = [0.5, 0.05] }]
-[materials.rock]
-density = 2700.0
-youngs_modulus = 30e9
-poisson_ratio = 0.25
-[model]
-rigid = true
-[fluid]
-a0 = 3e-5
-ares = 3e-5
-amax = 3e-5
-aperture = "fixed"
-initial_saturation = 1.0
-"""
+def crack(extra, dt, steps):
+    """A filled rigid 0.5 m crack (tests/verification/test_fluid_exact.py's template) with `extra` and the time."""
+    return CRACK.format(h=0.05, L=0.5, s0=1.0, extra=extra, dt=dt, steps=steps)
 
 
 def test_scheduled_injection_with_shut_in_injects_exactly_its_integral(tmp_path):
@@ -76,15 +61,12 @@ def test_scheduled_injection_with_shut_in_injects_exactly_its_integral(tmp_path)
     volume after T is 0.5 Q0 t1 + Q0 (t2 - t1) + 0.5 Q0 (T - t3) (by hand), to rounding, with the steps falling
     anywhere in the table's rows; and the network holds all of it (the mass balance)."""
     Q0, t1, t2, t3 = 2e-9, 1.3e-4, 3.1e-4, 4.05e-4
-    text = CRACK + f"""
+    text = crack(f"""
 [[hydraulic_bc]]
 boundary = "crack"
 type = "injection"
 schedule = [[0.0, 0.0], [{t1}, {Q0}], [{t2}, {Q0}], [{t2}, 0.0], [{t3}, 0.0], [{t3}, {Q0 / 2}]]
-[time]
-dt = 7.3e-6
-steps = 80
-"""
+""", 7.3e-6, 80)
     sim = fdem.Simulation(scene_from_text(tmp_path, text))
     sim.run()
     T = sim.time
@@ -100,16 +82,13 @@ def test_a_hydraulic_ramp_is_per_second_whatever_the_step(tmp_path):
     """The boundary pressure after the same simulated time is the same at two time steps (per-step rates were not)."""
     ps = []
     for dt, steps in ((2e-6, 50), (1e-6, 100)):
-        text = CRACK + f"""
+        text = crack("""
 [[hydraulic_bc]]
 boundary = "left"
 type = "ramp"
 value = 1e5
 pressure_rate = 2e9
-[time]
-dt = {dt}
-steps = {steps}
-"""
+""", dt, steps)
         sim = fdem.Simulation(scene_from_text(tmp_path, text, name=f"r{steps}.toml"))
         sim.run()
         fl = sim.effect("fluid_flow")
