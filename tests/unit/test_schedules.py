@@ -33,15 +33,23 @@ def test_table_values_and_jumps():
         assert s.at(t)[0] == pytest.approx(hand_value(t), abs=1e-12), t
 
 
+def hand_mean(t0, t1, n=2000):
+    """The average of hand_value over [t0, t1] by the midpoint rule on each piece between the table's times (exact
+    to rounding on linear pieces, so the reference has no quadrature error of its own)."""
+    cuts = [t0] + [c for c in (0.0, 2.0, 3.0, 5.0) if t0 < c < t1] + [t1]
+    total = 0.0
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        ts = a + (np.arange(n) + 0.5) * (b - a) / n
+        total += np.mean([hand_value(t) for t in ts]) * (b - a)
+    return total / (t1 - t0)
+
+
 def test_table_mean_is_the_exact_average():
-    """mean(t0, t1) against a fine midpoint quadrature of the hand-written function: the quadrature is exact on the
-    linear pieces and errs by at most (jump 5) / n = 2.5e-5 of the mean on an interval holding the jump."""
+    """mean(t0, t1) against the piecewise midpoint average of the hand-written function."""
     s = Schedule(table=ROWS)
     for t0, t1 in ((0.0, 1.0), (1.5, 2.5), (2.9, 3.1), (0.0, 7.0), (4.0, 4.0 + 1e-3), (6.0, 8.0)):
-        n = 200000
-        ts = t0 + (np.arange(n) + 0.5) * (t1 - t0) / n
-        expect = np.mean([hand_value(t) for t in ts])
-        assert s.mean(t0, t1)[0] == pytest.approx(expect, abs=5.0 / n + 1e-9), (t0, t1)
+        expect = hand_mean(t0, t1)
+        assert s.mean(t0, t1)[0] == pytest.approx(expect, abs=1e-6 * max(1.0, abs(expect))), (t0, t1)
     # the whole table by hand: 4 + 4 + (integral of -1 -> 1 over 2 s = 0) + 2 x 1
     assert s.integral(7.0)[0] == pytest.approx(10.0, rel=1e-15)
 
