@@ -191,18 +191,43 @@ LIST_SECTIONS = {
 }
 
 _POS_LENGTH = (_pos, "a positive length in m")
+def _name(meaning):
+    return ("str", REQUIRED, None, "-", "a unique name; " + meaning)
+
+
+_MESH_SIZE = ("float", None, _POS_LENGTH, "m", "element edge length on and near this item (default: geometry.mesh_size)")
 TABLE_KEYS = {
-    ("geometry", "rectangles"): {"name": ("str", REQUIRED), "corner": ("point", REQUIRED), "size": ("point", REQUIRED),
-                                 "material": ("str", REQUIRED), "mesh_size": ("float", None, _POS_LENGTH)},
-    ("geometry", "polygons"): {"name": ("str", REQUIRED), "points": ("points", REQUIRED), "material": ("str", REQUIRED),
-                               "mesh_size": ("float", None, _POS_LENGTH)},
-    ("geometry", "holes"): {"name": ("str", REQUIRED), "center": ("point", REQUIRED), "radius": ("float", REQUIRED),
-                            "mesh_size": ("float", None, _POS_LENGTH)},
-    ("geometry", "cracks"): {"name": ("str", REQUIRED), "start": ("point", REQUIRED), "end": ("point", REQUIRED),
-                             "mesh_size": ("float", None, _POS_LENGTH)},
-    ("geometry", "refine"): {"name": ("str", REQUIRED), "center": ("point", REQUIRED), "radius": ("float", REQUIRED),
-                             "mesh_size": ("float", REQUIRED, _POS_LENGTH)},
-    ("output", "probes"): {"name": ("str", REQUIRED), "point": ("point", REQUIRED)},
+    ("geometry", "rectangles"): {
+        "name": _name("its edges are the boundaries NAME.left, NAME.right, NAME.bottom, NAME.top (a lone shape's also left, right, bottom, top)"),
+        "corner": ("point", REQUIRED, None, "m", "lower-left corner [x, y]"),
+        "size": ("point", REQUIRED, None, "m", "width and height [w, h]"),
+        "material": ("str", REQUIRED, None, "-", "the name of a [materials.NAME] table"),
+        "mesh_size": _MESH_SIZE},
+    ("geometry", "polygons"): {
+        "name": _name("its edges are the boundaries NAME.edge0, NAME.edge1, ... (edge i from point i to point i + 1)"),
+        "points": ("points", REQUIRED, None, "m", "vertices [[x, y], ...] in order, a simple polygon (the last joins the first)"),
+        "material": ("str", REQUIRED, None, "-", "the name of a [materials.NAME] table"),
+        "mesh_size": _MESH_SIZE},
+    ("geometry", "holes"): {
+        "name": _name("the boundary name of the hole's wall (for a pressure or an injection in a borehole)"),
+        "center": ("point", REQUIRED, None, "m", "centre [x, y], inside the shapes"),
+        "radius": ("float", REQUIRED, None, "m", "radius (a borehole's wall is the boundary named by `name`)"),
+        "mesh_size": _MESH_SIZE},
+    ("geometry", "cracks"): {
+        "name": _name("the boundary name of the crack's faces (a crack-mouth injection, a pressure on the faces)"),
+        "start": ("point", REQUIRED, None, "m", "one end [x, y]"),
+        "end": ("point", REQUIRED, None, "m", "the other end [x, y]; the segment becomes joints that start broken "
+                                               "(a pre-set or natural fracture)"),
+        "mesh_size": _MESH_SIZE},
+    ("geometry", "refine"): {
+        "name": _name("a label (a refine disc lays no boundary)"),
+        "center": ("point", REQUIRED, None, "m", "centre [x, y], inside the shapes"),
+        "radius": ("float", REQUIRED, None, "m", "radius of the disc meshed at mesh_size"),
+        "mesh_size": ("float", REQUIRED, _POS_LENGTH, "m", "element edge length inside the disc (grows outside it with "
+                                                            "geometry.grading)")},
+    ("output", "probes"): {
+        "name": ("str", REQUIRED, None, "-", "a unique name; the history column is p_NAME [Pa]"),
+        "point": ("point", REQUIRED, None, "m", "[x, y]; the probe reads the fluid pressure at the nearest fluid node")},
 }
 
 # Limits that keep every accepted scene runnable (docs/runs.md, "What a scene may hold"): numbers within the
@@ -882,7 +907,7 @@ def schema_markdown() -> str:
         parts.append(f"### `[{sec}]`\n\n{rows(spec)}\n")
         for (s2, key), tspec in TABLE_KEYS.items():
             if s2 == sec:
-                parts.append(f"#### `{sec}.{key}` entries\n\n" + rows({k: v[:2] for k, v in tspec.items()}) + "\n")
+                parts.append(f"#### `{sec}.{key}` entries\n\n" + rows(tspec) + "\n")
     parts.append(f"### `[materials.NAME]`\n\n{rows(MATERIAL_KEYS)}\n")
     for sec, spec in LIST_SECTIONS.items():
         parts.append(f"### `[[{sec}]]`\n\n{rows(spec)}\n")

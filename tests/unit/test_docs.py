@@ -46,3 +46,15 @@ def test_runs_doc_states_the_limits_the_code_applies():
                    f"{estimate.BASE_BYTES // 2 ** 20} MiB plus {estimate.BYTES_PER_TRIANGLE:,} bytes per triangle",
                    f"{estimate.NOTICE_TRIANGLES:,} estimated triangles"):
         assert quoted in text, quoted
+
+
+def test_every_scene_key_has_a_unit_and_a_meaning():
+    """The scene reference (docs/scene-format.md) gives a unit ('-' for none) and a meaning for every key of every
+    section, list section and sub-table: a key documented by its name alone is a defect."""
+    from fdem import scene
+    specs = [(sec, spec) for sec, spec in scene.SECTIONS.items()] + list(scene.LIST_SECTIONS.items())
+    specs += [(f"{sec}.{key}", spec) for (sec, key), spec in scene.TABLE_KEYS.items()]
+    specs.append(("materials.NAME", scene.MATERIAL_KEYS))
+    missing = [f"{sec}.{k}" for sec, spec in specs for k, s in spec.items()
+               if len(s) < 5 or not str(s[3]).strip() or not str(s[4]).strip()]
+    assert not missing, missing
