@@ -1,4 +1,5 @@
-"""Command line: `fdem run SCENE --out DIR`, `fdem info SCENE [--json]`, `fdem verify`, `fdem bench`.
+"""Command line: `fdem run SCENE --out DIR`, `fdem resume DIR`, `fdem info SCENE [--json]`, `fdem examples DIR`,
+`fdem verify`, `fdem bench`.
 
 Bad input exits with code 2 and a one-paragraph message (no traceback); numerical trouble exits 3
 with its diagnostic, after the run folder has been completed with summary.json.
@@ -214,6 +215,15 @@ def cmd_info(args):
     return 0
 
 
+def cmd_examples(args):
+    from .examples import copy_examples
+    written = copy_examples(args.dir, overwrite=args.overwrite)
+    scenes = sorted(p.name for p in written if p.suffix == ".toml")
+    log.info("copied %d example files to %s: %s; run one with `fdem run %s --out run1`", len(written), args.dir,
+             ", ".join(scenes), os.path.join(args.dir, scenes[0]) if scenes else "SCENE")
+    return 0
+
+
 def cmd_verify(args):
     try:
         from verification.report import main as verify_main
@@ -267,6 +277,10 @@ def build_parser():
     i.add_argument("--json", action="store_true")
     i.add_argument("--max-memory", default=None)
     i.set_defaults(func=cmd_info)
+    ex = sub.add_parser("examples", help="copy the example scenes and Python scripts into a folder", parents=[after])
+    ex.add_argument("dir", help="the folder to copy them into (created if missing)")
+    ex.add_argument("--overwrite", action="store_true", help="replace example files already in the folder")
+    ex.set_defaults(func=cmd_examples)
     v = sub.add_parser("verify", help="run the verification catalogue and write the report", parents=[after])
     v.add_argument("--quick", action="store_true", help="coarse resolutions only (what CI runs)")
     v.add_argument("--cases", nargs="*", default=None, help="case names (default: all, and the stability suite)")
