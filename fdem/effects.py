@@ -310,10 +310,24 @@ class FluidFlow(Effect):
         ev = m.edge_vertices[cand]
         bc_verts = [np.unique(sim.edges_named(bc["boundary"])) for bc in sim.scene["hydraulic_bc"]]
         verts = np.unique(np.concatenate([ev.ravel()] + bc_verts)) if len(ev) or bc_verts else np.zeros(0, np.int64)
+        # a wellbore is one fluid node for its whole wall (decision, docs/physics.md): its first wall vertex stands for
+        # the rest, which map to it and hold no node of their own
+        wells = [(bc, w) for bc, w in zip(sim.scene["hydraulic_bc"], bc_verts) if bc["type"] == "wellbore"]
+        for _, w in wells:
+            verts = np.setdiff1d(verts, w[1:])
         self.vertex = verts                                   # (nf,) mesh vertex of each fluid node
         vmap = -np.ones(len(sim.mesh.points), dtype=np.int64)
         vmap[verts] = np.arange(len(verts))
+        for _, w in wells:
+            vmap[w] = vmap[w[0]]
         self.vertex_to_fluid = vmap
+        if wells:
+            # a chord joining two points of one wall would be a crack from the well to itself: no flow path
+            keep = vmap[ev[:, 0]] != vmap[ev[:, 1]]
+            cand, ev = cand[keep], ev[keep]
+        self.well_node = np.array([vmap[w[0]] for _, w in wells], dtype=np.int64)      # (k,) fluid node of each well
+        self.well_volume = np.array([bc["well_volume"] for bc, _ in wells], dtype=float)   # (k,) m^2 per m
+        self.well_names = [bc["boundary"] for bc, _ in wells]
         nf, nc = len(verts), len(cand)
         self.crack_edge = cand
         self.crack_f0 = vmap[ev[:, 0]].copy()
@@ -335,6 +349,9 @@ class FluidFlow(Effect):
         self.fcrack = np.concatenate([np.arange(nc), np.arange(nc)])[order]
         self.fsign = np.concatenate([-np.ones(nc), np.ones(nc)])[order]
         self.y = pts[verts, 1].copy()
+        holes = {h["name"]: h for h in sim.scene["geometry"]["holes"]}
+        for n, name in zip(self.well_node, self.well_names):
+            self.y[n] = holes[name]["center"][1]      # the well's head is taken at its centre
         self.p = np.zeros(nf)
         self.Kw_node = np.full(nf, self.Kw)   # bulk modulus per node: Kw, or less where the coupling limiter acts
         self.limited_nodes = 0                 # the most nodes the limiter has held below Kw in one step
@@ -353,7 +370,7 @@ class FluidFlow(Effect):
         self.bc = []
         self.bc_schedules = []      # the Schedule of each boundary condition with a schedule, else None
         for bc in sim.scene["hydraulic_bc"]:
-            nodes = vmap[np.unique(sim.edges_named(bc["boundary"]))]
+            nodes = np.unique(vmap[sim.edges_named(bc["boundary"])])     # a well's wall vertices are one node
             self.bc.append((bc, nodes))
             self.bc_schedules.append(schedule.of_bc(bc, 1) if bc.get("schedule") else None)
             self.in_network[nodes] = True
@@ -379,6 +396,10 @@ class FluidFlow(Effect):
             # a saturated network at p0: the excess e = V p0 / Kw that the pressure law p = Kw e / V inverts
             self.e[free] = self.V[free] * p0 / self.Kw_node[free]
             self.p[free] = p0
+        for (bc, nodes) in self.bc:
+            if bc["type"] == "wellbore":        # the well starts full, at its initial pressure
+                self.s[nodes], self.e[nodes] = 1.0, self.V[nodes] * bc["value"] / self.Kw_node[nodes]
+                self.p[nodes] = bc["value"]
         self.fill_boundary_nodes()
 
     # -- boundaries ---------------------------------------------------------------------------------------
@@ -401,7 +422,7 @@ class FluidFlow(Effect):
                 self.bc_kind[nodes[~wet]], self.bc_p[nodes[~wet]] = 2, 0.0
             elif kind == "seepage":
                 self.bc_kind[nodes], self.bc_p[nodes] = 2, 0.0
-            elif kind == "injection":
+            elif kind in ("injection", "wellbore"):
                 live = nodes[self.in_network[nodes]]
                 if len(live):
                     q = bc["rate"] if sch is None else float((sch.at(t) if dt is None else sch.mean(t, t + dt))[0])
@@ -439,6 +460,7 @@ class FluidFlow(Effect):
                           self.p, self.s, self.y, self.rho_g, self.mu, self.crack_q)
         fluid.node_volumes_and_inflow(self.ptr, self.fcrack, self.fsign, self.crack_q, self.crack_in_network,
                                       self.crack_aperture, self.crack_length, self.mu, self.V, self.Q, self.ksum)
+        self.V[self.well_node] += self.well_volume
 
     def stable_dt(self, sim):
         if self.implicit:
@@ -585,7 +607,7 @@ class FluidFlow(Effect):
                 f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}, y = {self.y[n]:.4g} m) has "
                 f"{'non-finite pressure' if not np.isfinite(self.p[n]) else 'negative stored volume %.3e m^2' % stored[n]}; "
                 f"likely cause: {self._cause(sim)}", step=sim.step_count, entity=f"fluid node {n}", cause=self._cause(sim))
-        if not sim.solid and not any(bc["type"] == "injection" for bc, _ in self.bc):
+        if not sim.solid and not any(bc["type"] in ("injection", "wellbore") for bc, _ in self.bc):
             # rigid network, no sources: the true solution obeys a maximum principle; a scheme above its
             # stable step overshoots it first
             bound = self.bc_p.max(initial=0.0) + self.rho_g * float(np.ptp(self.y)) if len(self.y) else 0.0
@@ -632,7 +654,8 @@ class FluidFlow(Effect):
         return {"fluid_stored": stored, "fluid_injected": self.injected, "fluid_inflow": self.boundary_in,
                 "fluid_outflow": self.boundary_out, "fluid_mass_error": err,
                 "max_pressure": float(self.p.max(initial=0.0)), "network_cracks": int(self.crack_in_network.sum()),
-                **self.geometry()}
+                **self.geometry(), **{f"well_pressure_{name}": float(self.p[n])
+                                      for name, n in zip(self.well_names, self.well_node)}}
 
     def geometry(self):
         """The fracture network's geometry: the length of its wetted crack elements (both ends' saturation above 0),
@@ -657,6 +680,11 @@ class Coupling(Effect):
         m = sim.model
         # the fluid nodes at the vertices of each crack's joint nodes n0 and n1 (the face's own ends)
         self.fluid_n0, self.fluid_n1 = f.crack_f0.copy(), f.crack_f1.copy()
+        # the wall faces of each wellbore and the fluid node whose pressure loads them
+        walls = [(boundary_faces(m, sim.edges_named(name)), n) for name, n in zip(f.well_names, f.well_node)]
+        self.wall_faces = np.vstack([w for w, _ in walls]) if walls else np.zeros((0, 2), dtype=np.int64)
+        self.wall_fluid_node = np.concatenate([np.full(len(w), n) for w, n in walls]) if walls else np.zeros(0, np.int64)
+        self.wall_pressure = np.zeros(len(self.wall_faces))
         if m.joint_nodes is None:
             return
         j = np.maximum(f.crack_joint, 0)
@@ -670,6 +698,10 @@ class Coupling(Effect):
         f = self.fl
         fluid.crack_pressure_forces(sim.node_x, sim.model.joint_nodes, f.crack_joint, self.fluid_n0, self.fluid_n1,
                                     f.crack_in_network, f.p, sim.node_fext)
+        if len(self.wall_faces):
+            self.wall_pressure[:] = f.p[self.wall_fluid_node]
+            integrate.face_pressure_forces(sim.node_x, self.wall_faces, self.wall_pressure, self.wall_pressure,
+                                           sim.node_fext)
 
 
 

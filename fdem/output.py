@@ -332,10 +332,10 @@ HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks
 
 
 def history_unit(name):
-    """The unit of a history.csv column: energies and works in J/m (per m of thickness), probes in Pa."""
+    """The unit of a history.csv column: energies and works in J/m (per m of thickness), probes and wells in Pa."""
     if name in HISTORY_UNITS:
         return HISTORY_UNITS[name]
-    if name.startswith("p_"):
+    if name.startswith(("p_", "well_pressure_")):
         return "Pa"
     if name.endswith(("_energy", "_work", "_dissipated")):
         return "J/m"

@@ -177,15 +177,21 @@ LIST_SECTIONS = {
     },
     "hydraulic_bc": {
         "boundary": ("str", REQUIRED, None, "-", "a boundary name"),
-        "type": ("str", REQUIRED, (lambda v: v in ("pressure", "ramp", "hydrostatic", "injection", "seepage"),
-                                   "'pressure', 'ramp', 'hydrostatic', 'injection' or 'seepage'"), "-", "kind of condition"),
-        "value": ("float", 0.0, None, "Pa", "pressure (pressure), start pressure (ramp)"),
-        "rate": ("float", None, None, "m^2/s", "for 'injection': the total injection rate Q0 (per m of thickness; default 0)"),
+        "type": ("str", REQUIRED, (lambda v: v in ("pressure", "ramp", "hydrostatic", "injection", "seepage", "wellbore"),
+                                   "'pressure', 'ramp', 'hydrostatic', 'injection', 'seepage' or 'wellbore'"), "-",
+                 "kind of condition; 'wellbore' (on a hole) makes the borehole one fluid-filled volume: every crack that "
+                 "reaches its wall draws from it, its pressure acts on the wall and it stores fluid by its volume and Kw "
+                 "(wellbore storage, docs/physics.md); the injection rate goes into it"),
+        "value": ("float", 0.0, None, "Pa", "pressure (pressure), start pressure (ramp), the well's initial pressure (wellbore)"),
+        "rate": ("float", None, None, "m^2/s", "for 'injection' and 'wellbore': the total injection rate Q0 (per m of thickness; default 0)"),
+        "well_volume": ("float", None, (_pos, "a positive volume per m of thickness in m^2"), "m^2",
+                        "for 'wellbore': the fluid volume the well holds per m of thickness (default: the hole's area pi r^2; "
+                        "larger for the surface lines and casing an injection system adds to the storage)"),
         "pressure_rate": ("float", None, None, "Pa/s", "for 'ramp': p = value + pressure_rate x t, t in s of simulated time (default 0)"),
         "schedule": ("rows", [], None, "s, then Pa or m^2/s",
                      "a table of rows [t, p] ('pressure', 'ramp') or [t, Q] ('injection'), linear between rows, the first "
                      "value before the first row and the last after the last; two rows at one time make a jump, so "
-                     "[[0, Q], [t1, Q], [t1, 0]] shuts in at t1; replaces value, rate and pressure_rate"),
+                     "[[0, Q], [t1, Q], [t1, 0]] shuts in at t1 ('wellbore' too); replaces value, rate and pressure_rate"),
         "level": ("float", 0.0, None, "m", "water level for 'hydrostatic': p = rho_w g (level - y) below it, a seepage face above"),
     },
 }
@@ -710,7 +716,8 @@ def _touch(a, b, c, d):
 
 
 SCHEDULE_WIDTH = {("mechanical_bc", "pressure"): 2, ("mechanical_bc", "velocity"): 3, ("mechanical_bc", "traction"): 3,
-                  ("hydraulic_bc", "pressure"): 2, ("hydraulic_bc", "ramp"): 2, ("hydraulic_bc", "injection"): 2}
+                  ("hydraulic_bc", "pressure"): 2, ("hydraulic_bc", "ramp"): 2, ("hydraulic_bc", "injection"): 2,
+                  ("hydraulic_bc", "wellbore"): 2}
 
 
 def _check_rates_and_schedules(file, raw, data):
@@ -720,7 +727,7 @@ def _check_rates_and_schedules(file, raw, data):
         for i, (bc, given) in enumerate(zip(data[sec], raw.get(sec, []))):
             key = f"{sec}[{i}]"
             per_step = (sec == "mechanical_bc" and "rate" in given) or (sec == "hydraulic_bc" and "rate" in given
-                                                                           and bc["type"] != "injection")
+                                                                           and bc["type"] not in ("injection", "wellbore"))
             if per_step:
                 r = given["rate"]
                 eq = (f"{r} Pa per step at dt = {dt:g} s is pressure_rate = {r / dt:.6g} Pa/s" if dt != "auto" and _is_num(r)
@@ -736,7 +743,7 @@ def _check_rates_and_schedules(file, raw, data):
                 raise SceneError(file, f"{key}.pressure_rate", given["pressure_rate"], "type 'ramp' for a hydraulic pressure ramp")
             # resolved: the rate keys a type uses get their default 0, the others stay out of the resolved scene
             if sec == "hydraulic_bc":
-                bc["rate"] = (bc["rate"] or 0.0) if bc["type"] == "injection" and not bc["schedule"] else None
+                bc["rate"] = (bc["rate"] or 0.0) if bc["type"] in ("injection", "wellbore") and not bc["schedule"] else None
             if bc["type"] in ("pressure", "ramp") and not (sec == "hydraulic_bc" and bc["type"] == "pressure") and not bc["schedule"]:
                 bc["pressure_rate"] = bc["pressure_rate"] or 0.0
             else:
@@ -757,10 +764,43 @@ def _check_rates_and_schedules(file, raw, data):
                 if j > 1 and r[0] == rows[j - 1][0] == rows[j - 2][0]:
                     raise SceneError(file, f"{key}.schedule[{j}]", r, "at most two rows at one time (a jump)")
             for k in ("value", "rate", "pressure_rate"):
-                if k in given:
+                if k in given and not (k == "value" and bc["type"] == "wellbore"):
                     raise SceneError(file, f"{key}.{k}", given[k], "no value, rate or pressure_rate with a schedule "
                                      "(the schedule gives the values)")
-            bc["value"] = None
+            if bc["type"] != "wellbore":       # a well's value is its initial pressure, which a schedule does not give
+                bc["value"] = None
+    _check_wellbores(file, raw, data)
+
+
+def _check_wellbores(file, raw, data):
+    """A 'wellbore' is a hole of the geometry, the only hydraulic condition on it, loaded by nothing else."""
+    holes = {h["name"]: h for h in data["geometry"]["holes"]}
+    wells = {}
+    for i, (bc, given) in enumerate(zip(data["hydraulic_bc"], raw.get("hydraulic_bc", []))):
+        key = f"hydraulic_bc[{i}]"
+        if bc["type"] != "wellbore":
+            if "well_volume" in given:
+                raise SceneError(file, f"{key}.well_volume", given["well_volume"], "no well_volume except for type 'wellbore'")
+            continue
+        if bc["boundary"] not in holes:
+            raise SceneError(file, f"{key}.boundary", bc["boundary"], f"the name of a hole of geometry.holes for type "
+                             f"'wellbore' (have {sorted(holes)})")
+        if data["fluid"]["scheme"] == "steady":
+            raise SceneError(file, "fluid.scheme", "steady", "'explicit' or 'implicit' with a 'wellbore' (its storage is "
+                             "a transient)")
+        if bc["value"] < 0:
+            raise SceneError(file, f"{key}.value", bc["value"], "an initial well pressure >= 0 Pa")
+        wells[bc["boundary"]] = i
+        if bc["well_volume"] is None:
+            bc["well_volume"] = math.pi * holes[bc["boundary"]]["radius"] ** 2
+    for i, bc in enumerate(data["hydraulic_bc"]):
+        if bc["boundary"] in wells and wells[bc["boundary"]] != i:
+            raise SceneError(file, f"hydraulic_bc[{i}].boundary", bc["boundary"], f"a boundary other than the wellbore of "
+                             f"hydraulic_bc[{wells[bc['boundary']]}] (a well is the only hydraulic condition on its hole)")
+    for i, bc in enumerate(data["mechanical_bc"]):
+        if bc["boundary"] in wells and bc["type"] in ("pressure", "traction"):
+            raise SceneError(file, f"mechanical_bc[{i}].boundary", bc["boundary"], f"no {bc['type']} on the wall of the "
+                             f"wellbore of hydraulic_bc[{wells[bc['boundary']]}]: the well's own pressure acts on its wall")
 
 
 def _geometry_boundary_names(data):
