@@ -38,9 +38,11 @@ def cpu_model():
 
 
 def git_commit():
+    """The commit, and whether anything that decides the results (every tracked file outside docs/, which this script
+    writes into) differs from it; taken when the run starts."""
     r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True,
-                           text=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs"], cwd=ROOT,
+                           capture_output=True, text=True).stdout.strip()
     return r.stdout.strip(), bool(dirty)
 
 
@@ -76,6 +78,7 @@ def main(argv=None):
     import fdem
     from fdem.output import RunWriter
 
+    commit, dirty = git_commit()
     scene = fdem.load_scene(SCENE)
     t0 = time.perf_counter()
     sim = fdem.Simulation(scene)
@@ -105,7 +108,6 @@ def main(argv=None):
     tips = {c["name"]: np.array(c["end"]) for c in scene["geometry"]["cracks"] if c["name"].startswith("perf")}
     east = pts[pts[:, 0] > 0] if len(pts) else pts
     west = pts[pts[:, 0] < 0] if len(pts) else pts
-    commit, dirty = git_commit()
     result = {
         "command": "python scripts/borehole_stimulation.py",
         "commit": commit, "dirty": dirty, "machine": f"{cpu_model()}, {os.cpu_count()} cores",

@@ -54,3 +54,10 @@ def test_the_page_quotes_the_recorded_numbers():
     for name, t_ms in res["natural_fractures_joined"].items():
         assert f"{name} at {t_ms:.2f} ms" in text, name
     assert res["commit"][:7] in text and res["machine"] in text
+    assert not res["dirty"], "the recorded run was made from uncommitted changes: commit, then rerun the script"
+    # the numbers the page derives from the record
+    turn = 45.0 - 0.5 * (abs(res["east_wing_direction_deg"]) + abs(res["west_wing_direction_deg"]))
+    assert f"about {turn:.0f} deg towards S_Hmax" in text
+    assert f"The other {res['natural_fractures'] - len(res['natural_fractures_joined'])} stay dry" in text
+    assert f"{res['dt_s'] * 1e6:.2f} microseconds" in text
+    assert res["fluid_mass_error"] < 1e-14 and "below 1e-14" in text
