@@ -1,4 +1,5 @@
 """The documentation that is generated must match the code it documents."""
+import json
 import os
 
 from fdem.scene import schema_markdown
@@ -58,3 +59,40 @@ def test_every_scene_key_has_a_unit_and_a_meaning():
     missing = [f"{sec}.{k}" for sec, spec in specs for k, s in spec.items()
                if len(s) < 5 or not str(s[3]).strip() or not str(s[4]).strip()]
     assert not missing, missing
+
+
+def test_results_blocks_in_the_docs_are_the_reports():
+    """Every `<!-- results: CASE -->` block of docs/*.md is the table verification.doc_tables makes from the
+    committed results.json (`python -m verification.doc_tables` rewrites them)."""
+    from verification import doc_tables
+    res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
+    blocks = 0
+    for p in doc_tables.pages():
+        text = open(p).read()
+        blocks += len(doc_tables.BLOCK.findall(text))
+        assert doc_tables.rewrite(text, res) == text, f"{p}: run python -m verification.doc_tables"
+    assert blocks >= 5
+
+
+def test_what_examples_md_says_of_the_reports_numbers_holds():
+    """The sentences of docs/examples.md that summarise the report: Example 4's target directions, rounded, and the
+    convergence orders its Examples 1 and 2 state (fitted by the report from log h against log e)."""
+    res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
+    cases = {c["name"]: c for c in res["cases"]}
+    text = " ".join(open(os.path.join(ROOT, "docs", "examples.md")).read().split())
+    for name, model in (("example4_model1", "Model I"), ("example4_model2", "Model II")):
+        targets = [r["error"]["path_direction_deg"] for r in cases[name]["runs"] if r["target"]]
+        assert len(targets) == 3
+        assert " / ".join(f"{d:.1f}" for d in targets) + f" deg ({model})" in text, model
+    orders = {n: cases[n]["observed_order_by_method"] for n in ("example1_dam", "example2_crack")}
+    assert "The error falls roughly as O(h)" in text and 0.8 <= orders["example1_dam"]["fdem"]["discharge"] <= 1.6
+    assert "FDEM's error falls as O(h^2)" in text and 1.8 <= orders["example2_crack"]["fdem"]["max_p_error"] <= 2.2
+    assert "fall as O(h)" in text
+    for m in ("continuum:be", "continuum:cn"):
+        assert 0.8 <= orders["example2_crack"][m]["max_p_error"] <= 1.2, m
+
+
+def test_verification_md_states_the_committed_reports_wall_time():
+    res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
+    text = open(os.path.join(ROOT, "docs", "verification.md")).read()
+    assert f"{round(res['total_wall_s']):,} s of wall time" in text

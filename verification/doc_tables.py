@@ -1,0 +1,110 @@
+"""Tables of the committed report's runs, written into the user docs between markers, so that the numbers a page
+quotes are the report's and a test keeps them equal (tests/unit/test_docs.py).
+
+A block in a Markdown page:
+
+    <!-- results: CASE -->                      (or CASE values=KEY,KEY: also these entries of each run's values)
+    ... generated ...
+    <!-- end results -->
+
+`python -m verification.doc_tables` rewrites every block of docs/*.md from docs/verification/results.json;
+`--check` exits 1 naming the blocks that differ. `make report` runs it after the report.
+"""
+from __future__ import annotations
+
+import glob
+import json
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RESULTS = os.path.join(ROOT, "docs", "verification", "results.json")
+BLOCK = re.compile(r"(<!-- results: (?P<case>[a-z0-9_]+)(?: values=(?P<values>[a-zA-Z0-9_,]+))? -->\n)(?P<body>.*?)"
+                   r"(<!-- end results -->)", re.S)
+
+
+def _num(v):
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, int):
+        return f"{v:,}"
+    if isinstance(v, float):
+        if v == 0:
+            return "0"
+        a = abs(v)
+        return f"{v:.3g}" if 1e-3 <= a < 1e4 else f"{v:.2e}"
+    return str(v)
+
+
+def _values(run):
+    v = run.get("values") or {}
+    if isinstance(v, str):          # the report stores some runs' values as the repr of a dict of numbers
+        import ast
+        try:
+            v = ast.literal_eval(v)
+        except (ValueError, SyntaxError):
+            v = {}
+    return v
+
+
+def case_table(results: dict, name: str, values=()) -> str:
+    """The runs of one case as a Markdown table: method, resolution, elements, each error measure, the named
+    entries of the runs' values, wall time; the target runs in bold; the verdict and tolerances above it, the
+    report's date and machine below."""
+    case = next(c for c in results["cases"] if c["name"] == name)
+    keys = list(case["tolerance"])
+    verdict = "PASS" if case["passed"] else "FAILED"
+    tol = ", ".join(f"`{k}` {_num(v)}" for k, v in case["tolerance"].items())
+    lines = [f"**{verdict}** against the tolerances {tol} (units and reasons in the report; target runs in bold).", "",
+             "| method | resolution | elements | " + " | ".join(f"`{k}`" for k in list(keys) + list(values))
+             + " | wall time (s) |",
+             "|---|---|---|" + "---|" * (len(keys) + len(values)) + "---|"]
+    for r in case["runs"]:
+        err = r.get("error") or {}
+        vals = _values(r)
+        cells = [r["method"], r["resolution"], _num(r.get("elements"))] + [_num(err.get(k)) for k in keys] \
+            + [_num(vals.get(k)) for k in values] + [_num(r.get("wall_s"))]
+        if r.get("failed"):
+            cells[-1] += f" (failed: {r['failed']})"
+        if r.get("target"):
+            cells = [f"**{c}**" for c in cells]
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", f"*From [the committed report](verification/report.md) (docs/verification/results.json, generated "
+                  f"{results['generated']} on {results['machine']}); `make report` regenerates it and this table.*"]
+    return "\n".join(lines) + "\n"
+
+
+def rewrite(text: str, results: dict) -> str:
+    def one(m):
+        values = m.group("values").split(",") if m.group("values") else ()
+        return m.group(1) + case_table(results, m.group("case"), values) + m.group(5)
+    return BLOCK.sub(one, text)
+
+
+def pages():
+    return sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    results = json.load(open(RESULTS))
+    stale = []
+    for p in pages():
+        text = open(p).read()
+        new = rewrite(text, results)
+        if new != text:
+            stale.append(os.path.relpath(p, ROOT))
+            if "--check" not in argv:
+                with open(p, "w") as f:
+                    f.write(new)
+    if "--check" in argv and stale:
+        print("stale results blocks (run python -m verification.doc_tables): " + ", ".join(stale), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
