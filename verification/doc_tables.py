@@ -3,7 +3,9 @@ quotes are the report's and a test keeps them equal (tests/unit/test_docs.py).
 
 A block in a Markdown page:
 
-    <!-- results: CASE -->                      (or CASE values=KEY,KEY: also these entries of each run's values)
+    <!-- results: CASE -->                      (CASE errors=all: every error measure the runs record, not only the
+                                                 judged ones; percent: relative errors in %; values=KEY,KEY: also
+                                                 these entries of each run's values)
     ... generated ...
     <!-- end results -->
 
@@ -20,8 +22,8 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, "docs", "verification", "results.json")
-BLOCK = re.compile(r"(<!-- results: (?P<case>[a-z0-9_]+)(?: values=(?P<values>[a-zA-Z0-9_,]+))? -->\n)(?P<body>.*?)"
-                   r"(<!-- end results -->)", re.S)
+BLOCK = re.compile(r"(<!-- results: (?P<case>[a-z0-9_]+)(?P<all> errors=all)?(?P<pct> percent)?(?: values=(?P<values>[a-zA-Z0-9_,]+))? "
+                   r"-->\n)(?P<body>.*?)(<!-- end results -->)", re.S)
 
 
 def _num(v):
@@ -50,12 +52,19 @@ def _values(run):
     return v
 
 
-def case_table(results: dict, name: str, values=()) -> str:
+def _pct(v):
+    return "-" if v is None else f"{100 * v:+.1f}%"
+
+
+def case_table(results: dict, name: str, values=(), all_errors=False, percent=False) -> str:
     """The runs of one case as a Markdown table: method, resolution, elements, each error measure, the named
     entries of the runs' values, wall time; the target runs in bold; the verdict and tolerances above it, the
     report's date and machine below."""
     case = next(c for c in results["cases"] if c["name"] == name)
     keys = list(case["tolerance"])
+    if all_errors:
+        for r in case["runs"]:
+            keys += [k for k in (r.get("error") or {}) if k not in keys]
     verdict = "PASS" if case["passed"] else "FAILED"
     tol = ", ".join(f"`{k}` {_num(v)}" for k, v in case["tolerance"].items())
     lines = [f"**{verdict}** against the tolerances {tol} (units and reasons in the report; target runs in bold).", "",
@@ -65,7 +74,7 @@ def case_table(results: dict, name: str, values=()) -> str:
     for r in case["runs"]:
         err = r.get("error") or {}
         vals = _values(r)
-        cells = [r["method"], r["resolution"], _num(r.get("elements"))] + [_num(err.get(k)) for k in keys] \
+        cells = [r["method"], r["resolution"], _num(r.get("elements"))] + [(_pct if percent else _num)(err.get(k)) for k in keys] \
             + [_num(vals.get(k)) for k in values] + [_num(r.get("wall_s"))]
         if r.get("failed"):
             cells[-1] += f" (failed: {r['failed']})"
@@ -80,7 +89,8 @@ def case_table(results: dict, name: str, values=()) -> str:
 def rewrite(text: str, results: dict) -> str:
     def one(m):
         values = m.group("values").split(",") if m.group("values") else ()
-        return m.group(1) + case_table(results, m.group("case"), values) + m.group(5)
+        return m.group(1) + case_table(results, m.group("case"), values, bool(m.group("all")), bool(m.group("pct"))) \
+            + m.group(7)
     return BLOCK.sub(one, text)
 
 

@@ -96,3 +96,29 @@ def test_verification_md_states_the_committed_reports_wall_time():
     res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
     text = open(os.path.join(ROOT, "docs", "verification.md")).read()
     assert f"{round(res['total_wall_s']):,} s of wall time" in text
+
+
+def _target(cases, name):
+    runs = [r for r in cases[name]["runs"] if r["target"]]
+    assert len(runs) == 1, name
+    return runs[0]["error"]
+
+
+def test_what_propagation_md_and_readme_say_of_the_reports_numbers_holds():
+    """The propagation page's and the README's summaries of the committed report: KGD-K's target errors as quoted,
+    KGD-M's target l, Griffith's 'every quantity within 1%', and FDEM 'within 1.3% of the law'."""
+    res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
+    cases = {c["name"]: c for c in res["cases"]}
+    text = " ".join(open(os.path.join(ROOT, "docs", "propagation.md")).read().split())
+    k = _target(cases, "kgd_toughness")
+    pct = lambda v: f"{100 * v:+.1f}%".replace("+-", "-")  # noqa: E731
+    assert (f"l {pct(k['half_length'])}, w(0) {pct(k['inlet_opening'])}, p {pct(k['inlet_pressure'])}, "
+            f"energy length {pct(k['energy_length'])}") in text
+    assert f"to {pct(_target(cases, 'kgd_viscosity')['half_length'])}" in text
+    g = _target(cases, "griffith_volume")
+    assert "every quantity within 1%" in text and max(abs(g[q]) for q in cases["griffith_volume"]["tolerance"]) < 0.01
+    # against the law itself (the cohesive continuum): pressures and the D = 1 tip of Griffith, l, w(0), p of KGD-K
+    law = [abs(g[q]) for q in ("p_before", "p_peak", "p_after", "a_after")] + \
+          [abs(k[q]) for q in ("half_length", "inlet_opening", "inlet_pressure")]
+    readme = " ".join(open(os.path.join(ROOT, "README.md")).read().split())
+    assert f"FDEM within {100 * max(law):.1f}% of the law" in readme
