@@ -22,6 +22,7 @@ report: setup
 
 bench: setup
 	@$(PY) -m fdem.cli bench --repeat 8 --json docs/bench.json
+	@$(PY) -m verification.doc_tables
 
 clean:
 	rm -rf runs .venv

@@ -9,7 +9,8 @@ A block in a Markdown page:
     ... generated ...
     <!-- end results -->
 
-`python -m verification.doc_tables` rewrites every block of docs/*.md from docs/verification/results.json;
+`python -m verification.doc_tables` rewrites every block of docs/*.md from docs/verification/results.json (and the
+`<!-- bench: docs/bench.json -->` block from `make bench`'s docs/bench.json);
 `--check` exits 1 naming the blocks that differ. `make report` runs it after the report.
 """
 from __future__ import annotations
@@ -86,7 +87,28 @@ def case_table(results: dict, name: str, values=(), all_errors=False, percent=Fa
     return "\n".join(lines) + "\n"
 
 
-def rewrite(text: str, results: dict) -> str:
+BENCH = os.path.join(ROOT, "docs", "bench.json")
+BENCH_BLOCK = re.compile(r"(<!-- bench: docs/bench.json -->\n)(?P<body>.*?)(<!-- end bench -->)", re.S)
+
+
+def bench_table(bench: list) -> str:
+    """docs/bench.json (`make bench`) as the table of docs/performance.md: each scene's fastest run, the median of
+    its runs, the per-kernel split (ns per element-step) and the peak memory."""
+    import statistics
+    lines = ["| scene | triangles | joints | threads | ns / element-step | median run | ns / triangle-step | triangles "
+             "| joints | contact | node update | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for b in bench:
+        k = b["kernels"]
+        lines.append(f"| {b['scene']} | {b['triangles']:,} | {b['joints']:,} | {b['threads']} | "
+                     f"{b['ns_per_element_step']:.1f} | {statistics.median(b['ns_per_element_step_runs']):.1f} | "
+                     f"{b['ns_per_triangle_step']:.1f} | {k['triangles']:.1f} | {k['joints']:.1f} | {k['contact']:.1f} | "
+                     f"{k['node_update']:.1f} | {b['peak_rss_mb']:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def rewrite(text: str, results: dict, bench: list | None = None) -> str:
+    if bench is not None:
+        text = BENCH_BLOCK.sub(lambda m: m.group(1) + bench_table(bench) + m.group(3), text)
     def one(m):
         values = m.group("values").split(",") if m.group("values") else ()
         return m.group(1) + case_table(results, m.group("case"), values, bool(m.group("all")), bool(m.group("pct"))) \
@@ -101,10 +123,11 @@ def pages():
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     results = json.load(open(RESULTS))
+    bench = json.load(open(BENCH)) if os.path.exists(BENCH) else None
     stale = []
     for p in pages():
         text = open(p).read()
-        new = rewrite(text, results)
+        new = rewrite(text, results, bench)
         if new != text:
             stale.append(os.path.relpath(p, ROOT))
             if "--check" not in argv:
