@@ -13,9 +13,7 @@ import argparse
 import hashlib
 import json
 import os
-import platform
 import shutil
-import subprocess
 import sys
 import time
 
@@ -25,25 +23,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "examples", "borehole_stimulation.toml")
 DATA = os.path.join(ROOT, "docs", "data", "borehole_stimulation.json")
 IMG = os.path.join(ROOT, "docs", "img")
-
-
-def cpu_model():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
-def git_commit():
-    """The commit, and whether anything that decides the results (every tracked file outside docs/, which this script
-    writes into) differs from it; taken when the run starts."""
-    r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs"], cwd=ROOT,
-                           capture_output=True, text=True).stdout.strip()
-    return r.stdout.strip(), bool(dirty)
 
 
 def scene_sha256(path=SCENE):
@@ -78,7 +57,8 @@ def main(argv=None):
     import fdem
     from fdem.output import RunWriter
 
-    commit, dirty = git_commit()
+    from verification.provenance import record
+    prov = record("python scripts/borehole_stimulation.py")
     scene = fdem.load_scene(SCENE)
     t0 = time.perf_counter()
     sim = fdem.Simulation(scene)
@@ -109,8 +89,7 @@ def main(argv=None):
     east = pts[pts[:, 0] > 0] if len(pts) else pts
     west = pts[pts[:, 0] < 0] if len(pts) else pts
     result = {
-        "command": "python scripts/borehole_stimulation.py",
-        "commit": commit, "dirty": dirty, "machine": f"{cpu_model()}, {os.cpu_count()} cores",
+        **prov,
         "scene": "examples/borehole_stimulation.toml", "scene_sha256": scene_sha256(),
         "triangles": int(sim.counts()["triangles"]), "steps": int(sim.step_count), "dt_s": float(sim.dt),
         "wall_s": round(wall, 1),

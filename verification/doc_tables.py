@@ -10,7 +10,8 @@ A block in a Markdown page:
     <!-- end results -->
 
 `python -m verification.doc_tables` rewrites every block of docs/*.md from docs/verification/results.json (and the
-`<!-- bench: docs/bench.json -->` block from `make bench`'s docs/bench.json);
+`<!-- bench: docs/bench.json -->` block from `make bench`'s docs/bench.json, and each `<!-- table:
+data/FILE.json#NAME -->` block from the file a script wrote, e.g. scripts/continuum_tables.py);
 `--check` exits 1 naming the blocks that differ. `make report` runs it after the report.
 """
 from __future__ import annotations
@@ -106,7 +107,26 @@ def bench_table(bench: list) -> str:
     return "\n".join(lines) + "\n"
 
 
+TABLE_BLOCK = re.compile(r"(<!-- table: data/(?P<file>[a-z0-9_]+\.json)#(?P<name>[a-z0-9_]+) -->\n)(?P<body>.*?)"
+                         r"(<!-- end table -->)", re.S)
+
+
+def render_table(table: dict) -> str:
+    """A {header, rows} table of a docs/data/*.json file (the scripts that compute them write it) as Markdown."""
+    lines = ["| " + " | ".join(table["header"]) + " |", "|" + "---|" * len(table["header"])]
+    lines += ["| " + " | ".join(r) + " |" for r in table["rows"]]
+    return "\n".join(lines) + "\n"
+
+
+def _data_table(file: str, name: str) -> str:
+    rec = json.load(open(os.path.join(ROOT, "docs", "data", file)))
+    return (render_table(rec["tables"][name]) + f"\n*`{rec['command']}` at commit {rec['commit'][:7]}"
+            f"{' (with uncommitted changes)' if rec['dirty'] else ''} on {rec['machine']}, {rec['date'][:10]} "
+            f"([data/{file}](data/{file})).*\n")
+
+
 def rewrite(text: str, results: dict, bench: list | None = None) -> str:
+    text = TABLE_BLOCK.sub(lambda m: m.group(1) + _data_table(m.group("file"), m.group("name")) + m.group(5), text)
     if bench is not None:
         text = BENCH_BLOCK.sub(lambda m: m.group(1) + bench_table(bench) + m.group(3), text)
     def one(m):

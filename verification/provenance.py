@@ -1,0 +1,40 @@
+"""Where a recorded number came from: the commit (and whether the code differed from it), the machine's CPU model and
+cores, the command and the date. Every script that writes numbers for the docs records this beside them."""
+from __future__ import annotations
+
+import datetime
+import os
+import platform
+import subprocess
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def cpu_model() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine() -> str:
+    return f"{cpu_model()}, {os.cpu_count()} cores"
+
+
+def git_commit() -> tuple[str, bool]:
+    """The commit, and whether anything that decides results (every tracked file outside docs/, which the scripts
+    write into) differs from it. Take it when a run starts."""
+    r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs"], cwd=ROOT,
+                           capture_output=True, text=True).stdout.strip()
+    return r.stdout.strip(), bool(dirty)
+
+
+def record(command: str) -> dict:
+    """The provenance fields of a record, taken now (at the start of the run)."""
+    commit, dirty = git_commit()
+    return {"command": command, "commit": commit, "dirty": dirty, "machine": machine(),
+            "date": datetime.datetime.now().isoformat(timespec="seconds")}
