@@ -63,18 +63,23 @@ def test_every_scene_key_has_a_unit_and_a_meaning():
 
 def test_results_blocks_in_the_docs_are_the_reports():
     """Every `<!-- results: CASE -->` block of docs/*.md is the table verification.doc_tables makes from the
-    committed results.json, and performance.md's bench table is docs/bench.json's (`python -m
-    verification.doc_tables` rewrites them)."""
+    committed results.json, performance.md's bench table is docs/bench.json's, and each `<!-- table: -->` block
+    is its docs/data/ file's, computed by a script from a clean commit (`python -m verification.doc_tables` rewrites
+    them all)."""
     from verification import doc_tables
     res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
     bench = json.load(open(doc_tables.BENCH))
-    blocks = bench_blocks = 0
+    blocks = bench_blocks = data_blocks = 0
     for p in doc_tables.pages():
         text = open(p).read()
         blocks += len(doc_tables.BLOCK.findall(text))
         bench_blocks += len(doc_tables.BENCH_BLOCK.findall(text))
+        data_blocks += len(doc_tables.TABLE_BLOCK.findall(text))
         assert doc_tables.rewrite(text, res, bench) == text, f"{p}: run python -m verification.doc_tables"
-    assert blocks >= 8 and bench_blocks == 1
+    assert blocks >= 8 and bench_blocks == 1 and data_blocks >= 7
+    for f in ("continuum_tables.json", "cohesive_tables.json"):
+        rec = json.load(open(os.path.join(ROOT, "docs", "data", f)))
+        assert len(rec["commit"]) == 40 and not rec["dirty"] and rec["machine"] and rec["command"], f
 
 
 def test_what_examples_md_says_of_the_reports_numbers_holds():
