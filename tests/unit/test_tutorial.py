@@ -33,3 +33,16 @@ def test_the_tutorial_runs_word_for_word(tmp_path):
     for shown, made in (("img/tutorial_pressure.png", "runs/injection/pressure.png"),
                         ("img/tutorial_history.png", "injection_history.png")):
         assert f"]({shown})" in text and (tmp_path / made).stat().st_size > 10000
+    # what the page says the run shows: the pressure climbs, peaks and falls as the notch widens; the first joints
+    # beyond the tips break "at about 2 ms" (read as 1.5-2.5 ms); after the shut-in at 4 ms the pressure "holds"
+    # (impermeable rock: within 2% to the end)
+    import numpy as np
+    import fdem
+    run = fdem.load_run(tmp_path / "runs" / "injection")
+    h, t_ms = run.history, run.time * 1e3
+    assert "first joints beyond the tips break at about 2 ms" in " ".join(text.split())
+    assert 1.5 <= t_ms[np.argmax(h["broken_joints"] > 0)] <= 2.5
+    p = h["max_pressure"]
+    assert t_ms[np.argmax(p)] < 2.0 and p[-1] < 0.6 * p.max()
+    shut = np.searchsorted(t_ms, 4.0)
+    assert abs(p[-1] - p[shut]) <= 0.02 * p[shut]
