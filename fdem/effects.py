@@ -5,6 +5,7 @@ a rigid seepage-only scene allocates no joints and calls no solid kernel. Hooks 
   solid_forces(sim)   add internal forces into sim.node_f, external ones (loads, gravity) into sim.node_fext
   on_broken(sim, js)  joints js just broke
   fluid_advance(sim, dt)
+  fluid_losses(sim, fluid, t, dt) -> (nf,) volumes (m^2) the network's nodes lose over the step just advanced
   coupling_forces(sim)
   stable_dt(sim)      -> (dt, reason) or None
   energies(sim)       -> dict of scalars for history.csv
@@ -18,7 +19,7 @@ import numpy as np
 
 from . import schedule
 from .errors import NumericalError, SceneError
-from .kernels import elastic, fluid, integrate, joints, network
+from .kernels import elastic, fluid, integrate, joints, leakoff, network
 from .model import boundary_faces, boundary_nodes, csr_from_pairs
 
 
@@ -375,6 +376,7 @@ class FluidFlow(Effect):
             self.bc_schedules.append(schedule.of_bc(bc, 1) if bc.get("schedule") else None)
             self.in_network[nodes] = True
         self.injected = 0.0
+        self.lost = 0.0             # volume removed by fluid_losses effects (leak-off), m^2 per m
         self.boundary_in = 0.0
         self.boundary_out = 0.0
         self.mass0 = 0.0
@@ -534,6 +536,7 @@ class FluidFlow(Effect):
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * h * nsub
+        self.apply_losses(sim, dt)
         self.check(sim)
 
     def implicit_advance(self, sim, dt, fresh=False):
@@ -596,7 +599,23 @@ class FluidFlow(Effect):
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * dt
+        self.apply_losses(sim, dt)
         self.check(sim)
+
+    def apply_losses(self, sim, dt):
+        """After the flow of a step [t, t + dt]: take out what the loss effects (leak-off) say the nodes lose, through
+        the same node update, so that p and s follow and the mass balance counts it."""
+        for e in sim.loss_effects:
+            vol = e.fluid_losses(sim, self, sim.time, dt)
+            added, removed = leakoff.remove_volumes(self.net_nodes, vol, self.e, self.V, self.Vprev, self.bc_kind,
+                                                    self.bc_p, self.Kw_node, self.p, self.s)
+            self.lost += float(vol.sum())
+            self.boundary_in += added
+            self.boundary_out += removed
+
+    def wetted_cracks(self):
+        """(nc,) bool: the network's crack elements with fluid at both ends (saturation above 0)."""
+        return self.crack_in_network & (self.s[self.crack_f0] > 0) & (self.s[self.crack_f1] > 0)
 
     def check(self, sim):
         stored = self.V + self.e
@@ -645,7 +664,7 @@ class FluidFlow(Effect):
 
     def mass_balance(self):
         stored = self.stored()
-        net = self.mass0 + self.injected + self.boundary_in - self.boundary_out
+        net = self.mass0 + self.injected + self.boundary_in - self.boundary_out - self.lost
         scale = max(abs(stored), abs(net), self.injected + self.boundary_in, 1e-300)
         return stored, (stored - net) / scale
 
@@ -661,7 +680,7 @@ class FluidFlow(Effect):
         """The fracture network's geometry: the length of its wetted crack elements (both ends' saturation above 0),
         the mean and largest hydraulic aperture over its crack elements (m)."""
         net = self.crack_in_network
-        wet = net & (self.s[self.crack_f0] > 0) & (self.s[self.crack_f1] > 0)
+        wet = self.wetted_cracks()
         ap = self.crack_aperture[net]
         return {"wetted_length": float(self.crack_length[wet].sum()),
                 "mean_aperture": float(ap.mean()) if len(ap) else 0.0, "max_aperture": float(ap.max(initial=0.0))}
@@ -669,6 +688,30 @@ class FluidFlow(Effect):
     def fields(self, sim):
         return {"fluid_pressure": self.p, "fluid_saturation": self.s, "fluid_in_network": self.in_network,
                 "crack_aperture": self.crack_aperture, "crack_in_network": self.crack_in_network}
+
+
+class LeakOff(Effect):
+    """Carter leak-off from the faces of wetted crack elements into the rock (kernels/leakoff.py, docs/physics.md)."""
+    name = "leak_off"
+
+    def __init__(self, sim):
+        fl = sim.effect("fluid_flow")
+        self.C_L, self.spurt = sim.scene["fluid"]["leak_off"], sim.scene["fluid"]["spurt"]
+        # when each crack element was first seen wetted (s), NaN before; those wet at the start were wetted at t = 0
+        self.crack_wet_since = np.full(len(fl.crack_q), np.nan)
+        self.crack_wet_since[fl.wetted_cracks()] = 0.0
+        self.crack_spurted = np.zeros(len(fl.crack_q), dtype=np.bool_)     # their spurt goes in the first step
+        self.volume = np.zeros(len(fl.p))
+        self.owed = np.zeros(len(fl.p))      # Carter volume a node could not yet pay (it held too little), m^2
+
+    def fluid_losses(self, sim, fl, t, dt):
+        leakoff.leak_off_volumes(fl.net_cracks, fl.crack_f0, fl.crack_f1, fl.crack_length, fl.wetted_cracks(),
+                                 self.crack_wet_since, self.crack_spurted, self.C_L, self.spurt, t, dt, fl.V + fl.e,
+                                 self.owed, self.volume)
+        return self.volume
+
+    def energies(self, sim):
+        return {"fluid_leaked": sim.effect("fluid_flow").lost, "fluid_leak_owed": float(self.owed.sum())}
 
 
 class Coupling(Effect):
@@ -706,4 +749,4 @@ class Coupling(Effect):
 
 
 EFFECT_CLASSES = {"elasticity": Elasticity, "damping": Damping, "cohesion": Cohesion, "gravity": Gravity,
-                  "loads": Loads, "fluid_flow": FluidFlow, "coupling": Coupling}
+                  "loads": Loads, "fluid_flow": FluidFlow, "leak_off": LeakOff, "coupling": Coupling}

@@ -328,7 +328,8 @@ HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks
                  "active_contact_triangles": "-", "fluid_mass_error": "-", "energy_balance_error": "-",
                  "max_pressure": "Pa", "inlet_pressure": "Pa", "fracture_half_length": "m", "inlet_opening": "m",
                  "fracture_length": "m", "wetted_length": "m", "mean_aperture": "m", "max_aperture": "m",
-                 "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2"}
+                 "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2",
+                 "fluid_leaked": "m^2", "fluid_leak_owed": "m^2"}
 
 
 def history_unit(name):

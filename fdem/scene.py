@@ -16,7 +16,7 @@ from .errors import SceneError
 
 REQUIRED = object()
 
-EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "fluid_flow", "coupling")
+EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "fluid_flow", "leak_off", "coupling")
 
 
 # --- key specifications -------------------------------------------------------------------------
@@ -108,6 +108,11 @@ SECTIONS = {
                              "pressure of the fluid in the network at the start (with initial_saturation = 1): e.g. the "
                              "confining stress, so that a seed crack starts open to it, in equilibrium (docs/propagation.md)"),
         "subcycles": ("int", 0, (lambda v: 0 <= v <= 10 ** 6, "an integer in [0, 1000000]"), "-", "fluid sub-steps per solid step; 0 = chosen from the stable steps"),
+        "leak_off": ("float", 0.0, (_nonneg, "a number >= 0"), "m/s^0.5",
+                     "Carter leak-off coefficient C_L: each face of a wetted crack element loses C_L / sqrt(t - t0) "
+                     "(m/s) into the rock, t0 when it was wetted (the 'leak_off' effect, docs/physics.md); 0 = none"),
+        "spurt": ("float", 0.0, (_nonneg, "a number >= 0"), "m",
+                  "spurt loss S_p: the volume per unit face area a crack element's faces lose at once when wetted"),
         "enter_joints": ("str", "broken", (lambda v: v in ("broken", "softening"), "'broken' or 'softening'"), "-",
                          "when a joint becomes a crack element for the fluid: 'broken' (D = 1, Yan et al. 2016) or "
                          "'softening' (past its peak, D > 0: the fluid fills the cohesive zone, as cohesive-zone "
@@ -863,6 +868,11 @@ def _effects(file, raw, data):
             inferred.append("loads")
     if has_fluid:
         inferred.append("fluid_flow")
+        if data["fluid"]["leak_off"] > 0 or data["fluid"]["spurt"] > 0:
+            if data["fluid"]["scheme"] == "steady":
+                raise SceneError(file, "fluid.scheme", "steady", "'explicit' or 'implicit' with leak-off (a Carter loss "
+                                 "depends on the time since wetting; a steady state has none)")
+            inferred.append("leak_off")
         if not rigid:
             inferred.append("coupling")
     if "effects" not in raw:
@@ -875,10 +885,16 @@ def _effects(file, raw, data):
             raise SceneError(file, "effects", e, f"effect names from {list(EFFECTS)}")
     if rigid and any(e in given for e in ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "coupling")):
         raise SceneError(file, "effects", given, "no solid effects when model.rigid = true")
-    if ("fluid_flow" in given or "coupling" in given) and not has_fluid:
+    if ("fluid_flow" in given or "coupling" in given or "leak_off" in given) and not has_fluid:
         raise SceneError(file, "effects", given, "a [fluid] section for fluid effects")
     if "coupling" in given and "elasticity" not in given:
         raise SceneError(file, "effects", given, "'elasticity' with 'coupling'")
+    if "leak_off" in given and "fluid_flow" not in given:
+        raise SceneError(file, "effects", given, "'fluid_flow' with 'leak_off' (the fluid leaks from the network)")
+    leaks = has_fluid and (data["fluid"]["leak_off"] > 0 or data["fluid"]["spurt"] > 0)
+    if leaks != ("leak_off" in given):
+        raise SceneError(file, "effects", given, "'leak_off' in the list exactly when fluid.leak_off or fluid.spurt "
+                         "is above 0 (a coefficient with no effect to apply it, or the effect with nothing to apply)")
     if continuous and any(e in given for e in ("cohesion", "contact")):
         raise SceneError(file, "effects", given, "no 'cohesion' or 'contact' when model.continuous = true (no joints)")
     if not rigid and "elasticity" not in given:

@@ -68,7 +68,7 @@ class Simulation:
                         self.node_vfix[nodes, d] = 0.0 if bc["type"] == "fixed" or bc.get("schedule") else bc["value"][d]
                     if bc["type"] == "velocity" and bc.get("schedule"):
                         self.velocity_schedules.append((nodes, comps, schedule.of_bc(bc, 2)))
-        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "fluid_flow", "coupling", "contact"]
+        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "fluid_flow", "leak_off", "coupling", "contact"]
         for name in order:
             if name in self.enabled:
                 cls = fx.EFFECT_CLASSES.get(name)
@@ -76,6 +76,8 @@ class Simulation:
                     from .contact import Contact  # contact lives in its own module
                     cls = Contact
                 self._effects[name] = cls(self)
+        # the effects that take fluid out of the network after each fluid step (FluidFlow.apply_losses)
+        self.loss_effects = [e for e in self._effects.values() if hasattr(e, "fluid_losses")]
         self.vmax = float(self._effects["elasticity"].p_wave.max()) if self.solid else math.inf
         # the FDEM triangle kernel sets node_f (each node is one triangle's), so only shared-node meshes clear it;
         # node_fext is cleared only where an effect writes it
