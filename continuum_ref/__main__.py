@@ -13,7 +13,7 @@ import numpy as np
 from . import ContinuumError, SolverError
 from . import _dolfinx as dx
 
-CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole", "cohesive-crack")
+CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole", "cohesive-crack", "terzaghi")
 
 
 def main(argv=None):
@@ -63,6 +63,14 @@ def main(argv=None):
                                                         "kink_angle_deg_tips", "T_stress_tips", "T_eff_tips",
                                                         "biaxiality_tips", "wall_s", "dofs")}
                 dx.write_xdmf(os.path.join(a.out, f"fields_{ang:g}deg.xdmf"), r["fields"])
+        elif a.case == "terzaghi":
+            # a 1 m column, E = 1 GPa, nu = 0.3, alpha = 0.9, M = 5 GPa, kappa = 1e-10 m^2/(Pa s), 1 MPa load
+            from .poroelasticity import terzaghi
+            ny = 32 if a.h is None else max(2, int(round(1.0 / a.h)))
+            r = terzaghi(ny=ny, steps_per_decade=40)
+            out = {"depth": r["depth"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]],
+                   **{k: r[k] for k in ("settlement", "p_initial", "settlement_initial", "c_v", "dofs", "steps", "wall_s")}}
+            out["p_initial"] = np.asarray(out["p_initial"]).tolist()
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))

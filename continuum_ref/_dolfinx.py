@@ -52,6 +52,26 @@ def vector_space(msh, degree=1):
     return fem.VectorFunctionSpace(msh, ("CG", degree))
 
 
+def taylor_hood_space(msh, u_degree=2, p_degree=1):
+    """The mixed space of (displacement, pressure): vector P2 x scalar P1 (Taylor-Hood, inf-sup stable)."""
+    cell = msh.ufl_cell()
+    elem = ufl.MixedElement([ufl.VectorElement("Lagrange", cell, u_degree), ufl.FiniteElement("Lagrange", cell, p_degree)])
+    return fem.FunctionSpace(msh, elem)
+
+
+def dirichlet_sub(W, path, marker, value):
+    """A Dirichlet condition on a subspace of a mixed space, path = (field,) or (field, component), at the dofs
+    whose coordinates satisfy marker(x); value a float."""
+    sub = W
+    for i in path:
+        sub = sub.sub(i)
+    Vi, _ = sub.collapse()
+    dofs = fem.locate_dofs_geometrical((sub, Vi), marker)
+    g = fem.Function(Vi)
+    g.x.array[:] = value
+    return fem.dirichletbc(g, dofs, sub)
+
+
 def dirichlet(V, marker, value):
     """A Dirichlet condition on the dofs whose coordinates satisfy marker(x) (x of shape (3, n)); value: Function or float."""
     dofs = fem.locate_dofs_geometrical(V, marker)
@@ -68,13 +88,16 @@ def dirichlet_component(V, comp, marker, value):
     return fem.dirichletbc(zero, dofs, V.sub(comp))
 
 
-def solve_linear(a, L, bcs, options=None):
-    opts = {"ksp_type": "preonly", "pc_type": "lu"}
-    opts.update(options or {})
-    problem = dolfinx.fem.petsc.LinearProblem(a, L, bcs=bcs, petsc_options=opts)
-    uh = problem.solve()
-    reason = problem.solver.getConvergedReason()
-    return uh, reason
+def solve_linear(a, L, bcs):
+    """Solve a(u, v) = L(v) with Dirichlet bcs by one LU factorisation. Returns (Function, PETSc converged reason).
+    Through PETSc objects set directly, not the options database: dolfinx 0.5.2's LinearProblem adds every solve's
+    options under a new prefix and never removes them, and PETSc holds at most 512 (a time loop ran out)."""
+    V = a.arguments()[0].ufl_function_space()
+    solver = LinearSolver(a, bcs, V)
+    try:
+        return solver.solve(L)
+    finally:
+        solver.destroy()
 
 
 class LinearSolver:
@@ -91,6 +114,10 @@ class LinearSolver:
         self.ksp.setOperators(self.A)
         self.ksp.setType("preonly")
         self.ksp.getPC().setType("lu")
+
+    def destroy(self):
+        self.ksp.destroy()
+        self.A.destroy()
 
     def solve(self, L):
         L = L if isinstance(L, fem.FormMetaClass) else fem.form(L)
@@ -232,5 +259,6 @@ def evaluate(f, points):
     for i in range(len(points)):
         c = cells.links(i)
         if len(c):
-            out[i] = f.eval(pts[i], c[:1])
+            val = f.eval(pts[i], c[:1])
+            out[i] = val if out.ndim > 1 else val[0]      # a scalar field's value is a 1-array
     return out

@@ -1,0 +1,67 @@
+"""continuum_ref.poroelasticity (Biot, Taylor-Hood P2-P1, backward Euler) against Terzaghi's closed form, computed
+apart in verification/analytical/poroelastic.py, at generic parameters (nu = 0.3, alpha = 0.9: a wrong alpha, M or
+Lame constant moves p0, c_v or the settlements)."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+dolfinx = pytest.importorskip("dolfinx")
+
+from continuum_ref import ContinuumError  # noqa: E402
+from continuum_ref.poroelasticity import terzaghi  # noqa: E402
+from verification.analytical.poroelastic import terzaghi_parameters, terzaghi_pressure, terzaghi_settlement  # noqa: E402
+
+PAR = dict(E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, load=1e6)
+
+
+def errors(r):
+    """Largest |p - series| / load over the centre line and |s - series| / s_inf over the output times."""
+    c = terzaghi_parameters(PAR["E"], PAR["nu"], PAR["alpha"], PAR["M"], PAR["kappa"], PAR["load"], 1.0)
+    ep = max(np.abs(p - terzaghi_pressure(r["depth"], t, c["p0"], c["c_v"], 1.0)).max() for p, t in zip(r["p"], r["t"]))
+    es = max(abs(s - terzaghi_settlement(t, c["s0"], c["s_inf"], c["c_v"], 1.0)) for s, t in zip(r["settlement"], r["t"]))
+    return ep / PAR["load"], es / c["s_inf"], c
+
+
+def test_the_undrained_start_is_the_closed_forms():
+    """At t = 0+ the column is undrained: p0 = alpha M load / (m_d + alpha^2 M) everywhere and the settlement
+    load H / m_u; both are exact in the finite-element space (uniform fields), so to rounding."""
+    r = terzaghi(ny=8, steps_per_decade=5, times_T=(0.01,), **PAR)
+    _, _, c = errors(r)
+    assert np.allclose(r["p_initial"], c["p0"], rtol=1e-10)
+    assert r["settlement_initial"] == pytest.approx(c["s0"], rel=1e-10)
+    assert r["c_v"] == pytest.approx(c["c_v"], rel=1e-12)
+
+
+def test_consolidation_within_one_percent_of_the_load():
+    """Issue #27: within 1% of the load (pressure) at the target resolution; the settlement within 1% of its final
+    value. Target fixed before the run as the finest of the sweep below it: 32 cells over H, 40 steps per decade of
+    T from 1e-4 to 1 (backward Euler is first order in dt: its error, not the mesh's, leads at late times)."""
+    ep, es, _ = errors(terzaghi(ny=32, steps_per_decade=40, **PAR))
+    assert ep < 0.01 and es < 0.01, (ep, es)
+
+
+def test_the_error_falls_at_first_order_as_h_and_dt_refine_together():
+    e = [errors(terzaghi(ny=n, steps_per_decade=s, **PAR))[0] for n, s in ((8, 10), (16, 20), (32, 40))]
+    order = -np.polyfit(np.log([8, 16, 32]), np.log(e), 1)[0]
+    print("Terzaghi pressure errors", e, "observed order", order)
+    assert order > 0.8 and e[2] < e[1] < e[0]
+
+
+@pytest.mark.parametrize("kw, key", [({"kappa": 0.0}, "kappa"), ({"alpha": 1.5}, "alpha"), ({"nu": 0.5}, "poisson_ratio"),
+                                     ({"ny": 1}, "ny"), ({"times_T": (0.0,)}, "times_T")])
+def test_bad_parameters_are_named(kw, key):
+    with pytest.raises(ContinuumError, match=key):
+        terzaghi(**kw)
+
+
+def test_command_line_writes_the_result(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "continuum_ref", "terzaghi", "--out", str(tmp_path), "--h", "0.125"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    res = json.load(open(tmp_path / "result.json"))
+    assert len(res["T"]) == 6 and len(res["p"][0]) == len(res["depth"]) and res["mpi_ranks"] == 1
+    assert os.path.exists(tmp_path / "fields.xdmf")
