@@ -13,7 +13,7 @@ import numpy as np
 from . import ContinuumError, SolverError
 from . import _dolfinx as dx
 
-CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole", "cohesive-crack", "terzaghi")
+CASES = ("dam", "crack-diffusion", "kirsch", "sneddon", "notched-borehole", "cohesive-crack", "terzaghi", "mandel")
 
 
 def main(argv=None):
@@ -71,6 +71,14 @@ def main(argv=None):
             out = {"depth": r["depth"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]],
                    **{k: r[k] for k in ("settlement", "p_initial", "settlement_initial", "c_v", "dofs", "steps", "wall_s")}}
             out["p_initial"] = np.asarray(out["p_initial"]).tolist()
+        elif a.case == "mandel":
+            # a 2 m x 2 m specimen (quarter 1 m x 1 m), the Terzaghi case's rock, 2 MN per m on the plate (1 on the quarter)
+            from .poroelasticity import mandel
+            n = 32 if a.h is None else max(2, int(round(1.0 / a.h)))
+            r = mandel(nx=n, ny=n, steps_per_decade=40)
+            out = {"x": r["x"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]],
+                   "p_initial": np.asarray(r["p_initial"]).tolist(),
+                   **{k: r[k] for k in ("p_centre", "plate_u", "plate_u_initial", "c", "dofs", "steps", "wall_s")}}
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))

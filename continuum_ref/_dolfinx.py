@@ -69,7 +69,16 @@ def dirichlet_sub(W, path, marker, value):
     dofs = fem.locate_dofs_geometrical((sub, Vi), marker)
     g = fem.Function(Vi)
     g.x.array[:] = value
-    return fem.dirichletbc(g, dofs, sub)
+    bc = fem.dirichletbc(g, dofs, sub)
+    bc.value_function = g          # set g.x.array to change the prescribed value (the matrix stays the same)
+    bc.mixed_dofs = dofs[0]        # the dofs in the mixed space
+    return bc
+
+
+def assemble_scalar(expr):
+    """The integral of a form of rank 0 (UFL, or compiled by fem.form), summed over the ranks."""
+    form = expr if isinstance(expr, fem.FormMetaClass) else fem.form(expr)
+    return COMM.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
 
 
 def dirichlet(V, marker, value):
@@ -105,7 +114,8 @@ class LinearSolver:
     solve(L) returns the Function for the linear form L (a form object compiled once may be re-assembled with
     new Constant values)."""
 
-    def __init__(self, a, bcs, V):
+    def __init__(self, a, bcs, V, factor=None):
+        """factor: PETSc's LU package ('mumps', 'superlu_dist', ...) where it is built in; None: PETSc's own."""
         self.bcs, self.V = bcs, V
         self.a = fem.form(a)
         self.A = dolfinx.fem.petsc.assemble_matrix(self.a, bcs=bcs)
@@ -114,6 +124,8 @@ class LinearSolver:
         self.ksp.setOperators(self.A)
         self.ksp.setType("preonly")
         self.ksp.getPC().setType("lu")
+        if factor and PETSc.Sys.hasExternalPackage(factor):
+            self.ksp.getPC().setFactorSolverType(factor)
 
     def destroy(self):
         self.ksp.destroy()

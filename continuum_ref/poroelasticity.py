@@ -31,22 +31,40 @@ def _lame(E, nu):
     return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
 
 
-def _forms(W, E, nu, alpha, M, kappa, dt, traction, ds_load, w_old):
-    """Bilinear and linear forms of one backward-Euler step of length dt (dt = 0: the undrained response)."""
+def _eps(w):
+    return ufl.sym(ufl.grad(w))
+
+
+def _total_stress(u, p, E, nu, alpha):
+    """sigma' - alpha p I (tension positive, p compression positive)."""
     lam, mu = _lame(E, nu)
+    return lam * ufl.tr(_eps(u)) * ufl.Identity(2) + 2 * mu * _eps(u) - alpha * p * ufl.Identity(2)
+
+
+def _forms(W, E, nu, alpha, M, kappa, dt, traction, ds_load, w_old):
+    """Bilinear and linear forms of one backward-Euler step of length dt (dt = 0: the undrained response);
+    traction None: no load on the boundary (a prescribed displacement loads it)."""
     (u, p), (v, q) = ufl.TrialFunctions(W), ufl.TestFunctions(W)
     u_old, p_old = ufl.split(w_old)
-
-    def eps(w):
-        return ufl.sym(ufl.grad(w))
-
-    def sigma(w):
-        return lam * ufl.tr(eps(w)) * ufl.Identity(2) + 2 * mu * eps(w)
-
-    a = (ufl.inner(sigma(u), eps(v)) - alpha * p * ufl.div(v)) * ufl.dx \
+    a = ufl.inner(_total_stress(u, p, E, nu, alpha), _eps(v)) * ufl.dx \
         - (alpha * ufl.div(u) * q + p * q / M + dt * kappa * ufl.inner(ufl.grad(p), ufl.grad(q))) * ufl.dx
-    L = ufl.inner(traction, v) * ds_load - (alpha * ufl.div(u_old) * q + p_old * q / M) * ufl.dx
+    L = -(alpha * ufl.div(u_old) * q + p_old * q / M) * ufl.dx
+    if traction is not None:
+        L = L + ufl.inner(traction, v) * ds_load
     return a, L
+
+
+def _marks(times_T, T_first, steps_per_decade, name):
+    """0, then steps growing geometrically from T_first, each output time of times_T hit exactly."""
+    targets = sorted(float(T) for T in times_T)
+    if not targets or targets[0] <= 0:
+        raise ContinuumError(f"{name}: times_T = {times_T!r}: expected positive dimensionless times")
+    ratio = 10.0 ** (1.0 / steps_per_decade)
+    geometric = T_first * ratio ** np.arange(int(np.ceil(np.log(targets[-1] / T_first) / np.log(ratio))) + 1)
+    # the geometric steps, less those within a tenth of a step of an output time, which takes their place
+    near = np.min(np.abs(np.log(geometric[:, None] / np.array(targets)[None, :])), axis=1) < 0.1 * np.log(ratio)
+    return targets, np.concatenate([[0.0], np.sort(np.concatenate([geometric[(geometric < targets[-1]) & ~near],
+                                                                   targets]))])
 
 
 def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, load=1e6, ny=32, nx=2,
@@ -101,14 +119,7 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
     p_init, s_init = sample(w)
     w_old.x.array[:] = w.x.array
     # steps: geometric from T_first, each output time hit exactly
-    targets = sorted(float(T) for T in times_T)
-    if not targets or targets[0] <= 0:
-        raise ContinuumError(f"terzaghi: times_T = {times_T!r}: expected positive dimensionless times")
-    ratio = 10.0 ** (1.0 / steps_per_decade)
-    geometric = T_first * ratio ** np.arange(int(np.ceil(np.log(targets[-1] / T_first) / np.log(ratio))) + 1)
-    # the geometric steps, less those within a tenth of a step of an output time, which takes their place
-    near = np.min(np.abs(np.log(geometric[:, None] / np.array(targets)[None, :])), axis=1) < 0.1 * np.log(ratio)
-    marks = np.concatenate([[0.0], np.sort(np.concatenate([geometric[(geometric < targets[-1]) & ~near], targets]))])
+    targets, marks = _marks(times_T, T_first, steps_per_decade, "terzaghi")
     out = {"T": [], "t": [], "p": [], "settlement": []}
     t_scale = height ** 2 / c_v
     dt_c = dx.fem.Constant(msh, 0.0)
@@ -129,6 +140,112 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
             out["settlement"].append(sv)
     u_h, p_h = w.sub(0).collapse(), w.sub(1).collapse()
     out.update(depth=depth, p_initial=p_init, settlement_initial=s_init, c_v=c_v, fields={"u": u_h, "p": p_h},
+               dofs=int(W.dofmap.index_map.size_global * W.dofmap.index_map_bs), steps=steps,
+               wall_s=time.perf_counter() - t0)
+    return out
+
+
+def mandel(a=1.0, b=1.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6, nx=32, ny=32,
+           times_T=(0.01, 0.05, 0.1, 0.2, 0.5, 1.0), steps_per_decade=20, T_first=1e-4):
+    """Mandel's problem on the quarter 0 <= x <= a, 0 <= y <= b of the specimen: symmetry on x = 0 and y = 0
+    (impermeable), the side x = a free and drained (p = 0), the plate y = b rigid, frictionless and impermeable,
+    pressing with the force `force` (N per m, on the quarter's half-width a: 2F on the whole plate).
+
+    The rigid plate: its displacement U is uniform and unknown, the plate's total force is prescribed. Each step
+    solves twice with one factorisation, U = 0 with the history and U = 1 without it, and combines them so that
+    the plate's force, the consistent reaction of the plate's dofs (virtual work with a lifting of u_y = 1 on the
+    plate), is -force. The undrained response is solved first (dt = 0, no drainage condition), then backward Euler
+    at steps growing geometrically in T = c t / a^2 (c Mandel's consolidation coefficient) and landing on times_T.
+
+    Returns {"T", "t" (s), "x" (m, along y = 0), "p" [(n,) Pa per T], "p_centre" [Pa per T], "plate_u" [m per T,
+    negative: compressed], "p_initial" ((n,) Pa), "plate_u_initial" (m), "c" (m^2/s), "dofs", "steps", "wall_s",
+    "fields"}.
+    """
+    _check("mandel", a=a, b=b, E=E, M=M, kappa=kappa, force=force)
+    if not 0 < alpha <= 1:
+        raise ContinuumError(f"mandel: alpha = {alpha!r}: expected a Biot coefficient in (0, 1]")
+    if int(nx) < 2 or int(ny) < 1:
+        raise ContinuumError(f"mandel: nx = {nx!r}, ny = {ny!r}: expected nx >= 2 and ny >= 1 cells")
+    t0 = time.perf_counter()
+    lam, mu = _lame(E, nu)
+    K = lam + 2.0 * mu / 3.0
+    K_u = K + alpha ** 2 * M
+    B = alpha * M / K_u
+    nu_u = (3.0 * K_u - 2.0 * mu) / (2.0 * (3.0 * K_u + mu))
+    c = 2.0 * kappa * B ** 2 * mu * (1.0 - nu) * (1.0 + nu_u) ** 2 / (9.0 * (1.0 - nu_u) * (nu_u - nu))
+    msh = dx.rectangle(0.0, 0.0, a, b, int(nx), int(ny), diagonal="crossed")
+    W = dx.taylor_hood_space(msh)
+    tol = 1e-9 * max(a, b)
+    left = (lambda x: np.isclose(x[0], 0.0, atol=tol))
+    bottom = (lambda x: np.isclose(x[1], 0.0, atol=tol))
+    right = (lambda x: np.isclose(x[0], a, atol=tol))
+    top = (lambda x: np.isclose(x[1], b, atol=tol))
+    plate = dx.dirichlet_sub(W, (0, 1), top, 0.0)
+    mech = [dx.dirichlet_sub(W, (0, 0), left, 0.0), dx.dirichlet_sub(W, (0, 1), bottom, 0.0), plate]
+    drained = mech + [dx.dirichlet_sub(W, (1,), right, 0.0)]
+    lift = dx.fem.Function(W)
+    lift.x.array[plate.mixed_dofs] = 1.0
+    u_lift, _ = ufl.split(lift)
+    w_old, zero = dx.fem.Function(W), dx.fem.Function(W)
+    xs = np.linspace(0.0, a, 4 * int(nx) + 1)
+    line = np.column_stack([xs, np.zeros_like(xs)])
+
+    # the forms, compiled once: dt is a Constant (0 for the undrained step), the reaction reads two buffers
+    dt_c = dx.fem.Constant(msh, 0.0)
+    a_form, L_hist = _forms(W, E, nu, alpha, M, kappa, dt_c, None, None, w_old)
+    _, L_zero = _forms(W, E, nu, alpha, M, kappa, dt_c, None, None, zero)
+    L_hist, L_zero = dx.fem.form(L_hist), dx.fem.form(L_zero)
+    w0, w1 = dx.fem.Function(W), dx.fem.Function(W)
+    reactions = []
+    for wb in (w0, w1):
+        u, p = ufl.split(wb)
+        reactions.append(dx.fem.form(ufl.inner(_total_stress(u, p, E, nu, alpha), _eps(u_lift)) * ufl.dx))
+
+    def plate_step(dt, bcs):
+        """Solve one step (dt = 0: undrained) with the plate's force prescribed; returns the combined solution."""
+        dt_c.value = dt
+        solver = dx.LinearSolver(a_form, bcs, W, factor="mumps")      # 2 solves per factorisation; MUMPS is ~5x PETSc's LU here
+        try:
+            plate.value_function.x.array[:] = 0.0
+            s0, r0 = solver.solve(L_hist)
+            plate.value_function.x.array[:] = 1.0
+            s1, r1 = solver.solve(L_zero)
+        finally:
+            plate.value_function.x.array[:] = 0.0
+            solver.destroy()
+        if min(r0, r1) < 0:
+            raise SolverError(f"mandel: a step (dt = {dt:.4g} s) did not converge (PETSc reasons {r0}, {r1})")
+        w0.x.array[:], w1.x.array[:] = s0.x.array, s1.x.array
+        R0, R1 = (dx.assemble_scalar(f) for f in reactions)
+        U = (-force - R0) / R1
+        w = dx.fem.Function(W)
+        w.x.array[:] = w0.x.array + U * w1.x.array
+        return w, U
+
+    def sample(w):
+        p = w.sub(1).collapse()
+        return dx.gather_points(dx.evaluate(p, line))
+
+    w, U = plate_step(0.0, mech)
+    p_init, U_init = sample(w), U
+    w_old.x.array[:] = w.x.array
+    targets, marks = _marks(times_T, T_first, steps_per_decade, "mandel")
+    t_scale = a * a / c
+    out = {"T": [], "t": [], "p": [], "p_centre": [], "plate_u": []}
+    steps = 0
+    for T_prev, T_next in zip(marks[:-1], marks[1:]):
+        w, U = plate_step((T_next - T_prev) * t_scale, drained)
+        w_old.x.array[:] = w.x.array
+        steps += 1
+        if T_next in targets:
+            pv = sample(w)
+            out["T"].append(float(T_next))
+            out["t"].append(float(T_next * t_scale))
+            out["p"].append(pv)
+            out["p_centre"].append(float(pv[0]))
+            out["plate_u"].append(float(U))
+    out.update(x=xs, p_initial=p_init, plate_u_initial=float(U_init), c=c,
+               fields={"u": w.sub(0).collapse(), "p": w.sub(1).collapse()},
                dofs=int(W.dofmap.index_map.size_global * W.dofmap.index_map_bs), steps=steps,
                wall_s=time.perf_counter() - t0)
     return out

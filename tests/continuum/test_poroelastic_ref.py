@@ -65,3 +65,53 @@ def test_command_line_writes_the_result(tmp_path):
     res = json.load(open(tmp_path / "result.json"))
     assert len(res["T"]) == 6 and len(res["p"][0]) == len(res["depth"]) and res["mpi_ranks"] == 1
     assert os.path.exists(tmp_path / "fields.xdmf")
+
+
+# --- Mandel's problem ----------------------------------------------------------------------------------------------
+from continuum_ref.poroelasticity import mandel  # noqa: E402
+from verification.analytical.poroelastic import (mandel_parameters, mandel_pressure,  # noqa: E402
+                                                 mandel_top_displacement)
+
+MPAR = dict(E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6)
+
+
+def test_mandels_closed_form_has_its_limits():
+    """The series, checked on itself: undrained at t = 0+ (p = p0 = F B (1 + nu_u) / (3 a) inside, U = -F (1 - nu_u)
+    b / (2 G a)), the Mandel-Cryer rise above p0 at the centre, drained at late times (U -> -F (1 - nu) b / (2 G a))."""
+    par = mandel_parameters(MPAR["E"], MPAR["nu"], MPAR["alpha"], MPAR["M"], MPAR["kappa"], MPAR["force"], 1.0)
+    t = lambda T: T / par["c"]  # noqa: E731
+    assert mandel_pressure(np.array([0.0, 0.5]), t(1e-8), par, 1.0, MPAR["nu"]) == pytest.approx(par["p0"], rel=1e-4)
+    assert mandel_pressure(np.array([0.0]), t(0.05), par, 1.0, MPAR["nu"])[0] > 1.05 * par["p0"]
+    u_drained = -MPAR["force"] * (1 - MPAR["nu"]) / (2 * par["G"])
+    assert mandel_top_displacement(t(1e-8), par, 1.0, 1.0, MPAR["nu"], MPAR["force"]) == pytest.approx(
+        mandel_top_displacement(0.0, par, 1.0, 1.0, MPAR["nu"], MPAR["force"]), rel=1e-3)
+    assert mandel_top_displacement(t(10.0), par, 1.0, 1.0, MPAR["nu"], MPAR["force"]) == pytest.approx(u_drained, rel=1e-9)
+
+
+def mandel_errors(r):
+    par = mandel_parameters(MPAR["E"], MPAR["nu"], MPAR["alpha"], MPAR["M"], MPAR["kappa"], MPAR["force"], 1.0)
+    ec = max(abs(pc - mandel_pressure(np.array([0.0]), t, par, 1.0, MPAR["nu"])[0]) for pc, t in zip(r["p_centre"], r["t"]))
+    eu = max(abs(U / mandel_top_displacement(t, par, 1.0, 1.0, MPAR["nu"], MPAR["force"]) - 1)
+             for U, t in zip(r["plate_u"], r["t"]))
+    return ec / par["p0"], eu, par
+
+
+def test_mandel_undrained_start_and_the_rigid_plate():
+    """The undrained start is uniform p0 and the plate's undrained settlement, exact in the space (to rounding);
+    the plate carries the prescribed force (the displacement U combines the two solves so that it does)."""
+    r = mandel(nx=8, ny=8, steps_per_decade=5, times_T=(0.01,), **MPAR)
+    _, _, par = mandel_errors(r)
+    assert np.allclose(r["p_initial"][:-1], par["p0"], rtol=1e-9)
+    assert r["plate_u_initial"] == pytest.approx(mandel_top_displacement(0.0, par, 1.0, 1.0, MPAR["nu"], MPAR["force"]),
+                                                 rel=1e-9)
+    assert r["c"] == pytest.approx(par["c"], rel=1e-12)
+
+
+def test_mandel_within_two_percent_with_the_mandel_cryer_rise():
+    """Issue #27: the centre's pore pressure over time (the rise above p0 included) and the plate's displacement
+    within 2% (of p0; relative) at the target, fixed before the run as the finest of the sweep: 32 x 32 cells,
+    40 steps per decade of T (backward Euler, first order in dt, leads the error at late times)."""
+    r = mandel(nx=32, ny=32, steps_per_decade=40, **MPAR)
+    ec, eu, par = mandel_errors(r)
+    assert ec < 0.02 and eu < 0.02, (ec, eu)
+    assert max(r["p_centre"]) > 1.03 * par["p0"]          # the Mandel-Cryer effect, computed

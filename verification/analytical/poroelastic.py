@@ -53,3 +53,63 @@ def terzaghi_settlement(t, s0, s_inf, c_v, H, n_terms=None):
     k = _terms(c_v, t, H, n_terms)
     u = np.sum(8.0 / (k * math.pi) ** 2 * np.exp(-(k * math.pi) ** 2 * c_v * t / (4.0 * H * H)))
     return s_inf - (s_inf - s0) * u
+
+
+# --- Mandel's problem (Mandel 1953; Abousleiman, Cheng, Cui, Detournay, Roegiers 1996, Geotechnique 46(2) 187-195) --
+# A long specimen -a <= x <= a between rigid, frictionless, impermeable plates at y = +-b that press on it with the
+# force 2F (N per m of thickness) from t = 0; its sides x = +-a are free and drained. Plane strain. The pore
+# pressure first rises above its undrained value at the centre (the Mandel-Cryer effect), then falls to zero.
+
+def mandel_parameters(E, nu, alpha, M, kappa, force, a):
+    """Skempton's B, the undrained Poisson ratio nu_u, the shear modulus G, the consolidation coefficient
+    c = 2 kappa B^2 G (1 - nu) (1 + nu_u)^2 / (9 (1 - nu_u) (nu_u - nu)) (m^2/s) and the undrained pore pressure
+    p0 = F B (1 + nu_u) / (3 a) (Pa); B and nu_u from the 3D bulk moduli K = E / (3 (1 - 2 nu)), K_u = K + alpha^2 M."""
+    G = E / (2.0 * (1.0 + nu))
+    K = E / (3.0 * (1.0 - 2.0 * nu))
+    K_u = K + alpha ** 2 * M
+    B = alpha * M / K_u
+    nu_u = (3.0 * K_u - 2.0 * G) / (2.0 * (3.0 * K_u + G))
+    c = 2.0 * kappa * B ** 2 * G * (1.0 - nu) * (1.0 + nu_u) ** 2 / (9.0 * (1.0 - nu_u) * (nu_u - nu))
+    return {"G": G, "B": B, "nu_u": nu_u, "c": c, "p0": force * B * (1.0 + nu_u) / (3.0 * a)}
+
+
+def mandel_roots(nu, nu_u, n):
+    """The first n positive roots of tan(x) = (1 - nu) / (nu_u - nu) x: one in (0, pi/2), then one in each
+    ((k - 1) pi, (k - 1/2) pi)."""
+    from scipy.optimize import brentq
+    k = (1.0 - nu) / (nu_u - nu)
+    eps = 1e-12
+    roots = []
+    for j in range(1, n + 1):
+        lo, hi = (j - 1) * math.pi + eps, (j - 0.5) * math.pi - eps
+        roots.append(brentq(lambda x: math.sin(x) - k * x * math.cos(x), lo, hi, xtol=1e-15, rtol=1e-15, maxiter=200))
+    return np.array(roots)
+
+
+def _mandel_terms(par, t, a, nu, n_terms):
+    c = par["c"]
+    if n_terms is None:
+        T = max(c * t / (a * a), 1e-12)
+        n_terms = int(min(max(100, math.sqrt(50.0 / T) / math.pi + 10), 200_000))
+    r = mandel_roots(nu, par["nu_u"], n_terms)
+    return r, np.exp(-r ** 2 * c * t / (a * a))
+
+
+def mandel_pressure(x, t, par, a, nu, n_terms=None):
+    """p(x, t) (Pa) at t > 0: 2 F B (1 + nu_u) / (3 a) sum sin(r) / (r - sin r cos r) (cos(r x / a) - cos r)
+    exp(-r^2 c t / a^2), over the roots r of mandel_roots; 2 F B (1 + nu_u) / (3 a) = 2 p0."""
+    r, decay = _mandel_terms(par, t, a, nu, n_terms)
+    xs = np.asarray(x, dtype=float).reshape(-1, 1)
+    w = np.sin(r) / (r - np.sin(r) * np.cos(r)) * decay
+    return (2.0 * par["p0"] * (w * (np.cos(r * xs / a) - np.cos(r))).sum(axis=1)).reshape(np.shape(x))
+
+
+def mandel_top_displacement(t, par, a, b, nu, force, n_terms=None):
+    """Vertical displacement of the plate at y = b (m, negative: compressed):
+    [-F (1 - nu) / (2 G a) + F (1 - nu_u) / (G a) sum sin r cos r / (r - sin r cos r) exp(-r^2 c t / a^2)] b."""
+    G, nu_u = par["G"], par["nu_u"]
+    if t <= 0:
+        return -force * (1.0 - nu_u) / (2.0 * G * a) * b
+    r, decay = _mandel_terms(par, t, a, nu, n_terms)
+    s = np.sum(np.sin(r) * np.cos(r) / (r - np.sin(r) * np.cos(r)) * decay)
+    return (-force * (1.0 - nu) / (2.0 * G * a) + force * (1.0 - nu_u) / (G * a) * s) * b
