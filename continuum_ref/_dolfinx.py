@@ -97,12 +97,12 @@ def dirichlet_component(V, comp, marker, value):
     return fem.dirichletbc(zero, dofs, V.sub(comp))
 
 
-def solve_linear(a, L, bcs):
+def solve_linear(a, L, bcs, factor=None):
     """Solve a(u, v) = L(v) with Dirichlet bcs by one LU factorisation. Returns (Function, PETSc converged reason).
     Through PETSc objects set directly, not the options database: dolfinx 0.5.2's LinearProblem adds every solve's
     options under a new prefix and never removes them, and PETSc holds at most 512 (a time loop ran out)."""
     V = a.arguments()[0].ufl_function_space()
-    solver = LinearSolver(a, bcs, V)
+    solver = LinearSolver(a, bcs, V, factor)
     try:
         return solver.solve(L)
     finally:

@@ -113,7 +113,8 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
         return pv, -float(uy[0])
 
     a, L = _forms(W, E, nu, alpha, M, kappa, 0.0, traction, ds_top, w_old)
-    w, reason = dx.solve_linear(a, L, mech)
+    # MUMPS: PETSc's own LU meets a zero pivot in this saddle-point system on fine meshes (64 cells)
+    w, reason = dx.solve_linear(a, L, mech, factor="mumps")
     if reason < 0:
         raise SolverError(f"terzaghi: the undrained solve did not converge (PETSc reason {reason})")
     p_init, s_init = sample(w)
@@ -127,7 +128,7 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
     steps = 0
     for T_prev, T_next in zip(marks[:-1], marks[1:]):
         dt_c.value = (T_next - T_prev) * t_scale
-        w, reason = dx.solve_linear(a, L, drained)
+        w, reason = dx.solve_linear(a, L, drained, factor="mumps")
         if reason < 0:
             raise SolverError(f"terzaghi: the step to T = {T_next:.4g} did not converge (PETSc reason {reason})")
         w_old.x.array[:] = w.x.array

@@ -115,3 +115,27 @@ def test_mandel_within_two_percent_with_the_mandel_cryer_rise():
     ec, eu, par = mandel_errors(r)
     assert ec < 0.02 and eu < 0.02, (ec, eu)
     assert max(r["p_centre"]) > 1.03 * par["p0"]          # the Mandel-Cryer effect, computed
+
+
+@pytest.mark.parametrize("case", ["terzaghi", "mandel"])
+def test_under_mpi_the_result_is_the_serial_one(case, tmp_path):
+    """`mpirun -n 2 python -m continuum_ref CASE` gives the serial result: the same linear systems solved by a
+    direct solver on another partition, so to 1e-8 of the scale (the LU's rounding, compounded over the steps)."""
+    import shutil
+    if shutil.which("mpirun") is None:
+        pytest.skip("no mpirun on this machine")
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
+    out = {}
+    for n in (1, 2):
+        d = tmp_path / f"np{n}"
+        cmd = [sys.executable, "-m", "continuum_ref", case, "--out", str(d), "--h", "0.125"]
+        if n > 1:
+            cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(n)] + cmd
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env, stdin=subprocess.DEVNULL)
+        assert r.returncode == 0, r.stderr[-2000:]
+        out[n] = json.load(open(d / "result.json"))
+    assert out[2]["mpi_ranks"] == 2
+    scale = np.abs(out[1]["p"]).max()
+    assert np.abs(np.array(out[2]["p"]) - np.array(out[1]["p"])).max() < 1e-8 * scale
+    key = "settlement" if case == "terzaghi" else "plate_u"
+    assert out[2][key] == pytest.approx(out[1][key], rel=1e-8)
