@@ -100,3 +100,23 @@ def test_leak_off_input_is_refused_by_name(change, key):
     with pytest.raises(fdem.SceneError) as e:
         fdem.Simulation(scene)
     assert key in str(e.value)
+
+
+def test_a_restart_continues_the_leak_off_bit_for_bit(tmp_path):
+    """The wetting times, the spurt flags and the owed volumes are state: a run stopped at a checkpoint and resumed
+    ends where the uninterrupted run ends, to the bit."""
+    from fdem.checkpoint import checkpoint_bytes, simulation_from
+    scene = crack_scene(C_L=1e-6, spurt=1e-7, wet=False, end_time=0.004,
+                        bc={"boundary": "inlet", "type": "injection", "rate": 3e-3})
+    whole = fdem.Simulation(scene)
+    whole.run()
+    half = fdem.Simulation(scene)
+    half.run(steps=whole.step_count // 2)
+    path = tmp_path / "c.npz"
+    path.write_bytes(checkpoint_bytes(half))
+    resumed, _ = simulation_from(str(path))
+    resumed.run(steps=whole.step_count - resumed.step_count)
+    a, b = whole.effect("leak_off"), resumed.effect("leak_off")
+    assert np.array_equal(a.crack_wet_since, b.crack_wet_since, equal_nan=True)
+    assert np.array_equal(a.owed, b.owed) and whole.effect("fluid_flow").lost == resumed.effect("fluid_flow").lost
+    assert np.array_equal(whole.effect("fluid_flow").p, resumed.effect("fluid_flow").p)
