@@ -1,9 +1,10 @@
 """The convergence tables of docs/continuum_ref.md, computed: .venv/bin/python scripts/continuum_tables.py
 
-Writes docs/data/continuum_tables.json (every table, with the commit, machine, command and date) and rewrites the
+Writes docs/data/continuum_tables.json (every table, each with the commit, machine, command and date that made it)
+and rewrites the
 `<!-- table: data/continuum_tables.json#NAME -->` blocks of the docs from it (verification/doc_tables.py);
 `tests/unit/test_docs.py` keeps the pages equal to the file. `--only NAME ...` recomputes some tables and keeps the
-others (the file then records the commit of the newest computation).
+others, each table with the commit, machine and date of its own computation.
 """
 from __future__ import annotations
 
@@ -142,9 +143,10 @@ def main(argv=None, tables=TABLES, data=DATA, command="python scripts/continuum_
     ap.add_argument("--only", nargs="*", choices=sorted(tables), default=None)
     args = ap.parse_args(argv)
     out = json.load(open(data)) if args.only and os.path.exists(data) else {"tables": {}}
-    out.update(record(command + (" --only " + " ".join(args.only) if args.only else "")))
+    prov = record(command + (" --only " + " ".join(args.only) if args.only else ""))
     for name in args.only or tables:
-        out["tables"][name] = tables[name]()
+        # each table carries where it came from: a later --only run recomputes some and leaves the others' records
+        out["tables"][name] = {**tables[name](), **prov}
         print(doc_tables.render_table(out["tables"][name]))
     os.makedirs(os.path.dirname(data), exist_ok=True)
     with open(data, "w") as f:

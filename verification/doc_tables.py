@@ -119,8 +119,8 @@ def render_table(table: dict) -> str:
 
 
 def _data_table(file: str, name: str) -> str:
-    rec = json.load(open(os.path.join(ROOT, "docs", "data", file)))
-    return (render_table(rec["tables"][name]) + f"\n*`{rec['command']}` at commit {rec['commit'][:7]}"
+    rec = json.load(open(os.path.join(ROOT, "docs", "data", file)))["tables"][name]
+    return (render_table(rec) + f"\n*`{rec['command']}` at commit {rec['commit'][:7]}"
             f"{' (with uncommitted changes)' if rec['dirty'] else ''} on {rec['machine']}, {rec['date'][:10]} "
             f"([data/{file}](data/{file})).*\n")
 

@@ -78,8 +78,8 @@ def test_results_blocks_in_the_docs_are_the_reports():
         assert doc_tables.rewrite(text, res, bench) == text, f"{p}: run python -m verification.doc_tables"
     assert blocks >= 8 and bench_blocks == 1 and data_blocks >= 7
     for f in ("continuum_tables.json", "cohesive_tables.json"):
-        rec = json.load(open(os.path.join(ROOT, "docs", "data", f)))
-        assert len(rec["commit"]) == 40 and not rec["dirty"] and rec["machine"] and rec["command"], f
+        for name, rec in json.load(open(os.path.join(ROOT, "docs", "data", f)))["tables"].items():
+            assert len(rec["commit"]) == 40 and not rec["dirty"] and rec["machine"] and rec["command"], (f, name)
 
 
 def test_what_examples_md_says_of_the_reports_numbers_holds():
