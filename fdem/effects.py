@@ -51,6 +51,7 @@ class Elasticity(Effect):
         self.visc = np.zeros(m.n_triangles)
         s0 = sim.scene["in_situ_stress"]
         self.sigma0 = np.tile(np.array([s0["sxx"], s0["syy"], s0["sxy"]]), (m.n_triangles, 1))
+        self.prestressed = any(s0[k] != 0 for k in ("sxx", "syy", "sxy"))
         self.stress = np.zeros((m.n_triangles, 3))
         self.visc_power = np.zeros(m.n_triangles)
         self.p_wave = np.sqrt((self.lam + 2 * self.mu) / self.rho)
@@ -73,7 +74,11 @@ class Elasticity(Effect):
 
     def energies(self, sim):
         m = sim.model
-        return {"elastic_energy": elastic.triangle_strain_energy(sim.node_x, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu)}
+        out = {"elastic_energy": elastic.triangle_strain_energy(sim.node_x, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu)}
+        if self.prestressed:
+            out["prestress_work"] = elastic.triangle_prestress_work(sim.node_x, m.tri_nodes, m.tri_Dinv0, m.tri_area0,
+                                                                    self.sigma0)
+        return out
 
     def fields(self, sim):
         return {"stress": self.stress}

@@ -43,6 +43,7 @@ class Simulation:
         self.time = 0.0
         self.damping_c = 0.0
         self.work_external = 0.0
+        self._stored0 = None          # the energies of the first monitored state (the energy balance's reference)
         self.fluid_subcycles_fixed = scene["fluid"]["subcycles"] if "fluid_flow" in self.enabled else 0
         self.pressure_limit = scene["fluid"]["bulk_modulus"]
         self._effects = {}
@@ -310,8 +311,15 @@ class Simulation:
                 row.update(f(self))
         if self.solid:
             row["external_work"] = self.work_external
-            stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + row.get("damping_dissipated", 0.0)
-            row["energy_balance_error"] = (self.work_external - stored) / max(abs(self.work_external), abs(stored), 1e-300)
+            stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("prestress_work", 0.0) + \
+                row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + \
+                row.get("damping_dissipated", 0.0)
+            # the balance of changes since the start: the initial state (initial velocities, rounding-level strain
+            # energy) is the reference, so the first row reads 0 and not -1
+            if self._stored0 is None:
+                self._stored0 = stored
+            change = stored - self._stored0
+            row["energy_balance_error"] = (self.work_external - change) / max(abs(self.work_external), abs(change), 1e-300)
         if self.fracture_monitor:
             row.update(fracture.measures(self))
         if self.probes:

@@ -131,6 +131,18 @@ def triangle_corner_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tri_mu
 
 
 @njit(cache=True)
+def triangle_prestress_work(node_x, tri_nodes, tri_Dinv0, tri_area0, tri_sigma0):
+    """Work done against the in-situ (pre-)stress since the reference state, sum of A0 sigma0 : E (J per m of
+    thickness; E the Green-Lagrange strain): the energy the pre-stressed rock stores beside its strain energy, to
+    first order in the strain (sigma0 is a constant Cauchy stress, so its exact work depends on the path)."""
+    total = 0.0
+    for t in range(tri_nodes.shape[0]):
+        E00, E11, E01 = _green_lagrange(t, node_x, tri_nodes, tri_Dinv0)[8:]
+        total += tri_area0[t] * (tri_sigma0[t, 0] * E00 + tri_sigma0[t, 1] * E11 + 2.0 * tri_sigma0[t, 2] * E01)
+    return total
+
+
+@njit(cache=True)
 def triangle_strain_energy(node_x, tri_nodes, tri_Dinv0, tri_area0, tri_lam, tri_mu):
     """Total St Venant-Kirchhoff strain energy (J per m of thickness)."""
     total = 0.0
