@@ -159,3 +159,26 @@ def test_continuous_model_shares_one_node_per_vertex_and_has_no_joints(tmp_path)
     assert np.array_equal(np.sort(slot), np.arange(3 * m.n_triangles))
     assert np.array_equal(m.tri_nodes.ravel()[slot], owner)
     assert "cohesion" not in scene.effects and "contact" not in scene.effects
+
+
+def test_each_node_carries_a_third_of_its_triangle_node_by_node(built):
+    """Issue #23: the total mass cannot see a wrong lumping (1/2, 1/4, 1/4 per triangle has the same total). Every
+    FDEM node belongs to one triangle corner and carries rho A / 3 of that triangle, computed here from the mesh."""
+    _, mesh, model = built
+    rho = np.array([2000.0, 3000.0])[mesh.tri_material]
+    third = rho * signed_areas(mesh.points, mesh.triangles) / 3.0
+    for k in range(3):
+        assert np.allclose(model.node_mass[model.tri_nodes[:, k]], third, rtol=1e-12), k
+
+
+def test_continuous_nodes_carry_a_third_of_each_triangle_around_them(tmp_path):
+    """The shared-node mass, vertex by vertex: the sum over the triangles around the vertex of rho A / 3."""
+    scene = scene_from_text(tmp_path, CONTINUOUS)
+    mesh = build_mesh(scene)
+    m = build_model(mesh, scene)
+    rho = np.array([2000.0, 3000.0])[mesh.tri_material]
+    third = rho * signed_areas(mesh.points, mesh.triangles) / 3.0
+    expected = np.zeros(len(mesh.points))
+    for k in range(3):
+        np.add.at(expected, mesh.triangles[:, k], third)
+    assert np.allclose(m.node_mass, expected, rtol=1e-12)

@@ -141,3 +141,25 @@ def test_joint_damage_is_irreversible():
     assert np.array_equal(joint.damage, d1)
     sig = joint.tractions()[0, 0]
     assert sig < ft * (2 * 0.5 - 0.25) * 0.999   # below the undamaged curve at the same opening
+
+
+@pytest.mark.parametrize("plane_stress", [False, True])
+def test_patch_at_a_generic_poisson_ratio_against_hookes_law_from_E_and_nu(plane_stress):
+    """Issue #23: at nu = 0.25, lambda = mu in plane strain, so a swap of lambda and mu passes the test above. Here
+    nu = 0.31 and the expected stress is Hooke's law written from E and nu alone (no helper of the code under test):
+    plane strain sxx = E / ((1 + nu)(1 - 2 nu)) ((1 - nu) exx + nu eyy), plane stress sxx = E / (1 - nu^2)
+    (exx + nu eyy), sxy = E / (1 + nu) exy; small strains (1e-6), so the finite-strain terms are 1e-6 of it."""
+    E, nu = 42e9, 0.31
+    X0, vert, tn, Dinv, area = small_mesh()
+    exx, eyy, exy = 1.0e-6, -0.4e-6, 0.25e-6
+    F = np.array([[1.0 + exx, exy], [exy, 1.0 + eyy]])
+    x = X0 @ F.T
+    _, s, _, _ = forces_and_stress(x, X0, tn, Dinv, area, E=E, nu=nu, plane_stress=plane_stress)
+    if plane_stress:
+        c = E / (1 - nu ** 2)
+        expect = np.array([c * (exx + nu * eyy), c * (eyy + nu * exx), E / (1 + nu) * exy])
+    else:
+        c = E / ((1 + nu) * (1 - 2 * nu))
+        expect = np.array([c * ((1 - nu) * exx + nu * eyy), c * ((1 - nu) * eyy + nu * exx), E / (1 + nu) * exy])
+    scale = np.abs(expect).max()
+    assert np.abs(s - expect).max() / scale < 1e-5
