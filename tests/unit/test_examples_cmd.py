@@ -55,8 +55,10 @@ def test_the_wheel_carries_every_example(tmp_path):
     unreachable, which the message says."""
     r = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path), str(ROOT)],
                        capture_output=True, text=True, timeout=600)
-    if r.returncode != 0 and any(s in r.stdout + r.stderr for s in ("No matching distribution", "Could not find a version",
-                                                                     "NewConnectionError", "Network is unreachable")):
+    offline = ("No matching distribution", "Could not find a version", "NewConnectionError", "Network is unreachable",
+               "Temporary failure in name resolution", "Max retries exceeded", "ProxyError", "SSLError",
+               "ReadTimeoutError", "ConnectionError")
+    if r.returncode != 0 and any(s in r.stdout + r.stderr for s in offline):
         pytest.skip("the package index (for setuptools>=77) is unreachable: " + (r.stdout + r.stderr)[-300:])
     assert r.returncode == 0, r.stdout + r.stderr
     wheel, = tmp_path.glob("fdem-*.whl")
