@@ -122,6 +122,8 @@ def main(args):
         print(f"fdem bench: --repeat {repeat}: expected a whole number of runs, 1 or more", file=sys.stderr)
         return 2
     max_threads = numba.config.NUMBA_NUM_THREADS
+    from .provenance import record
+    prov = record("fdem bench" + (" --quick" if args.quick else "") + (f" --repeat {repeat}" if repeat > 1 else ""))
     runs = {}       # (scene, threads) -> its records, one per run
     for run in range(repeat):
         print(HEADER if repeat == 1 else f"run {run + 1} of {repeat}\n{HEADER}")
@@ -136,7 +138,8 @@ def main(args):
     records = []
     for rs in runs.values():
         r = dict(min(rs, key=lambda x: x["ns_per_element_step"]))
-        r.update(ns_per_element_step_runs=[x["ns_per_element_step"] for x in rs], runs=len(rs), jit_s=rs[0]["jit_s"])
+        r.update(ns_per_element_step_runs=[x["ns_per_element_step"] for x in rs], runs=len(rs), jit_s=rs[0]["jit_s"],
+                 ns_per_element_step_median=float(np.median([x["ns_per_element_step"] for x in rs])), **prov)
         records.append(r)
     if repeat > 1:
         print(f"fastest of {repeat} runs\n{HEADER}")

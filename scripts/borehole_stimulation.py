@@ -57,7 +57,7 @@ def main(argv=None):
     import fdem
     from fdem.output import RunWriter
 
-    from verification.provenance import record
+    from fdem.provenance import record
     prov = record("python scripts/borehole_stimulation.py")
     scene = fdem.load_scene(SCENE)
     t0 = time.perf_counter()

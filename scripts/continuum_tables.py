@@ -138,7 +138,7 @@ TABLES = {"crack_diffusion": crack_diffusion, "dam": dam, "kirsch": kirsch, "sne
 
 def main(argv=None, tables=TABLES, data=DATA, command="python scripts/continuum_tables.py"):
     from verification import doc_tables
-    from verification.provenance import record
+    from fdem.provenance import record
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", nargs="*", choices=sorted(tables), default=None)
     args = ap.parse_args(argv)

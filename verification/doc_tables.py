@@ -104,6 +104,11 @@ def bench_table(bench: list) -> str:
                      f"{b['ns_per_element_step']:.1f} | {statistics.median(b['ns_per_element_step_runs']):.1f} | "
                      f"{b['ns_per_triangle_step']:.1f} | {k['triangles']:.1f} | {k['joints']:.1f} | {k['contact']:.1f} | "
                      f"{k['node_update']:.1f} | {b['peak_rss_mb']:.0f} |")
+    b = bench[0]
+    if "commit" in b:       # records written since fdem bench names where they came from
+        lines += ["", f"*`{b['command']}` at commit {b['commit'][:7]}{' (with uncommitted changes)' if b['dirty'] else ''} "
+                      f"on {b['machine']}, {b['date'][:10]}; the fastest of each scene's runs, their median beside it "
+                      f"(docs/bench.json).*"]
     return "\n".join(lines) + "\n"
 
 

@@ -1,5 +1,6 @@
 """Where a recorded number came from: the commit (and whether the code differed from it), the machine's CPU model and
-cores, the command and the date. Every script that writes numbers for the docs records this beside them."""
+cores, the command and the date. `fdem bench` and every script that writes numbers for the docs record this beside
+them."""
 from __future__ import annotations
 
 import datetime
