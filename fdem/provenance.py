@@ -39,3 +39,40 @@ def record(command: str) -> dict:
     commit, dirty = git_commit()
     return {"command": command, "commit": commit, "dirty": dirty, "machine": machine(),
             "date": datetime.datetime.now().isoformat(timespec="seconds")}
+
+
+def versions() -> dict:
+    """The versions of the software a result depends on (None for what is not installed)."""
+    import importlib.metadata as md
+    import platform as pf
+    out = {"python": pf.python_version()}
+    for name in ("fdem", "numpy", "numba", "scipy", "gmsh", "fenics-dolfinx", "petsc4py"):
+        try:
+            out[name] = md.version(name)
+        except md.PackageNotFoundError:
+            out[name] = None
+    if out["fenics-dolfinx"] is None:       # Debian's dolfinx has no distribution metadata
+        try:
+            import dolfinx
+            out["fenics-dolfinx"] = dolfinx.__version__
+        except ImportError:
+            pass
+    if out["petsc4py"] is None:
+        try:
+            import petsc4py
+            out["petsc4py"] = petsc4py.__version__
+        except ImportError:
+            pass
+    return out
+
+
+_RUN = None
+
+
+def run_record() -> dict:
+    """commit, dirty, machine and versions of this process, computed once (a report task's provenance)."""
+    global _RUN
+    if _RUN is None:
+        commit, dirty = git_commit()
+        _RUN = {"commit": commit, "dirty": dirty, "machine": machine(), "versions": versions()}
+    return dict(_RUN)

@@ -1,11 +1,13 @@
 """Run the tasks of CASE that docs/verification/results.json lacks (all of them for a case it does not have yet)
 and merge them in (then re-render):
-    .venv/bin/python scripts/add_runs.py [--rerun] [--from OTHER/results.json] CASE [CASE ...]
-(--rerun: drop the runs the file has for these cases and run all their tasks again; --refresh: recompute the stored
-runs' errors with the case's refresh(record, task) from what each record holds, for a changed reference, without
-repeating the runs (a case without refresh() is left as it is); --from: first take these
+    .venv/bin/python scripts/add_runs.py [--rerun] [--from OTHER/results.json] [--allow-mixed] CASE [CASE ...]
+(--rerun: drop the runs the file has for these cases and run all their tasks again; --from: first take these
 cases' runs from another results.json, such as a worktree's that ran them; runs of tasks the case no longer has
-are dropped either way.) For adding resolutions to a case without rerunning the whole report; `make report` gives the same."""
+are dropped either way.)
+
+A report is of one commit (issue #23): merging into a results.json of another commit, or from a tree with
+uncommitted changes, is refused (exit 2) unless --allow-mixed, and then every record of another commit is listed
+in the report's header. Stored numbers are never re-judged against a new reference: rerun the case instead."""
 import json
 import os
 import sys
@@ -33,13 +35,22 @@ out = os.path.join(os.path.dirname(__file__), "..", "docs", "verification")
 res = json.load(open(os.path.join(out, "results.json")))
 args = sys.argv[1:]
 rerun = "--rerun" in args
-refresh = "--refresh" in args
+if "--refresh" in args:
+    print("add_runs.py: --refresh is gone: stored numbers are not re-judged; rerun the case (--rerun)", file=sys.stderr)
+    sys.exit(2)
+from fdem.provenance import run_record  # noqa: E402
+here = run_record()
+if not ("--allow-mixed" in args) and (here["dirty"] or res.get("commit") != here["commit"]):
+    print(f"add_runs.py: docs/verification/results.json is of commit {res.get('commit') or 'unknown'} and this tree is "
+          f"{here['commit']}{' with uncommitted changes' if here['dirty'] else ''}: a report is of one commit; run "
+          "`make report`, or pass --allow-mixed (every foreign record is then listed in the report)", file=sys.stderr)
+    sys.exit(2)
 other = None
 if "--from" in args:
     k = args.index("--from")
     other = json.load(open(args[k + 1]))
     del args[k:k + 2]
-names = [a for a in args if a not in ("--rerun", "--refresh")]
+names = [a for a in args if a not in ("--rerun", "--allow-mixed")]
 if other is not None:
     for name in names:
         src = next((c for c in other["cases"] if c["name"] == name), None)
@@ -57,11 +68,6 @@ for name in names:
     wanted = cases.load(name).tasks(False)
     keys = {(t["method"], t["resolution"]) for t in wanted}
     case["runs"] = [r for r in case["runs"] if (r["method"], r["resolution"]) in keys]   # the case as it now is
-    mod = cases.load(name)
-    if refresh and hasattr(mod, "refresh"):
-        by_key = {(t["method"], t["resolution"]): t for t in wanted}
-        case["runs"] = [mod.refresh(r, by_key[(r["method"], r["resolution"])]) if not r.get("failed") else r
-                        for r in case["runs"]]
     have = {(r["method"], r["resolution"]) for r in case["runs"]}
     jobs += [("case", name, t) for t in wanted if (t["method"], t["resolution"]) not in have]
 print(f"{len(jobs)} new tasks")

@@ -88,3 +88,42 @@ def test_a_task_with_its_own_bounds_is_judged_against_them():
         cases.load = orig
     assert c["passed"] and c["runs"][0]["tolerance"] == {"q": 0.2}
     assert not c2["passed"] and "0.05" in c2["failures"][0]
+
+
+def test_every_record_and_the_report_name_their_commit(monkeypatch, tmp_path):
+    """Issue #23: each run record carries its provenance (commit, dirty flag, machine, versions, date) and the
+    header names the report's commit; a report of one clean commit lists no foreign record."""
+    from fdem.provenance import run_record
+    _fake_case(monkeypatch, lambda t: {"error": {"q": t["h"] ** 2}, "wall_s": 1e-3, "steps": 10, "elements": 4})
+    rc, res = _verify(tmp_path, "fake")
+    here = run_record()
+    assert res["commit"] == here["commit"] and res["versions"]["numpy"]
+    for r in res["cases"][0]["runs"]:
+        p = r["provenance"]
+        assert p["commit"] == here["commit"] and p["machine"] == here["machine"] and p["date"]
+        assert set(p["versions"]) >= {"fdem", "numpy", "numba", "scipy", "gmsh", "fenics-dolfinx", "petsc4py"}
+    md = (tmp_path / "report.md").read_text()
+    assert f"at commit {here['commit'][:7]}" in md
+    assert bool(report.foreign_records(res)) == bool(here["dirty"])
+
+
+def test_a_judged_quantity_no_target_run_gives_is_a_failure(monkeypatch, tmp_path):
+    """A tolerance whose quantity is missing from every target run fails the case (it was silently skipped)."""
+    mod_tol = {"q": 0.1, "r": 0.1}
+    _fake_case(monkeypatch, lambda t: {"error": {"q": t["h"] ** 2}, "wall_s": 1e-3, "steps": 10, "elements": 4})
+    monkeypatch.setattr(cases.load("fake"), "TOLERANCE", mod_tol)
+    monkeypatch.setattr(cases.load("fake"), "REASON", {"q": "because", "r": "because"})
+    rc, res = _verify(tmp_path, "fake")
+    c = res["cases"][0]
+    assert rc == 1 and c["passed"] is False and any("no target run gives r" in f for f in c["failures"])
+
+
+def test_add_runs_refuses_to_merge_into_another_commits_report():
+    """The committed results.json is of another commit (or of none): merging into it is refused with exit 2."""
+    import os
+    import subprocess
+    import sys
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    r = subprocess.run([sys.executable, os.path.join(root, "scripts", "add_runs.py"), "sneddon"], cwd=root,
+                       capture_output=True, text=True, timeout=300, env={**os.environ, "PYTHONPATH": root})
+    assert r.returncode == 2 and "one commit" in r.stderr, r.stderr

@@ -56,8 +56,10 @@ def tasks(quick):
     coh = [{"method": "cohesive continuum", "resolution": f"{n} segments", "h": 8 * _l_cz() / n, "n_segments": n,
             "target": n == 160} for n in (80, 160)]
     if quick:
+        # the continuum's K_I / p (seconds) is judged in CI too: a judged quantity no target run gives is a failure
         return [{"method": "fdem", "resolution": "h = 8 mm at the crack", "h": 0.008, "target": True,
                  "cost": 60.0, "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON},
+                {"method": "continuum", "resolution": f"h = L/{40}", "h": L / 40, "n": 40, "target": True},
                 ] + coh
     out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm at the crack", "h": h, "target": False,
             "cost": 60.0 * (0.008 / h) ** 3} for h in (0.008, 0.007, 0.006, 0.005)]
