@@ -19,10 +19,18 @@ from . import ContinuumError, SolverError
 from . import _dolfinx as dx
 
 
-def _check(name, **values):
+def _check(name, alpha, cells, **values):
+    """Refuse a non-positive size or modulus, a Biot coefficient outside (0, 1] and too few cells, by name.
+    cells: {name: (given, fewest)}."""
     for k, v in values.items():
         if not (isinstance(v, (int, float)) and v > 0):
             raise ContinuumError(f"{name}: {k} = {v!r}: expected a positive number")
+    if not 0 < alpha <= 1:
+        raise ContinuumError(f"{name}: alpha = {alpha!r}: expected a Biot coefficient in (0, 1]")
+    if any(int(n) < fewest for n, fewest in cells.values()):
+        given = ", ".join(f"{k} = {n!r}" for k, (n, _) in cells.items())
+        wanted = " and ".join(f"{k} >= {fewest}" for k, (_, fewest) in cells.items())
+        raise ContinuumError(f"{name}: {given}: expected {wanted} cells")
 
 
 def _lame(E, nu):
@@ -79,11 +87,8 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
     T, downward positive], "p_initial" (Pa), "settlement_initial" (m), "c_v" (m^2/s), "dofs", "steps", "wall_s",
     "fields" (u, p at the last time)}.
     """
-    _check("terzaghi", height=height, width=width, E=E, M=M, kappa=kappa, load=load)
-    if not 0 < alpha <= 1:
-        raise ContinuumError(f"terzaghi: alpha = {alpha!r}: expected a Biot coefficient in (0, 1]")
-    if int(ny) < 2 or int(nx) < 1:
-        raise ContinuumError(f"terzaghi: ny = {ny!r}, nx = {nx!r}: expected ny >= 2 and nx >= 1 cells")
+    _check("terzaghi", alpha, {"ny": (ny, 2), "nx": (nx, 1)}, height=height, width=width, E=E, M=M, kappa=kappa,
+           load=load)
     t0 = time.perf_counter()
     lam, mu = _lame(E, nu)
     m_d = lam + 2 * mu
@@ -162,11 +167,7 @@ def mandel(a=1.0, b=1.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6
     negative: compressed], "p_initial" ((n,) Pa), "plate_u_initial" (m), "c" (m^2/s), "dofs", "steps", "wall_s",
     "fields"}.
     """
-    _check("mandel", a=a, b=b, E=E, M=M, kappa=kappa, force=force)
-    if not 0 < alpha <= 1:
-        raise ContinuumError(f"mandel: alpha = {alpha!r}: expected a Biot coefficient in (0, 1]")
-    if int(nx) < 2 or int(ny) < 1:
-        raise ContinuumError(f"mandel: nx = {nx!r}, ny = {ny!r}: expected nx >= 2 and ny >= 1 cells")
+    _check("mandel", alpha, {"nx": (nx, 2), "ny": (ny, 1)}, a=a, b=b, E=E, M=M, kappa=kappa, force=force)
     t0 = time.perf_counter()
     lam, mu = _lame(E, nu)
     K = lam + 2.0 * mu / 3.0

@@ -17,7 +17,6 @@ import functools
 import io
 import json
 import os
-import subprocess
 
 import numpy as np
 
@@ -32,17 +31,10 @@ SCALARS = (bool, int, float, str, type(None), np.bool_, np.integer, np.floating)
 
 @functools.lru_cache(maxsize=1)
 def source_commit():
-    """(commit, dirty) of the git checkout fdem is imported from, or (None, None) outside one."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    try:
-        commit = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10)
-        if commit.returncode != 0:
-            return None, None
-        dirty = subprocess.run(["git", "-C", here, "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=10)
-        return commit.stdout.strip(), bool(dirty.stdout.strip())
-    except (OSError, subprocess.SubprocessError):
-        return None, None
+    """(commit, dirty) of the git checkout fdem is imported from, or (None, None) outside one; any changed tracked
+    file counts as dirty."""
+    from .provenance import git_commit
+    return git_commit(ignore_docs=False)
 
 
 def fdem_version():

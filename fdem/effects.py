@@ -382,6 +382,7 @@ class FluidFlow(Effect):
             self.in_network[nodes] = True
         self.injected = 0.0
         self.lost = 0.0             # volume removed by fluid_losses effects (leak-off), m^2 per m
+        self._no_flow = self._removal = np.zeros(0)     # scratch of apply_losses, sized at its first call
         self.boundary_in = 0.0
         self.boundary_out = 0.0
         self.mass0 = 0.0
@@ -610,10 +611,12 @@ class FluidFlow(Effect):
     def apply_losses(self, sim, dt):
         """After the flow of a step [t, t + dt]: take out what the loss effects (leak-off) say the nodes lose, through
         the same node update, so that p and s follow and the mass balance counts it."""
+        if sim.loss_effects and len(self._no_flow) != len(self.p):
+            self._no_flow, self._removal = np.zeros(len(self.p)), np.zeros(len(self.p))
         for e in sim.loss_effects:
             vol = e.fluid_losses(sim, self, sim.time, dt)
-            added, removed = leakoff.remove_volumes(self.net_nodes, vol, self.e, self.V, self.Vprev, self.bc_kind,
-                                                    self.bc_p, self.Kw_node, self.p, self.s)
+            added, removed = leakoff.remove_volumes(self.net_nodes, vol, self._no_flow, self._removal, self.e, self.V,
+                                                    self.Vprev, self.bc_kind, self.bc_p, self.Kw_node, self.p, self.s)
             self.lost += float(vol.sum())
             self.boundary_in += added
             self.boundary_out += removed

@@ -25,13 +25,19 @@ def machine() -> str:
     return f"{cpu_model()}, {os.cpu_count()} cores"
 
 
-def git_commit() -> tuple[str, bool]:
-    """The commit, and whether anything that decides results (every tracked file outside docs/, which the scripts
-    write into) differs from it. Take it when a run starts."""
-    r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs"], cwd=ROOT,
-                           capture_output=True, text=True).stdout.strip()
-    return r.stdout.strip(), bool(dirty)
+def git_commit(ignore_docs: bool = True) -> tuple[str | None, bool | None]:
+    """(commit, dirty) of the git checkout fdem is imported from, or (None, None) outside one. dirty: whether a
+    tracked file differs from the commit; with ignore_docs, a file outside docs/ (which the scripts write into), so
+    that what decides results is judged. Take it when a run starts."""
+    status = ["git", "status", "--porcelain", "--untracked-files=no"] + (["--", ".", ":!docs"] if ignore_docs else [])
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, timeout=10)
+        if commit.returncode != 0:
+            return None, None
+        dirty = subprocess.run(status, cwd=ROOT, capture_output=True, text=True, timeout=10)
+        return commit.stdout.strip(), bool(dirty.stdout.strip())
+    except (OSError, subprocess.SubprocessError):
+        return None, None
 
 
 def record(command: str) -> dict:

@@ -8,7 +8,6 @@ Detournay 2008; PyFrac's C_L). A step's volume is integrated exactly, so success
 """
 import math
 
-import numpy as np
 from numba import njit
 
 from .fluid import update_node
@@ -55,13 +54,11 @@ def leak_off_volumes(net_cracks, crack_f0, crack_f1, crack_length, crack_wet, cr
 
 
 @njit(cache=True)
-def remove_volumes(net_nodes, volume, fluid_e, fluid_V, fluid_Vprev, fluid_bc_kind, fluid_bc_p, fluid_Kw, fluid_p,
-                   fluid_s):
+def remove_volumes(net_nodes, volume, no_flow, removal, fluid_e, fluid_V, fluid_Vprev, fluid_bc_kind, fluid_bc_p,
+                   fluid_Kw, fluid_p, fluid_s):
     """Take volume[n] (m^2) out of each network node through the flow's own node update (so p and s follow by
-    Eqs. 7 and 9, and a held node is refilled by its boundary). Returns the boundary volumes (added, removed) (m^2)."""
-    nf = fluid_e.shape[0]
-    no_flow = np.zeros(nf)
-    removal = np.zeros(nf)
+    Eqs. 7 and 9, and a held node is refilled by its boundary). no_flow (nf,) holds zeros; removal (nf,) is scratch.
+    Returns the boundary volumes (added, removed) (m^2)."""
     added = 0.0
     removed = 0.0
     for k in range(net_nodes.shape[0]):

@@ -67,24 +67,14 @@ def test_cli_writes_result_json(tmp_path):
     assert set(res["free_surface"]) == {"x", "h"}
 
 
-def test_dam_under_mpi_matches_the_serial_run(tmp_path):
+def test_dam_under_mpi_matches_the_serial_run(tmp_path, continuum_cli):
     """Issue #5: `mpirun -n 2 python -m continuum_ref dam` gives the serial discharge and exit height within the
     solver tolerance (SNES rtol 1e-10 on a VI: 1e-6 relative leaves room for the different partitioned LU), and
     writes its fields as XDMF."""
-    import shutil
-    if shutil.which("mpirun") is None:
-        pytest.skip("no mpirun on this machine")
-    # this process has initialised MPI (dolfinx); its OMPI_/PMIX_ variables would make mpirun think it is nested
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
     out = {}
     for n in (1, 2):
         d = tmp_path / f"np{n}"
-        cmd = [sys.executable, "-m", "continuum_ref", "dam", "--out", str(d), "--h", "0.125"]
-        if n > 1:
-            cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(n)] + cmd
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env, stdin=subprocess.DEVNULL)
-        assert r.returncode == 0, r.stderr[-2000:]
-        out[n] = json.load(open(d / "result.json"))
+        out[n] = continuum_cli("dam", d, 0.125, ranks=n)
         assert (d / "fields.xdmf").exists() and (d / "fields.h5").exists()
     assert out[2]["mpi_ranks"] == 2
     assert out[2]["discharge"] == pytest.approx(out[1]["discharge"], rel=1e-6)
