@@ -38,8 +38,8 @@ def test_the_undrained_start_is_the_closed_forms():
 
 def test_consolidation_within_one_percent_of_the_load():
     """Issue #27: within 1% of the load (pressure) at the target resolution; the settlement within 1% of its final
-    value. Target fixed before the run as the finest of the sweep below it: 32 cells over H, 40 steps per decade of
-    T from 1e-4 to 1 (backward Euler is first order in dt: its error, not the mesh's, leads at late times)."""
+    value. Target: 32 cells over H, 40 steps per decade of T from 1e-4 to 1, chosen after a first sweep of 8-32
+    cells (backward Euler is first order in dt: its error, not the mesh's, leads at late times)."""
     ep, es, _ = errors(terzaghi(ny=32, steps_per_decade=40, **PAR))
     assert ep < 0.01 and es < 0.01, (ep, es)
 
@@ -109,8 +109,8 @@ def test_mandel_undrained_start_and_the_rigid_plate():
 
 def test_mandel_within_two_percent_with_the_mandel_cryer_rise():
     """Issue #27: the centre's pore pressure over time (the rise above p0 included) and the plate's displacement
-    within 2% (of p0; relative) at the target, fixed before the run as the finest of the sweep: 32 x 32 cells,
-    40 steps per decade of T (backward Euler, first order in dt, leads the error at late times)."""
+    within 2% (of p0; relative) at the target, 32 x 32 cells and 40 steps per decade of T, chosen after a first
+    sweep of 8-32 cells (backward Euler, first order in dt, leads the error at late times)."""
     r = mandel(nx=32, ny=32, steps_per_decade=40, **MPAR)
     ec, eu, par = mandel_errors(r)
     assert ec < 0.02 and eu < 0.02, (ec, eu)
@@ -118,22 +118,10 @@ def test_mandel_within_two_percent_with_the_mandel_cryer_rise():
 
 
 @pytest.mark.parametrize("case", ["terzaghi", "mandel"])
-def test_under_mpi_the_result_is_the_serial_one(case, tmp_path):
+def test_under_mpi_the_result_is_the_serial_one(case, tmp_path, continuum_cli):
     """`mpirun -n 2 python -m continuum_ref CASE` gives the serial result: the same linear systems solved by a
     direct solver on another partition, so to 1e-8 of the scale (the LU's rounding, compounded over the steps)."""
-    import shutil
-    if shutil.which("mpirun") is None:
-        pytest.skip("no mpirun on this machine")
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
-    out = {}
-    for n in (1, 2):
-        d = tmp_path / f"np{n}"
-        cmd = [sys.executable, "-m", "continuum_ref", case, "--out", str(d), "--h", "0.125"]
-        if n > 1:
-            cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(n)] + cmd
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env, stdin=subprocess.DEVNULL)
-        assert r.returncode == 0, r.stderr[-2000:]
-        out[n] = json.load(open(d / "result.json"))
+    out = {n: continuum_cli(case, tmp_path / f"np{n}", 0.125, ranks=n) for n in (1, 2)}
     assert out[2]["mpi_ranks"] == 2
     scale = np.abs(out[1]["p"]).max()
     assert np.abs(np.array(out[2]["p"]) - np.array(out[1]["p"])).max() < 1e-8 * scale
