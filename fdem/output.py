@@ -142,6 +142,8 @@ class RunWriter:
             cdata = {"material": [model.tri_material.astype(np.int32)]}
             if "velocity" in want:
                 pdata["velocity"] = _pad3(sim.node_v)
+            if "pore_pressure" in fields:
+                pdata["pore_pressure"] = fields["pore_pressure"][model.node_vertex]
             if "stress" in want and "stress" in fields:
                 tensor, s_max, s_min = stress_tensor(sim, fields["stress"])
                 cdata.update(stress=[tensor], stress_principal_max=[s_max], stress_principal_min=[s_min])
@@ -320,6 +322,7 @@ FIELDS = {
     "fluid_pressure": {"in": ["cracks", "fluid"], "at": "cell (cracks), point (fluid)", "unit": "Pa", "meaning": "fluid pressure (the mean of the two ends on a crack; 0 outside the network)"},
     "fluid_saturation": {"in": ["fluid"], "at": "point", "unit": "-", "meaning": "saturation s of a fluid node"},
     "fluid_in_network": {"in": ["fluid"], "at": "point", "unit": "-", "meaning": "1 for a fluid node in the hydraulic network"},
+    "pore_pressure": {"in": ["solid"], "at": "point", "unit": "Pa", "meaning": "pore pressure of a permeable matrix (its vertex's, on every node there; p0 on impermeable triangles)"},
 }
 # what output.fields may list (the rest is always written)
 OPTIONAL_FIELDS = ("displacement", "velocity", "stress", "joint_damage", "crack_aperture", "fluid_pressure", "fluid_saturation")
@@ -329,7 +332,8 @@ HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks
                  "max_pressure": "Pa", "inlet_pressure": "Pa", "fracture_half_length": "m", "inlet_opening": "m",
                  "fracture_length": "m", "wetted_length": "m", "mean_aperture": "m", "max_aperture": "m",
                  "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2",
-                 "fluid_leaked": "m^2", "fluid_leak_owed": "m^2"}
+                 "fluid_leaked": "m^2", "fluid_leak_owed": "m^2", "matrix_fluid_stored": "m^2", "matrix_inflow": "m^2",
+                 "matrix_mass_error": "-", "max_pore_pressure": "Pa"}
 
 
 def history_unit(name):

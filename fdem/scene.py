@@ -16,7 +16,8 @@ from .errors import SceneError
 
 REQUIRED = object()
 
-EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "fluid_flow", "leak_off", "coupling")
+EFFECTS = ("elasticity", "cohesion", "contact", "gravity", "damping", "loads", "fluid_flow", "leak_off", "coupling",
+           "matrix_flow")
 
 
 # --- key specifications -------------------------------------------------------------------------
@@ -45,6 +46,13 @@ MATERIAL_KEYS = {
     "pt": ("float", None, (_pos, "a positive number"), "Pa/m", "tangential contact penalty (default pn / 10 per metre)"),
     "pf": ("float", None, (_pos, "a positive number"), "Pa", "joint (fracture) penalty (default 10 E)"),
     "breakable": ("bool", True, None, "-", "whether joints inside this material may break"),
+    "permeability": ("float", 0.0, (_nonneg, "a number >= 0"), "m^2",
+                     "intrinsic permeability k of the rock matrix; above 0 the material is permeable and poroelastic "
+                     "(the 'matrix_flow' effect, Darcy flow with fluid.viscosity; docs/physics.md, Permeable matrix)"),
+    "biot_coefficient": ("float", 1.0, (lambda v: 0 <= v <= 1, "a number in [0, 1]"), "-",
+                         "Biot coefficient alpha of a permeable material: total stress = CST stress - alpha (p - p0) I"),
+    "biot_modulus": ("float", None, (_pos, "a positive number"), "Pa",
+                     "Biot modulus M of a permeable material (required there): 1/M = phi / K_f + (alpha - phi) / K_s"),
 }
 
 SECTIONS = {
@@ -122,6 +130,9 @@ SECTIONS = {
         "sxx": ("float", 0.0, None, "Pa", "initial stress xx (tension positive)"),
         "syy": ("float", 0.0, None, "Pa", "initial stress yy"),
         "sxy": ("float", 0.0, None, "Pa", "initial stress xy"),
+        "pore_pressure": ("float", 0.0, None, "Pa",
+                          "initial pore pressure p0 of a permeable matrix (the in-situ stresses are total stresses: "
+                          "the pore pressure loads the triangles by alpha (p - p0))"),
     },
     "time": {
         "dt": ("number_or_auto", "auto", None, "s", "time step, or 'auto' (safety x the stable step)"),
@@ -148,7 +159,7 @@ SECTIONS = {
                    "optional arrays of the VTU files, by the names of the files and of Simulation.fields() (units and "
                    "meanings in each run's fields.json, docs/runs.md); displacement, fluid_pressure, material and the "
                    "network flags are always written"),
-        "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node"),
+        "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node (pore pressure at the nearest vertex of a permeable matrix)"),
         "pictures": ("bool", True, None, "-", "draw PNG pictures at the end"),
         "checkpoint_interval": ("int", 0, (lambda v: 0 <= v <= 2**53, "an integer >= 0"), "steps",
                                 "steps between checkpoints (the whole state, for `fdem resume`; docs/runs.md); 0 = none by steps"),
@@ -238,7 +249,7 @@ TABLE_KEYS = {
                                                             "geometry.grading)")},
     ("output", "probes"): {
         "name": ("str", REQUIRED, None, "-", "a unique name; the history column is p_NAME [Pa]"),
-        "point": ("point", REQUIRED, None, "m", "[x, y]; the probe reads the fluid pressure at the nearest fluid node")},
+        "point": ("point", REQUIRED, None, "m", "[x, y]; the probe reads the fluid pressure at the nearest fluid node, or the pore pressure at the nearest vertex of a permeable matrix")},
 }
 
 # Limits that keep every accepted scene runnable (docs/runs.md, "What a scene may hold"): numbers within the
@@ -843,13 +854,18 @@ def _effects(file, raw, data):
     has_fluid = "fluid" in raw
     rigid = data["model"]["rigid"]
     continuous = data["model"]["continuous"]
+    permeable = any(m["permeability"] > 0 for m in data["materials"].values())
     if continuous:
         if rigid:
             raise SceneError(file, "model.continuous", True, "false when model.rigid = true (a rigid scene has no triangles to join)")
         if data["geometry"]["cracks"]:
             raise SceneError(file, "model.continuous", True, "false in a scene with geometry.cracks (a continuous mesh has no joints to crack)")
-        if has_fluid:
-            raise SceneError(file, "model.continuous", True, "false in a scene with a [fluid] section (fluid flows in joints)")
+        if has_fluid and not permeable:
+            raise SceneError(file, "model.continuous", True, "false in a scene with a [fluid] section and no permeable "
+                             "material (fluid flows in joints, or in a permeable matrix)")
+    if permeable:
+        from .matrix_flow import check_scene
+        check_scene(file, data, has_fluid)
     inferred = []
     if not rigid:
         inferred.append("elasticity")
@@ -866,7 +882,10 @@ def _effects(file, raw, data):
             inferred.append("damping")
         if data["mechanical_bc"] or any(data["in_situ_stress"][k] != 0 for k in ("sxx", "syy", "sxy")):
             inferred.append("loads")
-    if has_fluid:
+    if permeable:
+        # the pore fluid is the [fluid] section's; the fracture network joins the matrix in a later release
+        inferred.append("matrix_flow")
+    elif has_fluid:
         inferred.append("fluid_flow")
         if data["fluid"]["leak_off"] > 0 or data["fluid"]["spurt"] > 0:
             if data["fluid"]["scheme"] == "steady":
@@ -899,6 +918,11 @@ def _effects(file, raw, data):
         raise SceneError(file, "effects", given, "no 'cohesion' or 'contact' when model.continuous = true (no joints)")
     if not rigid and "elasticity" not in given:
         raise SceneError(file, "effects", given, "'elasticity' in every non-rigid scene (or set model.rigid = true)")
+    if permeable != ("matrix_flow" in given):
+        raise SceneError(file, "effects", given, "'matrix_flow' in the list exactly when a material has permeability > 0")
+    if "matrix_flow" in given and any(e in given for e in ("fluid_flow", "leak_off", "coupling")):
+        raise SceneError(file, "effects", given, "no 'fluid_flow', 'leak_off' or 'coupling' with 'matrix_flow': the "
+                         "exchange between a fracture network and a permeable matrix is not built yet (docs/physics.md)")
     return [e for e in EFFECTS if e in given], False
 
 

@@ -69,13 +69,17 @@ class Simulation:
                         self.node_vfix[nodes, d] = 0.0 if bc["type"] == "fixed" or bc.get("schedule") else bc["value"][d]
                     if bc["type"] == "velocity" and bc.get("schedule"):
                         self.velocity_schedules.append((nodes, comps, schedule.of_bc(bc, 2)))
-        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "fluid_flow", "leak_off", "coupling", "contact"]
+        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "matrix_flow", "fluid_flow", "leak_off",
+                 "coupling", "contact"]
         for name in order:
             if name in self.enabled:
                 cls = fx.EFFECT_CLASSES.get(name)
-                if cls is None:
-                    from .contact import Contact  # contact lives in its own module
+                if cls is None and name == "contact":
+                    from .contact import Contact  # contact and the permeable matrix live in their own modules
                     cls = Contact
+                elif cls is None:
+                    from .matrix_flow import MatrixFlow
+                    cls = MatrixFlow
                 self._effects[name] = cls(self)
         # the effects that take fluid out of the network after each fluid step (FluidFlow.apply_losses)
         self.loss_effects = [e for e in self._effects.values() if hasattr(e, "fluid_losses")]
@@ -203,7 +207,12 @@ class Simulation:
     def _probes(self):
         out = []
         for pr in self.scene["output"]["probes"]:
-            if self.has("fluid_flow"):
+            if self.has("matrix_flow"):
+                mf = self.effect("matrix_flow")
+                verts = np.flatnonzero(mf.active)
+                d = np.linalg.norm(self.mesh.points[verts] - np.asarray(pr["point"]), axis=1)
+                out.append((pr["name"], int(verts[np.argmin(d)])))
+            elif self.has("fluid_flow"):
                 fl = self.effect("fluid_flow")
                 pts = self.mesh.points[fl.vertex]
                 n = int(np.argmin(np.linalg.norm(pts - np.asarray(pr["point"]), axis=1)))
@@ -238,7 +247,7 @@ class Simulation:
                 self.node_f[:] = 0.0
             if self._fext_written:
                 self.node_fext[:] = 0.0
-            for name in ("elasticity", "cohesion", "gravity", "loads"):
+            for name in ("elasticity", "matrix_flow", "cohesion", "gravity", "loads"):
                 if name in self._effects:
                     self._effects[name].solid_forces(self)
                     if clock and name in ("elasticity", "cohesion"):
@@ -266,6 +275,10 @@ class Simulation:
                 self._effects["damping"].after_step(self, damped)
             if clock:
                 t0 = self._clock("node_update", t0)
+            if "matrix_flow" in self._effects:
+                self._effects["matrix_flow"].after_node_update(self, dt)
+                if clock:
+                    t0 = self._clock("matrix_flow", t0)
             if "contact" in self._effects:
                 self._effects["contact"].after_step(self)
                 if clock:
@@ -313,17 +326,19 @@ class Simulation:
             row["external_work"] = self.work_external
             stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("prestress_work", 0.0) + \
                 row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + \
-                row.get("damping_dissipated", 0.0)
+                row.get("damping_dissipated", 0.0) + row.get("pore_energy", 0.0) + row.get("pore_dissipated", 0.0)
+            # the pore fluid's boundary work is work done on the system, as the external forces' is
+            supplied = self.work_external + row.get("pore_boundary_work", 0.0)
             # the balance of changes since the start: the initial state (initial velocities, rounding-level strain
             # energy) is the reference, so the first row reads 0 and not -1
             if self._stored0 is None:
                 self._stored0 = stored
             change = stored - self._stored0
-            row["energy_balance_error"] = (self.work_external - change) / max(abs(self.work_external), abs(change), 1e-300)
+            row["energy_balance_error"] = (supplied - change) / max(abs(supplied), abs(change), 1e-300)
         if self.fracture_monitor:
             row.update(fracture.measures(self))
         if self.probes:
-            p = self.effect("fluid_flow").p
+            p = self.effect("matrix_flow").pore_p if self.has("matrix_flow") else self.effect("fluid_flow").p
             for name, n in self.probes:
                 row[f"p_{name}"] = float(p[n])
         return row
@@ -391,6 +406,11 @@ class Simulation:
                             raise NumericalError(f"step {self.step_count}: fluid mass balance error {err:.3e} > 1e-9; "
                                                  f"likely cause: a saturation clamp or a flux into a node outside the network",
                                                  step=self.step_count, entity="fluid network", cause="mass imbalance")
+                    if abs(row.get("matrix_mass_error", 0.0)) > 1e-9:
+                        raise NumericalError(f"step {self.step_count}: matrix fluid mass balance error "
+                                             f"{row['matrix_mass_error']:.3e} > 1e-9; likely cause: an ill-conditioned "
+                                             f"matrix solve (permeabilities or moduli far apart)",
+                                             step=self.step_count, entity="matrix", cause="matrix mass imbalance")
                     if self.quasi_static and self.at_equilibrium():
                         self.stop_reason = f"equilibrium: largest free nodal force below {self.scene['time']['equilibrium_tol']} x the largest load"
                         break

@@ -1,0 +1,178 @@
+"""The permeable, poroelastic rock matrix (the `matrix_flow` effect): Biot's pore pressure on the mesh vertices.
+
+Equations (Biot 1941; Wang 2000, Ch. 4; docs/physics.md, "Permeable matrix"): on each permeable triangle
+    d/dt (p / M + alpha eps_v) = div(kappa grad p),   kappa = k / mu_f,   sigma = sigma_CST - alpha (p - p0) I,
+with p linear in a triangle (P1 on the mesh vertices, which every triangle's corners share), the storage 1/M lumped
+to the vertices, the content alpha eps_v of a triangle as alpha (A - A0) / 3 at each vertex, and the flux by the
+standard P1 stiffness kappa A0 grad N_i . grad N_j on the reference mesh (small strain). In time: the solid is explicit
+(central difference, with the pore forces of p^n), then backward Euler for p^(n+1) with the content of x^(n+1). The
+matrix S + dt K is factorised once (scipy's SuperLU) and reused for as long as dt is unchanged.
+
+Hydraulic boundaries of type 'pressure' hold p at their vertices (drained, or a schedule); every other boundary is
+impermeable. The volume that flows in at held vertices is each one's residual, so that stored content = initial +
+boundary inflow to rounding: the mass balance (history column matrix_mass_error) is checked at every output.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import schedule
+from .errors import SceneError
+from .kernels import poro
+
+
+class MatrixFlow:
+    """Pore pressure of the permeable triangles (docstring of the module); `pore_p` (nv,) Pa on the mesh vertices."""
+    name = "matrix_flow"
+
+    def __init__(self, sim):
+        m, mesh = sim.model, sim.mesh
+        mats = [sim.scene["materials"][n] for n in mesh.material_names]
+        col = lambda key: np.array([mt[key] or 0.0 for mt in mats], dtype=np.float64)[m.tri_material]
+        k = col("permeability")
+        permeable = k > 0
+        self.mobility = k / sim.scene["fluid"]["viscosity"]                           # (nt,) m^2 / (Pa s)
+        self.tri_alpha = np.where(permeable, col("biot_coefficient"), 0.0)             # (nt,)
+        M = np.where(permeable, col("biot_modulus"), np.inf)                          # (nt,) Pa
+        self.tri_vertices = mesh.triangles.astype(np.int64)                            # (nt, 3)
+        nv = len(mesh.points)
+        self.p0 = float(sim.scene["in_situ_stress"]["pore_pressure"])
+        area0 = m.tri_area0
+        # lumped storage 1/M and the P1 flux matrix on the reference mesh, from the permeable triangles only
+        tv = self.tri_vertices[permeable]
+        self.storage = np.zeros(nv)                                                   # (nv,) m^2 / Pa
+        np.add.at(self.storage, tv.ravel(), np.repeat(area0[permeable] / (3.0 * M[permeable]), 3))
+        X = mesh.points[tv]                                                           # (np, 3, 2)
+        # grad N_k = perp(x_{k+2} - x_{k+1}) / (2 A): the same cyclic pattern as the force kernel's dA/dx
+        grad = np.empty_like(X)
+        for c in range(3):
+            e = X[:, (c + 2) % 3] - X[:, (c + 1) % 3]
+            grad[:, c, 0], grad[:, c, 1] = -e[:, 1], e[:, 0]
+        grad /= (2.0 * area0[permeable])[:, None, None]
+        Ke = (self.mobility[permeable] * area0[permeable])[:, None, None] * np.einsum("tid,tjd->tij", grad, grad)
+        import scipy.sparse as sp
+        rows = np.repeat(tv, 3, axis=1).ravel()
+        cols = np.tile(tv, (1, 3)).ravel()
+        self.K = sp.csr_matrix((Ke.ravel(), (rows, cols)), shape=(nv, nv))             # (nv, nv) m^2 / (Pa s)
+        self.active = self.storage > 0                                                # vertices of permeable triangles
+        # held vertices: 'pressure' hydraulic boundaries, by value or schedule (the value at the end of each step)
+        self.bc = []
+        held = np.zeros(nv, dtype=np.bool_)
+        for bc in sim.scene["hydraulic_bc"]:
+            verts = np.unique(sim.edges_named(bc["boundary"]))
+            verts = verts[self.active[verts]]
+            self.bc.append((verts, schedule.of_bc(bc, 1) if bc.get("schedule") else None, bc["value"]))
+            held[verts] = True
+        self.held = np.flatnonzero(held)
+        self.free = np.flatnonzero(self.active & ~held)
+        self.pore_p = np.full(nv, self.p0)
+        self.apply_boundaries(sim.time)
+        self.vertex_dA = np.zeros(nv)                     # alpha (A - A0) / 3 per vertex now, m^2
+        poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, area0, self.tri_alpha, self.vertex_dA)
+        self.vertex_dA_prev = self.vertex_dA.copy()
+        self.content0 = self.content()
+        self.boundary_in = 0.0          # m^2 per m through the held vertices
+        self.dissipated = 0.0           # J/m: Darcy flow plus backward Euler's own damping (1/2) S dp^2
+        self.boundary_work = 0.0        # J/m: (p - p0) x inflow at the held vertices
+        self._lu = None
+        self._lu_dt = 0.0
+        # the undrained constrained modulus lam + 2 mu + alpha^2 M is what a wave feels (the pressure answers the
+        # next step's volume change): the solid's stable step and speed bound use it
+        el = sim.effect("elasticity")
+        el.p_wave = np.sqrt((el.lam + 2.0 * el.mu + self.tri_alpha ** 2 * np.where(permeable, M, 0.0)) / el.rho)
+
+    def apply_boundaries(self, t):
+        for verts, sch, value in self.bc:
+            self.pore_p[verts] = float(sch.at(t)[0]) if sch is not None else value
+
+    def content(self):
+        """Fluid content of the matrix relative to p0 and A0 (m^2 per m): sum S (p - p0) + alpha (A - A0) / 3."""
+        a = self.active
+        return float((self.storage[a] * (self.pore_p[a] - self.p0)).sum() + self.vertex_dA[a].sum())
+
+    # -- hooks ----------------------------------------------------------------------------------------------
+    def solid_forces(self, sim):
+        poro.pore_pressure_forces(sim.node_x, sim.model.tri_nodes, self.tri_vertices, self.tri_alpha, self.pore_p,
+                                  self.p0, sim.node_f)
+
+    def after_node_update(self, sim, dt):
+        """Backward Euler for p at the end of the step just integrated (positions x^(n+1), time t + dt)."""
+        m = sim.model
+        self.vertex_dA_prev[:] = self.vertex_dA
+        poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, m.tri_area0, self.tri_alpha, self.vertex_dA)
+        p_old = self.pore_p.copy()
+        self.apply_boundaries(sim.time + dt)
+        f, h = self.free, self.held
+        dC = self.vertex_dA - self.vertex_dA_prev
+        if len(f):
+            if self._lu is None or self._lu_dt != dt:
+                from scipy.sparse import diags
+                from scipy.sparse.linalg import splu
+                A = (diags(self.storage) + dt * self.K)[f][:, f]
+                self._lu, self._lu_dt = splu(A.tocsc()), dt
+                self._K_fh = self.K[f][:, h]
+            rhs = self.storage[f] * p_old[f] - dC[f]
+            if len(h):
+                rhs -= dt * (self._K_fh @ self.pore_p[h])
+            self.pore_p[f] = self._lu.solve(rhs)
+        q = self.pore_p - self.p0
+        Kq = self.K @ q
+        if len(h):
+            inflow = self.storage[h] * (self.pore_p[h] - p_old[h]) + dC[h] + dt * Kq[h]
+            self.boundary_in += float(inflow.sum())
+            self.boundary_work += float((q[h] * inflow).sum())
+        dp = self.pore_p - p_old
+        self.dissipated += dt * float(q @ Kq) + 0.5 * float((self.storage * dp * dp).sum())
+        if not np.isfinite(self.pore_p).all():
+            from .errors import NumericalError
+            v = int(np.flatnonzero(~np.isfinite(self.pore_p))[0])
+            raise NumericalError(f"step {sim.step_count}: pore pressure at vertex {v} is not finite; likely cause: "
+                                 f"{sim._load_cause()}", step=sim.step_count, entity=f"vertex {v}", cause="non-finite pore pressure")
+
+    def stable_dt(self, sim):
+        el = sim.effect("elasticity")
+        dt = sim.model.tri_h / el.p_wave
+        t = int(np.argmin(dt))
+        return float(dt[t]), (f"undrained P-wave crossing of triangle {t} (h = {sim.model.tri_h[t]:.3g} m, c_p = "
+                              f"{el.p_wave[t]:.4g} m/s with alpha^2 M)")
+
+    def mass_balance(self):
+        stored = self.content() - self.content0
+        scale = max(abs(stored), abs(self.boundary_in),
+                    float((self.storage * np.abs(self.pore_p - self.p0)).sum()), float(np.abs(self.vertex_dA).sum()), 1e-300)
+        return stored, (stored - self.boundary_in) / scale
+
+    def energies(self, sim):
+        stored, err = self.mass_balance()
+        q = self.pore_p - self.p0
+        return {"pore_energy": 0.5 * float((self.storage * q * q).sum()), "pore_dissipated": self.dissipated,
+                "pore_boundary_work": self.boundary_work, "matrix_fluid_stored": stored,
+                "matrix_inflow": self.boundary_in, "matrix_mass_error": err,
+                "max_pore_pressure": float(self.pore_p[self.active].max(initial=self.p0))}
+
+    def fields(self, sim):
+        return {"pore_pressure": self.pore_p}
+
+
+def check_scene(file, data, has_fluid):
+    """The scene rules of a permeable matrix (fdem.scene._effects calls it when a material has permeability > 0)."""
+    if not has_fluid:
+        raise SceneError(file, "fluid", None, "a [fluid] section: a permeable material (permeability > 0) needs the pore "
+                         "fluid's viscosity (fluid.viscosity)")
+    if data["model"]["rigid"]:
+        raise SceneError(file, "model.rigid", True, "false with a permeable material (the matrix is poroelastic)")
+    if data["time"]["mode"] == "quasi_static":
+        raise SceneError(file, "time.mode", "quasi_static", "'dynamic' with a permeable material (pore pressure "
+                         "diffuses in real time; dynamic relaxation has none)")
+    for key in ("leak_off", "spurt"):
+        if data["fluid"][key] > 0:
+            raise SceneError(file, f"fluid.{key}", data["fluid"][key], "0 in a scene with a permeable matrix (Carter "
+                             "leak-off is a fracture network's loss; the matrix takes up fluid by its own flow)")
+    for name, mt in data["materials"].items():
+        if mt["permeability"] > 0 and mt["biot_modulus"] is None:
+            raise SceneError(file, f"materials.{name}.biot_modulus", None, "a positive Biot modulus M in Pa for a "
+                             "permeable material (1/M = phi / K_f + (alpha - phi) / K_s)")
+    for i, bc in enumerate(data["hydraulic_bc"]):
+        if bc["type"] != "pressure":
+            raise SceneError(file, f"hydraulic_bc[{i}].type", bc["type"], "'pressure' in a scene with a permeable matrix "
+                             "and no fracture network (a held pore pressure; other boundaries are impermeable)")
