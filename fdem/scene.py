@@ -177,9 +177,13 @@ LIST_SECTIONS = {
     },
     "mechanical_bc": {
         "boundary": ("str", REQUIRED, None, "-", "a boundary name (geometry, hole, crack or [[boundaries]])"),
-        "type": ("str", REQUIRED, (lambda v: v in ("fixed", "velocity", "traction", "pressure"), "'fixed', 'velocity', 'traction' or 'pressure'"), "-", "kind of condition"),
+        "type": ("str", REQUIRED, (lambda v: v in ("fixed", "velocity", "traction", "pressure", "plate"),
+                                   "'fixed', 'velocity', 'traction', 'pressure' or 'plate'"), "-",
+                 "kind of condition; 'plate' makes the boundary a rigid, frictionless plate: its nodes keep one common "
+                 "velocity in the listed components, and the loads on them (a traction on the same boundary is the "
+                 "plate's total force) act on the plate as a whole (Mandel's problem, docs/physics.md)"),
         "value": ("floats", [0.0, 0.0], None, "m/s, Pa", "velocity [vx, vy], traction [tx, ty], or pressure [p] (compression positive, along -n)"),
-        "components": ("strs", ["x", "y"], None, "-", "which components a 'fixed' or 'velocity' condition holds"),
+        "components": ("strs", ["x", "y"], None, "-", "which components a 'fixed', 'velocity' or 'plate' condition holds"),
         "pressure_rate": ("float", None, None, "Pa/s", "for 'pressure': p = value + pressure_rate x t, t in s of simulated time (a ramp; default 0)"),
         "schedule": ("rows", [], None, "s, then the value's units",
                      "a table of rows [t, value...] ([t, p] for 'pressure', [t, vx, vy] for 'velocity', [t, tx, ty] for "
@@ -584,7 +588,7 @@ def _check_semantics(file, raw, data):
             if names is not None and bc["boundary"] not in names and not g["mesh_file"]:
                 raise SceneError(file, f"{sec}[{i}].boundary", bc["boundary"], f"a known boundary name (have {sorted(names)})")
             if sec == "mechanical_bc":
-                need = {"fixed": None, "velocity": 2, "traction": 2, "pressure": 1}[bc["type"]]
+                need = {"fixed": None, "velocity": 2, "traction": 2, "pressure": 1, "plate": None}[bc["type"]]
                 if need and not bc["schedule"] and len(bc["value"]) != need:
                     raise SceneError(file, f"{sec}[{i}].value", bc["value"], f"{need} number(s) for type '{bc['type']}'")
                 for c in bc["components"]:

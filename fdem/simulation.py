@@ -69,6 +69,20 @@ class Simulation:
                         self.node_vfix[nodes, d] = 0.0 if bc["type"] == "fixed" or bc.get("schedule") else bc["value"][d]
                     if bc["type"] == "velocity" and bc.get("schedule"):
                         self.velocity_schedules.append((nodes, comps, schedule.of_bc(bc, 2)))
+            # rigid plates: (nodes, component) whose nodes share one velocity (after the held components are known)
+            self.plates = []
+            for i, bc in enumerate(scene["mechanical_bc"]):
+                if bc["type"] != "plate":
+                    continue
+                nodes = boundary_nodes(m, self.edges_named(bc["boundary"]))
+                for c in bc["components"]:
+                    d = 0 if c == "x" else 1
+                    if self.node_fixed[nodes, d].any():
+                        raise SceneError(scene.path, f"mechanical_bc[{i}].components", bc["components"],
+                                         f"components that no 'fixed' or 'velocity' condition holds on boundary "
+                                         f"'{bc['boundary']}' (a plate moves as a whole; hold it with a velocity on "
+                                         f"another boundary instead)")
+                    self.plates.append((nodes, d))
         order = ["elasticity", "damping", "cohesion", "gravity", "loads", "matrix_flow", "fluid_flow", "leak_off",
                  "coupling", "contact"]
         for name in order:
@@ -88,7 +102,7 @@ class Simulation:
         # node_fext is cleared only where an effect writes it
         self._clear_node_f = m.continuous or "elasticity" not in self._effects
         self._fext_written = "gravity" in self._effects or "coupling" in self._effects or \
-            ("loads" in self._effects and self._effects["loads"].writes_fext)
+            ("loads" in self._effects and self._effects["loads"].writes_fext) or bool(self.solid and self.plates)
         self.quasi_static = scene["time"]["mode"] == "quasi_static"
         self.kernel_seconds = None   # a dict to have step() add up the seconds of its parts (fdem bench)
         if self.quasi_static:
@@ -267,6 +281,8 @@ class Simulation:
                 for d in comps:
                     self.node_vfix[nodes, d] = v[d]
             joint_force = self._effects["cohesion"].node_force if "cohesion" in self._effects else self._no_joint_force
+            for nodes, d in self.plates:
+                self._plate_forces(nodes, d, joint_force)
             work, damped, speed2 = integrate.central_difference(self.node_x, self.node_v, self.node_f, joint_force,
                                                                 self.node_fext, self.model.node_mass, self.node_fixed,
                                                                 self.node_vfix, dt, self.damping_c)
@@ -297,6 +313,16 @@ class Simulation:
             self._effects["fluid_flow"].fluid_advance(self, dt)
         self.step_count += 1
         self.time += dt
+
+    def _plate_forces(self, nodes, d, joint_force):
+        """A rigid plate: give each of its nodes the share m_i / sum m of the plate's total force in component d, so
+        that all accelerate alike; the difference goes into node_fext and sums to zero (the plate's internal forces,
+        which do no work while its nodes move together)."""
+        f = self.node_f[nodes, d] + self.node_fext[nodes, d]
+        if joint_force.shape[0]:
+            f = f + joint_force[nodes, :, d].sum(axis=1)
+        m = self.model.node_mass[nodes]
+        self.node_fext[nodes, d] += m * (f.sum() / m.sum()) - f
 
     def _clock(self, part, t0):
         t1 = time.perf_counter()

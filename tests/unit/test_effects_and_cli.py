@@ -54,6 +54,9 @@ def test_info_counts_joints_as_internal_edges_of_breakable_regions(name):
     if scene["model"]["rigid"]:
         assert info["counts"]["joints"] == 0
         assert "elasticity" not in info["effects"]
+    elif scene["model"]["continuous"]:        # shared nodes: no joints at all (the permeable columns of Terzaghi, Mandel)
+        assert info["counts"]["joints"] == 0 == info["counts"]["breakable_joints"]
+        assert "cohesion" not in info["effects"]
     else:
         mats = [scene["materials"][n]["breakable"] for n in sim.mesh.material_names]
         tri_ok = np.array(mats)[sim.mesh.tri_material]

@@ -165,3 +165,33 @@ def test_an_initial_pore_pressure_is_the_datum_the_triangles_feel_changes_from()
     a, b = runs
     assert np.allclose(b.effect("matrix_flow").pore_p - 2e6, a.effect("matrix_flow").pore_p, rtol=0, atol=1e-6 * 1e6)
     assert np.allclose(b.node_x, a.node_x, rtol=0, atol=1e-12)
+
+
+def test_a_plate_moves_as_one_and_spreads_a_load_given_on_part_of_it():
+    """A confined block (rollers on the sides, fixed base) under a plate loaded by a traction on its left half only:
+    every plate node moves alike, and the plate settles as under the same total force spread evenly,
+    F H / (W m_d) with m_d = E (1 - nu) / ((1 + nu)(1 - 2 nu)). Dry (no permeability), nu = 0.31."""
+    E, nu, W, H, t = 2e9, 0.31, 0.5, 1.0, 1e6
+    scene = {
+        "geometry": {"mesh_size": 0.125, "structured": True, "grid": [4, 8],
+                     "rectangles": [{"name": "block", "corner": [0.0, 0.0], "size": [W, H], "material": "rock"}]},
+        "model": {"continuous": True, "global_damping": 2000.0},
+        "materials": {"rock": {"density": 2000.0, "youngs_modulus": E, "poisson_ratio": nu}},
+        "boundaries": [{"name": "top_left", "box": [-0.01, H - 0.01, 0.5 * W + 0.01, H + 0.01]}],
+        "mechanical_bc": [{"boundary": "left", "type": "fixed", "components": ["x"]},
+                          {"boundary": "right", "type": "fixed", "components": ["x"]},
+                          {"boundary": "bottom", "type": "fixed", "components": ["y"]},
+                          {"boundary": "top", "type": "plate", "components": ["y"]},
+                          {"boundary": "top_left", "type": "traction", "value": [0.0, -t]}],
+        "time": {"end_time": 0.03}, "output": {"interval": 1000}}
+    sim = Simulation(scene)
+    sim.run()
+    top = np.flatnonzero(np.isclose(sim.model.node_x0[:, 1], H))
+    u = sim.node_x[top, 1] - sim.model.node_x0[top, 1]
+    assert np.ptp(u) <= 1e-12 * np.abs(u).max()
+    m_d = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu))
+    assert -u.mean() == pytest.approx(0.5 * W * t * H / (W * m_d), rel=1e-3)
+    bad = dict(scene, mechanical_bc=scene["mechanical_bc"] + [{"boundary": "top", "type": "fixed", "components": ["y"]}])
+    with pytest.raises(SceneError) as e:
+        Simulation(bad)
+    assert e.value.key == "mechanical_bc[3].components"

@@ -16,7 +16,7 @@ import importlib
 
 CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1", "example4_model2", "sneddon",
          "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "kgd_viscosity",
-         "terzaghi"]
+         "terzaghi", "mandel"]
 
 
 def load(name):
@@ -34,3 +34,22 @@ def fdem_record(sim, error, **extra):
            "ns_per_element_step": float(sim.stepping_s / max(steps - 1, 1) / max(elements, 1) * 1e9) if sim.step_count > 1 else None}
     rec.update(extra)
     return rec
+
+
+def example_scene(file, changes):
+    """examples/FILE with the changes (dotted keys, Scene.with_changes), validated as a file would be."""
+    import os
+    from fdem.scene import load_scene
+    return load_scene(os.path.join(os.path.dirname(__file__), "..", "..", "examples", file)).with_changes(changes)
+
+
+def run_to_times(sim, times, sample):
+    """Step sim to the first step at or past each of the times (s), calling sample(sim) there: (samples, times
+    reached)."""
+    import math
+    out, reached = [], []
+    for t in times:
+        sim.run(steps=max(int(math.ceil((t - sim.time) / sim.dt - 1e-9)), 0))
+        out.append(sample(sim))
+        reached.append(sim.time)
+    return out, reached

@@ -6,11 +6,9 @@ matrix by backward Euler at the solid's step) with a global damping that settles
 solves the quasi-static equations (undrained first, then backward Euler at steps growing geometrically). Both are read
 at T = c_v t / H^2 = 0.02, 0.05, 0.1, 0.2, 0.5 and 1.
 """
-import math
-
 import numpy as np
 
-from . import fdem_record
+from . import example_scene, fdem_record, run_to_times
 
 NAME = "terzaghi"
 TITLE = "Terzaghi's consolidation: pore pressure and settlement of a loaded column"
@@ -65,16 +63,11 @@ def errors(depths, p_at_T, settlements, times):
 
 
 def scene(n):
-    import os
-    from fdem.scene import load_scene
-    path = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "terzaghi.toml")
-    sc = load_scene(path)
-    width = 2.0 * H / n
-    return sc.with_changes({"geometry.grid": [2, n], "geometry.mesh_size": H / n,
-                            "geometry.rectangles": [{"name": "column", "corner": [0.0, 0.0], "size": [width, H],
-                                                     "material": "rock"}],
-                            "time.end_time": TIMES_T[-1] * H * H / parameters()["c_v"],
-                            "output.times": [], "output.interval": 10 ** 6, "output.probes": []})
+    return example_scene("terzaghi.toml", {
+        "geometry.grid": [2, n], "geometry.mesh_size": H / n,
+        "geometry.rectangles": [{"name": "column", "corner": [0.0, 0.0], "size": [2.0 * H / n, H], "material": "rock"}],
+        "time.end_time": TIMES_T[-1] * H * H / parameters()["c_v"],
+        "output.times": [], "output.interval": 10 ** 6, "output.probes": []})
 
 
 def run(task):
@@ -95,12 +88,9 @@ def run(task):
     side = np.flatnonzero(np.isclose(pts[:, 0], 0.0))
     depth = H - pts[side, 1]
     top = np.flatnonzero(np.isclose(sim.model.node_x0[:, 1], H))
-    p_at, s_at, t_at = [], [], []
-    for t in times:
-        sim.run(steps=max(int(math.ceil((t - sim.time) / sim.dt - 1e-9)), 0))
-        p_at.append(mf.pore_p[side].copy())
-        s_at.append(-float((sim.node_x[top, 1] - sim.model.node_x0[top, 1]).mean()))
-        t_at.append(sim.time)
+    samples, t_at = run_to_times(sim, times, lambda sim: (
+        mf.pore_p[side].copy(), -float((sim.node_x[top, 1] - sim.model.node_x0[top, 1]).mean())))
+    p_at, s_at = [s[0] for s in samples], [s[1] for s in samples]
     ep, es = errors(depth, p_at, s_at, t_at)
     row = sim.monitors()
     return fdem_record(sim, {"p": ep, "settlement": es}, matrix_mass_error=row["matrix_mass_error"],
