@@ -2,7 +2,8 @@
 
 Scenes: a 1.0 m x 0.5 m jointed block (E = 30 GPa, nu = 0.25, rho = 2700), left edge fixed, right edge
 pulled slowly, at about 2k, 10k and 40k triangles, plus a fragmenting case (half the joints broken, so
-contact is busy). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in
+contact is busy) and a permeable case (the 10k block as a poroelastic matrix, `matrix_flow`, drained on its left
+edge: the matrix's cost is its own column). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in
 five blocks and the figures are the fastest block's (the median block's is recorded too).
 """
 from __future__ import annotations
@@ -20,11 +21,13 @@ from .simulation import Simulation
 
 BLOCKS = 5       # timed blocks per scene and thread count
 FAMILY = [("block_2k", 0.024, False), ("block_10k", 0.0107, False), ("block_40k", 0.0054, False),
-          ("block_10k_fragmenting", 0.0107, True)]
+          ("block_10k_fragmenting", 0.0107, True), ("block_10k_permeable", 0.0107, False)]
+# the permeable block's matrix: a sandstone-like k = 1e-15 m^2, alpha = 0.8, M = 10 GPa, water
+PERMEABLE = {"permeability": 1e-15, "biot_coefficient": 0.8, "biot_modulus": 10e9}
 
 
-def block_scene(h):
-    return parse_scene({
+def block_scene(h, permeable=False):
+    raw = {
         "scene": {"name": f"bench_block_h{h}"},
         "geometry": {"mesh_size": h, "rectangles": [{"name": "block", "corner": [0.0, 0.0], "size": [1.0, 0.5], "material": "rock"}]},
         "materials": {"rock": {"density": 2700.0, "youngs_modulus": 30e9, "poisson_ratio": 0.25, "tensile_strength": 5e6,
@@ -33,7 +36,12 @@ def block_scene(h):
                           {"boundary": "right", "type": "velocity", "value": [0.01, 0.0], "components": ["x"]}],
         "time": {"dt": "auto", "steps": 10},
         "output": {"pictures": False},
-    }, "<bench>")
+    }
+    if permeable:
+        raw["materials"]["rock"].update(PERMEABLE)
+        raw["fluid"] = {"viscosity": 1e-3}
+        raw["hydraulic_bc"] = [{"boundary": "left", "type": "pressure", "value": 0.0}]
+    return parse_scene(raw, "<bench>")
 
 
 def fragment(sim, seed=0):
@@ -48,7 +56,7 @@ def fragment(sim, seed=0):
 
 def time_scene(name, h, fragmenting, threads, steps):
     numba.set_num_threads(threads)
-    sim = Simulation(block_scene(h))
+    sim = Simulation(block_scene(h, permeable=name.endswith("_permeable")))
     coh = sim.effect("cohesion")
     if fragmenting:
         fragment(sim)
@@ -72,7 +80,8 @@ def time_scene(name, h, fragmenting, threads, steps):
     steps = per_block * BLOCKS
     # the step's own clock, mapped to the kernel names of the issue (the clock calls are inside the wall time)
     parts = {"triangles": ks.get("elasticity", 0.0), "joints": ks.get("cohesion", 0.0), "contact": ks.get("contact", 0.0),
-             "node_update": ks.get("node_update", 0.0) + ks.get("fluid_and_loads", 0.0)}
+             "node_update": ks.get("node_update", 0.0) + ks.get("fluid_and_loads", 0.0),
+             "matrix": ks.get("matrix_flow", 0.0)}
     nt, nj = sim.model.n_triangles, sim.model.n_joints
     ne = nt + nj
     return {"scene": name, "triangles": nt, "joints": nj, "threads": threads, "steps": steps, "wall_s": wall,
@@ -88,11 +97,11 @@ def _row(r):
     k = r["kernels"]
     return (f"{r['scene']:<24s}{r['triangles']:>8d}{r['joints']:>8d}{r['threads']:>4d}{r['ns_per_element_step']:>14.1f}"
             f"{r['ns_per_triangle_step']:>13.1f}{k['triangles']:>7.1f}{k['joints']:>7.1f}{k['contact']:>8.1f}"
-            f"{k['node_update']:>8.1f}{r['jit_s']:>7.2f}{r['peak_rss_mb']:>8.0f}")
+            f"{k['node_update']:>8.1f}{k.get('matrix', 0.0):>8.1f}{r['jit_s']:>7.2f}{r['peak_rss_mb']:>8.0f}")
 
 
 HEADER = (f"{'scene':<24s}{'tri':>8s}{'joints':>8s}{'thr':>4s}{'ns/elem-step':>14s}{'ns/tri-step':>13s}"
-          f"{'tri':>7s}{'joint':>7s}{'contact':>8s}{'update':>8s}{'jit s':>7s}{'RSS MB':>8s}")
+          f"{'tri':>7s}{'joint':>7s}{'contact':>8s}{'update':>8s}{'matrix':>8s}{'jit s':>7s}{'RSS MB':>8s}")
 
 
 def targets(records):
@@ -103,19 +112,22 @@ def targets(records):
         if ("block_10k_fragmenting", t) in ns and ("block_10k", t) in ns:
             lines.append(f"fragmenting / intact 10k on {t} thread(s): "
                          f"{ns[('block_10k_fragmenting', t)] / ns[('block_10k', t)]:.2f}x (target <= 3)")
-        intact = [ns[(n, t)] for n, _, frag in FAMILY if not frag and (n, t) in ns]
+        if ("block_10k_permeable", t) in ns and ("block_10k", t) in ns:
+            lines.append(f"permeable / impermeable 10k on {t} thread(s): "
+                         f"{ns[('block_10k_permeable', t)] / ns[('block_10k', t)]:.2f}x (the matrix effect's cost)")
+        intact = [ns[(n, t)] for n, _, frag in FAMILY if not frag and not n.endswith("_permeable") and (n, t) in ns]
         if len(intact) > 1:
             lines.append(f"intact 2k-40k on {t} thread(s): {min(intact):.1f}-{max(intact):.1f} ns per element-step, "
                          f"spread {100 * (max(intact) / min(intact) - 1):.0f}% (target: <= 35 on one thread, +-20%)")
         if t > 1:
             for n, _, frag in FAMILY:
-                if not frag and (n, 1) in ns and (n, t) in ns:
+                if not frag and not n.endswith("_permeable") and (n, 1) in ns and (n, t) in ns:
                     lines.append(f"{n}: {ns[(n, 1)] / ns[(n, t)]:.2f}x faster on {t} threads (target >= 1.7)")
     return lines
 
 
 def main(args):
-    family = FAMILY[:1] + FAMILY[3:] if args.quick else FAMILY
+    family = FAMILY[:1] + FAMILY[3:] if args.quick else FAMILY     # --quick: the 2k block, fragmenting, permeable
     steps = 50 if args.quick else 400
     repeat = args.repeat
     if repeat < 1:

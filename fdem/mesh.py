@@ -541,6 +541,9 @@ def _name_edges(mesh: Mesh, scene):
         r1 = np.linalg.norm(pts[bnd[:, 1]] - c, axis=1)
         ok = (np.abs(r0 - hl["radius"]) < 1e-3 * hl["radius"] + tol) & (np.abs(r1 - hl["radius"]) < 1e-3 * hl["radius"] + tol)
         mesh.boundary_edges[hl["name"]] = bnd[ok]
+    # `outer`: the boundary without the holes' walls (the rim of a disc with a borehole)
+    walls = {tuple(sorted(e)) for h in g["holes"] for e in mesh.boundary_edges[h["name"]]}
+    mesh.boundary_edges["outer"] = bnd[np.array([tuple(sorted(e)) not in walls for e in bnd], dtype=bool)]
     bset = {tuple(sorted(x)) for x in bnd}
     for c in g["cracks"]:
         e = sel(allE, c["start"], c["end"])

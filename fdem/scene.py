@@ -833,7 +833,7 @@ def _geometry_boundary_names(data):
     for p in g["polygons"]:
         names |= {f"{p['name']}.edge{i}" for i in range(len(p["points"]))}
     names |= {h["name"] for h in g["holes"]} | {c["name"] for c in g["cracks"]}
-    names.add("all")
+    names |= {"all", "outer"}
     return names
 
 

@@ -264,7 +264,7 @@ class Simulation:
             for name in ("elasticity", "matrix_flow", "cohesion", "gravity", "loads"):
                 if name in self._effects:
                     self._effects[name].solid_forces(self)
-                    if clock and name in ("elasticity", "cohesion"):
+                    if clock and name in ("elasticity", "matrix_flow", "cohesion"):
                         t0 = self._clock(name, t0)
             if "fluid_flow" in self._effects:
                 self._effects["fluid_flow"].fluid_advance(self, dt)

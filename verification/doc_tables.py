@@ -97,13 +97,14 @@ def bench_table(bench: list) -> str:
     its runs, the per-kernel split (ns per element-step) and the peak memory."""
     import statistics
     lines = ["| scene | triangles | joints | threads | ns / element-step | median run | ns / triangle-step | triangles "
-             "| joints | contact | node update | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| joints | contact | node update | matrix | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for b in bench:
         k = b["kernels"]
+        matrix = f"{k['matrix']:.1f}" if "matrix" in k else "-"      # records written before the permeable block
         lines.append(f"| {b['scene']} | {b['triangles']:,} | {b['joints']:,} | {b['threads']} | "
                      f"{b['ns_per_element_step']:.1f} | {statistics.median(b['ns_per_element_step_runs']):.1f} | "
                      f"{b['ns_per_triangle_step']:.1f} | {k['triangles']:.1f} | {k['joints']:.1f} | {k['contact']:.1f} | "
-                     f"{k['node_update']:.1f} | {b['peak_rss_mb']:.0f} |")
+                     f"{k['node_update']:.1f} | {matrix} | {b['peak_rss_mb']:.0f} |")
     b = bench[0]
     if "commit" in b:       # records written since fdem bench names where they came from
         lines += ["", f"*`{b['command']}` at commit {b['commit'][:7]}{' (with uncommitted changes)' if b['dirty'] else ''} "

@@ -195,3 +195,18 @@ def test_a_plate_moves_as_one_and_spreads_a_load_given_on_part_of_it():
     with pytest.raises(SceneError) as e:
         Simulation(bad)
     assert e.value.key == "mechanical_bc[3].components"
+
+
+def test_the_radial_diffusion_reference_meets_its_small_time_limit_and_converges_in_its_terms():
+    """The Stehfest inversion of verification/analytical/poroelastic.py against the early-time expansion
+    p / p_w = sqrt(a / r) erfc((r - a) / (2 sqrt(c t))) (Carslaw & Jaeger 13.3), which holds while sqrt(c t) << a."""
+    from scipy.special import erfc
+    from verification.analytical.poroelastic import radial_diffusion_pressure
+    a, c = 0.1, 0.5
+    t = 1e-3 * a * a / c
+    r = a * np.array([1.0, 1.02, 1.05, 1.1])
+    assert np.allclose(radial_diffusion_pressure(r, t, a, c, 1.0), np.sqrt(a / r) * erfc((r - a) / (2 * np.sqrt(c * t))),
+                       atol=2e-3)
+    later = a * a / c
+    p14, p18 = (radial_diffusion_pressure(np.array([0.2]), later, a, c, 1.0, n) for n in (14, 18))
+    assert abs(p14 - p18) < 1e-4

@@ -113,3 +113,38 @@ def mandel_top_displacement(t, par, a, b, nu, force, n_terms=None):
     r, decay = _mandel_terms(par, t, a, nu, n_terms)
     s = np.sum(np.sin(r) * np.cos(r) / (r - np.sin(r) * np.cos(r)) * decay)
     return (-force * (1.0 - nu) / (2.0 * G * a) + force * (1.0 - nu_u) / (G * a) * s) * b
+
+
+# --- A borehole pressurised in a permeable matrix (Carslaw & Jaeger 1959, Sect. 13.3; Detournay & Cheng 1988) ------
+# In an infinite plane-strain medium, a borehole of radius a whose wall is held at the pore pressure p_w from t = 0
+# (and loaded by it, sigma_rr = -p_w): the displacement is irrotational, so eps_v = alpha p / m_d and the pore pressure
+# diffuses alone, with the consolidation coefficient c = kappa M m_d / m_u of Terzaghi's problem.
+
+def stehfest_weights(n=14):
+    """The n (even) weights V_k of the Gaver-Stehfest inversion f(t) = ln 2 / t sum_k V_k F(k ln 2 / t)."""
+    from math import factorial
+    h = n // 2
+    v = np.zeros(n)
+    for k in range(1, n + 1):
+        s = 0.0
+        for j in range((k + 1) // 2, min(k, h) + 1):
+            s += j ** h * factorial(2 * j) / (factorial(h - j) * factorial(j) * factorial(j - 1) * factorial(k - j)
+                                              * factorial(2 * j - k))
+        v[k - 1] = (-1) ** (k + h) * s
+    return v
+
+
+def radial_diffusion_pressure(r, t, a, c, p_w, n=14):
+    """Pore pressure (Pa) at radii r >= a (m, array) at t > 0 (s) around a borehole of radius a held at p_w from t = 0,
+    initially 0, in an infinite medium of diffusivity c (m^2/s): the Laplace transform p_w K0(r q) / (s K0(a q)),
+    q = sqrt(s / c), inverted by Gaver-Stehfest with n terms (scaled Bessel functions: no overflow far out)."""
+    from scipy.special import k0e
+    r = np.asarray(r, dtype=float)
+    v = stehfest_weights(n)
+    ln2t = math.log(2.0) / t
+    out = np.zeros_like(r)
+    for k in range(1, n + 1):
+        s = k * ln2t
+        q = math.sqrt(s / c)
+        out += v[k - 1] * k0e(r * q) / k0e(a * q) * np.exp(-(r - a) * q) / s
+    return p_w * ln2t * out
