@@ -59,6 +59,8 @@ class MatrixFlow:
         self.bc = []
         held = np.zeros(nv, dtype=np.bool_)
         for bc in sim.scene["hydraulic_bc"]:
+            if bc["type"] != "pressure":
+                continue            # an injection or a well feeds the fracture network, which exchanges with the matrix
             verts = np.unique(sim.edges_named(bc["boundary"]))
             verts = verts[self.active[verts]]
             self.bc.append((verts, schedule.of_bc(bc, 1) if bc.get("schedule") else None, bc["value"]))
@@ -76,10 +78,102 @@ class MatrixFlow:
         self.boundary_work = 0.0        # J/m: (p - p0) x inflow at the held vertices
         self._lu = None
         self._lu_dt = 0.0
+        self.exchange_in = 0.0          # m^2 per m the matrix has taken from the fracture network
+        self.exchange_due = np.zeros(0)     # (nf,) m^2 each network node owes the matrix (negative: is owed)
+        self.exchange = sim.has("fluid_flow")
+        if self.exchange:
+            self._exchange_setup(sim)
         # the undrained constrained modulus lam + 2 mu + alpha^2 M is what a wave feels (the pressure answers the
         # next step's volume change): the solid's stable step and speed bound use it
         el = sim.effect("elasticity")
         el.p_wave = np.sqrt((el.lam + 2.0 * el.mu + self.tri_alpha ** 2 * np.where(permeable, M, 0.0)) / el.rho)
+
+    # -- the exchange with a fracture network (decision, docs/physics.md) ------------------------------------
+    def _exchange_setup(self, sim):
+        """The conductance of each crack face and well wall to the matrix at its two end vertices: a skin of
+        thickness l = (altitude of the face's triangle) / SKIN between the fracture's fluid and the face's vertex,
+        so T = kappa L / l per face, half at each end; a crack element has two faces, a wall one."""
+        m, fl = sim.model, sim.effect("fluid_flow")
+        ev = m.edge_vertices
+        area = m.tri_area0
+
+        def face_conductance(edges, tris):
+            L = np.linalg.norm(sim.mesh.points[ev[edges, 1]] - sim.mesh.points[ev[edges, 0]], axis=1)
+            ok = tris >= 0
+            t = np.maximum(tris, 0)
+            altitude = 2.0 * area[t] / L
+            return np.where(ok, self.mobility[t] * L * SKIN / altitude, 0.0)
+
+        e = fl.crack_edge
+        self.crack_T = 0.5 * (face_conductance(e, m.edge_tris[e, 0]) + face_conductance(e, m.edge_tris[e, 1]))
+        self.crack_v0, self.crack_v1 = ev[e, 0], ev[e, 1]          # (nc,) the end vertices, T each
+        # well walls: their faces' conductance, at their vertices, to the well's node
+        index = {tuple(sorted(x)): i for i, x in enumerate(ev)}
+        wv, wT, wn = [], [], []
+        for name, node in zip(fl.well_names, fl.well_node):
+            walls = np.array([index[tuple(sorted(x))] for x in sim.edges_named(name)], dtype=np.int64)
+            T = 0.5 * face_conductance(walls, m.edge_tris[walls, 0])
+            wv += [ev[walls, 0], ev[walls, 1]]
+            wT += [T, T]
+            wn += [np.full(2 * len(walls), node)]
+        self.wall_vertex = np.concatenate(wv) if wv else np.zeros(0, np.int64)
+        self.wall_T = np.concatenate(wT) if wT else np.zeros(0)
+        self.wall_node = np.concatenate(wn) if wn else np.zeros(0, np.int64)
+        self.exchange_due = np.zeros(len(fl.p))
+        self.vertex_T = np.zeros(len(self.storage))          # (nv,) m^2/(Pa s): the exchange conductance now
+        self.vertex_p_net = np.zeros(len(self.storage))      # (nv,) Pa: the network pressure it sees
+        self.vertex_node = -np.ones(len(self.storage), dtype=np.int64)
+        self._T_key = None
+        self._T_raw = np.zeros(len(self.storage))
+        self._compliance = np.zeros(len(fl.p))
+
+    def _exchange_state(self, sim):
+        """vertex_T and vertex_p_net from the cracks in the network now and the wells; True when the conductances
+        changed (the factorisation is then redone)."""
+        fl = sim.effect("fluid_flow")
+        c = np.flatnonzero(fl.crack_in_network)
+        T = np.zeros(len(self.storage))
+        np.add.at(T, self.crack_v0[c], self.crack_T[c])
+        np.add.at(T, self.crack_v1[c], self.crack_T[c])
+        np.add.at(T, self.wall_vertex, self.wall_T)
+        T[self.held] = 0.0             # a held vertex's pressure is its boundary's
+        T[~self.active] = 0.0
+        node = self.vertex_node
+        node[self.crack_v0[c]] = fl.crack_f0[c]
+        node[self.crack_v1[c]] = fl.crack_f1[c]
+        node[self.wall_vertex] = self.wall_node
+        live = T > 0
+        self.vertex_p_net[:] = 0.0
+        self.vertex_p_net[live] = fl.p[node[live]]
+        # the network's side taken implicitly: a saturated node of volume V gives up dq with a pressure drop of
+        # Kw dq / V, so in series with the skin the conductance is T / (1 + dt T_node Kw / V) (T_node: all its
+        # vertices'); the factorisation holds it while the network is unchanged and no node's V / Kw has fallen
+        # below half the value it was factorised with
+        n = node[live]
+        T_node = np.zeros(len(fl.p))
+        np.add.at(T_node, n, T[live])
+        compliance = np.where(fl.s > 0.999, fl.V / np.maximum(fl.Kw_node, 1e-300), np.inf)     # m^2 / Pa
+        stale = self._T_key is None or not np.array_equal(T, self._T_raw) or \
+            bool((compliance[n] < 0.5 * self._compliance[n]).any())
+        if stale:
+            self._T_raw = T.copy()
+            self._compliance = compliance.copy()
+            with np.errstate(divide="ignore"):
+                stiff = np.where(np.isfinite(compliance[n]), sim.dt * T_node[n] / compliance[n], 0.0)
+            T[live] = T[live] / (1.0 + stiff)
+            self.vertex_T[:] = T
+            self._T_key = True
+        return stale
+
+    def fluid_losses(self, sim, fl, t, dt):
+        """The network's side of the exchange (FluidFlow.apply_losses): each node pays what it owes the matrix from the
+        steps before, at most the fluid it holds; a negative debt (the matrix drained into the fracture) is paid in
+        full. Returns (nf,) m^2."""
+        due = self.exchange_due
+        pay = np.where(due > 0, np.minimum(due, np.maximum(fl.V + fl.e, 0.0)), due)
+        pay[~fl.in_network] = 0.0
+        due -= pay
+        return pay
 
     def apply_boundaries(self, t):
         for verts, sch, value in self.bc:
@@ -104,17 +198,28 @@ class MatrixFlow:
         self.apply_boundaries(sim.time + dt)
         f, h = self.free, self.held
         dC = self.vertex_dA - self.vertex_dA_prev
+        refactor = self.exchange and self._exchange_state(sim)
         if len(f):
-            if self._lu is None or self._lu_dt != dt:
+            if self._lu is None or self._lu_dt != dt or refactor:
                 from scipy.sparse import diags
                 from scipy.sparse.linalg import splu
-                A = (diags(self.storage) + dt * self.K)[f][:, f]
+                diag = self.storage + dt * self.vertex_T if self.exchange else self.storage
+                A = (diags(diag) + dt * self.K)[f][:, f]
                 self._lu, self._lu_dt = splu(A.tocsc()), dt
                 self._K_fh = self.K[f][:, h]
             rhs = self.storage[f] * p_old[f] - dC[f]
             if len(h):
                 rhs -= dt * (self._K_fh @ self.pore_p[h])
+            if self.exchange:
+                rhs += dt * self.vertex_T[f] * self.vertex_p_net[f]
             self.pore_p[f] = self._lu.solve(rhs)
+        if self.exchange:
+            # backward Euler's exchange over the step, owed by the network's nodes until they pay (fluid_losses)
+            live = np.flatnonzero(self.vertex_T > 0)
+            vol = dt * self.vertex_T[live] * (self.vertex_p_net[live] - self.pore_p[live])
+            self.exchange_in += float(vol.sum())
+            self.boundary_work += float(((self.pore_p[live] - self.p0) * vol).sum())
+            np.add.at(self.exchange_due, self.vertex_node[live], vol)
         q = self.pore_p - self.p0
         Kq = self.K @ q
         if len(h):
@@ -140,18 +245,23 @@ class MatrixFlow:
         stored = self.content() - self.content0
         scale = max(abs(stored), abs(self.boundary_in),
                     float((self.storage * np.abs(self.pore_p - self.p0)).sum()), float(np.abs(self.vertex_dA).sum()), 1e-300)
-        return stored, (stored - self.boundary_in) / scale
+        return stored, (stored - self.boundary_in - self.exchange_in) / scale
 
     def energies(self, sim):
         stored, err = self.mass_balance()
         q = self.pore_p - self.p0
         return {"pore_energy": 0.5 * float((self.storage * q * q).sum()), "pore_dissipated": self.dissipated,
                 "pore_boundary_work": self.boundary_work, "matrix_fluid_stored": stored,
-                "matrix_inflow": self.boundary_in, "matrix_mass_error": err,
+                "matrix_inflow": self.boundary_in, "matrix_mass_error": err, "matrix_from_network": self.exchange_in,
+                "matrix_exchange_owed": float(self.exchange_due.sum()),
                 "max_pore_pressure": float(self.pore_p[self.active].max(initial=self.p0))}
 
     def fields(self, sim):
         return {"pore_pressure": self.pore_p}
+
+
+# the exchange skin: a tenth of the face's triangle (decision, docs/physics.md)
+SKIN = 10.0
 
 
 def check_scene(file, data, has_fluid):
@@ -172,7 +282,12 @@ def check_scene(file, data, has_fluid):
         if mt["permeability"] > 0 and mt["biot_modulus"] is None:
             raise SceneError(file, f"materials.{name}.biot_modulus", None, "a positive Biot modulus M in Pa for a "
                              "permeable material (1/M = phi / K_f + (alpha - phi) / K_s)")
+    network = not data["model"]["continuous"]
+    allowed = ("pressure", "injection", "wellbore") if network else ("pressure",)
     for i, bc in enumerate(data["hydraulic_bc"]):
-        if bc["type"] != "pressure":
-            raise SceneError(file, f"hydraulic_bc[{i}].type", bc["type"], "'pressure' in a scene with a permeable matrix "
-                             "and no fracture network (a held pore pressure; other boundaries are impermeable)")
+        if bc["type"] not in allowed:
+            raise SceneError(file, f"hydraulic_bc[{i}].type", bc["type"],
+                             " or ".join(f"'{a}'" for a in allowed) + " in a scene with a permeable matrix"
+                             + (" (the fracture network's injection and wells exchange with the matrix through the "
+                                "crack faces and the well's wall; a 'pressure' holds both)" if network else
+                                " and no fracture network (a held pore pressure; other boundaries are impermeable)"))

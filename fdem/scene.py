@@ -887,8 +887,11 @@ def _effects(file, raw, data):
         if data["mechanical_bc"] or any(data["in_situ_stress"][k] != 0 for k in ("sxx", "syy", "sxy")):
             inferred.append("loads")
     if permeable:
-        # the pore fluid is the [fluid] section's; the fracture network joins the matrix in a later release
+        # the pore fluid is the [fluid] section's; a jointed mesh also has the fracture network, which exchanges
+        # with the matrix through the crack faces (matrix_flow's fluid_losses)
         inferred.append("matrix_flow")
+        if not continuous:
+            inferred += ["fluid_flow", "coupling"]
     elif has_fluid:
         inferred.append("fluid_flow")
         if data["fluid"]["leak_off"] > 0 or data["fluid"]["spurt"] > 0:
@@ -924,9 +927,11 @@ def _effects(file, raw, data):
         raise SceneError(file, "effects", given, "'elasticity' in every non-rigid scene (or set model.rigid = true)")
     if permeable != ("matrix_flow" in given):
         raise SceneError(file, "effects", given, "'matrix_flow' in the list exactly when a material has permeability > 0")
-    if "matrix_flow" in given and any(e in given for e in ("fluid_flow", "leak_off", "coupling")):
-        raise SceneError(file, "effects", given, "no 'fluid_flow', 'leak_off' or 'coupling' with 'matrix_flow': the "
-                         "exchange between a fracture network and a permeable matrix is not built yet (docs/physics.md)")
+    if "matrix_flow" in given and "leak_off" in given:
+        raise SceneError(file, "effects", given, "no 'leak_off' with 'matrix_flow' (the matrix takes up the fracture's "
+                         "fluid by its own flow)")
+    if "matrix_flow" in given and continuous and "fluid_flow" in given:
+        raise SceneError(file, "effects", given, "no 'fluid_flow' with model.continuous = true (no joints to crack)")
     return [e for e in EFFECTS if e in given], False
 
 

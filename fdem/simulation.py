@@ -83,8 +83,9 @@ class Simulation:
                                          f"'{bc['boundary']}' (a plate moves as a whole; hold it with a velocity on "
                                          f"another boundary instead)")
                     self.plates.append((nodes, d))
-        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "matrix_flow", "fluid_flow", "leak_off",
-                 "coupling", "contact"]
+        # matrix_flow after the network's effects, with which it exchanges fluid
+        order = ["elasticity", "damping", "cohesion", "gravity", "loads", "fluid_flow", "leak_off", "coupling",
+                 "matrix_flow", "contact"]
         for name in order:
             if name in self.enabled:
                 cls = fx.EFFECT_CLASSES.get(name)

@@ -25,6 +25,8 @@ from . import stability
 # -- one task, wherever it runs --------------------------------------------------------------------------------
 def execute(kind, name, task):
     """Run one task in this process; never raises, so that a failed task is reported, not lost."""
+    from fdem.provenance import run_record
+    started = run_record()      # the tree that runs the task; a change while it runs marks the record dirty too
     t0 = time.perf_counter()
     try:
         if kind == "case":
@@ -36,8 +38,11 @@ def execute(kind, name, task):
         rec = {"failed": f"{type(e).__name__}: {e}", "traceback": traceback.format_exc(limit=6)}
     rec["task_wall_s"] = time.perf_counter() - t0
     rec["host"] = platform.node()
-    from fdem.provenance import run_record
-    rec["provenance"] = {**run_record(), "date": datetime.datetime.now().isoformat(timespec="seconds")}
+    from fdem.provenance import git_commit
+    commit, dirty = git_commit()          # run_record() is the process's first state; this is the tree now
+    if commit != started["commit"] or dirty:
+        started["dirty"] = True
+    rec["provenance"] = {**started, "date": datetime.datetime.now().isoformat(timespec="seconds")}
     return kind, name, dict(task), rec
 
 
