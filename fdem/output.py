@@ -333,7 +333,8 @@ HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks
                  "fracture_length": "m", "wetted_length": "m", "mean_aperture": "m", "max_aperture": "m",
                  "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2",
                  "fluid_leaked": "m^2", "fluid_leak_owed": "m^2", "matrix_fluid_stored": "m^2", "matrix_inflow": "m^2",
-                 "matrix_mass_error": "-", "max_pore_pressure": "Pa"}
+                 "matrix_mass_error": "-", "max_pore_pressure": "Pa", "matrix_from_network": "m^2",
+                 "matrix_exchange_owed": "m^2"}
 
 
 def history_unit(name):

@@ -83,8 +83,17 @@ def case_table(results: dict, name: str, values=(), all_errors=False, percent=Fa
         if r.get("target"):
             cells = [f"**{c}**" for c in cells]
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", f"*From [the committed report](verification/report.md) (docs/verification/results.json, generated "
-                  f"{results['generated']} on {results['machine']}); `make report` regenerates it and this table.*"]
+    prov = [r.get("provenance") for r in case["runs"]]
+    if prov and all(prov) and len({(p["commit"], p["dirty"]) for p in prov}) == 1:
+        # runs merged into the report with their own provenance: name where they came from, not the report's header
+        p = prov[0]
+        dates = sorted(q["date"][:10] for q in prov)
+        origin = (f"runs of commit {p['commit'][:7]}{' with uncommitted changes' if p['dirty'] else ''} on "
+                  f"{p['machine']}, {dates[0]}{'' if dates[0] == dates[-1] else ' to ' + dates[-1]}")
+    else:
+        origin = f"generated {results['generated']} on {results['machine']}"
+    lines += ["", f"*From [the committed report](verification/report.md) (docs/verification/results.json, {origin}); "
+                  f"`make report` regenerates it and this table.*"]
     return "\n".join(lines) + "\n"
 
 
