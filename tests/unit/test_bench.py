@@ -16,11 +16,14 @@ def test_quick_bench_writes_the_records(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     records = json.loads(out.read_text())
-    assert {(x["scene"], x["fragmenting"]) for x in records} == {("block_2k", False), ("block_10k_fragmenting", True)}
+    assert {(x["scene"], x["fragmenting"]) for x in records} == {("block_2k", False), ("block_10k_fragmenting", True),
+                                                                 ("block_10k_permeable", False)}
     for x in records:
         assert KEYS <= set(x)
-        assert set(x["kernels"]) == {"triangles", "joints", "contact", "node_update"}
+        assert set(x["kernels"]) == {"triangles", "joints", "contact", "node_update", "matrix"}
         assert x["runs"] == 2 and x["ns_per_element_step"] == min(x["ns_per_element_step_runs"])
+        # the permeable block's matrix is timed on its own, and only there
+        assert (x["kernels"]["matrix"] > 0) == (x["scene"] == "block_10k_permeable")
     assert "fastest of 2 runs" in r.stdout
 
 
@@ -32,6 +35,9 @@ def test_target_lines_come_from_the_records():
     assert "fragmenting / intact 10k on 2 thread(s): 4.00x (target <= 3)" in lines
     assert "block_10k: 2.00x faster on 2 threads (target >= 1.7)" in lines
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)
+    lines = targets([rec("block_10k", 1, 30.0), rec("block_10k_permeable", 1, 75.0), rec("block_2k", 1, 33.0)])
+    assert "permeable / impermeable 10k on 1 thread(s): 2.50x (the matrix effect's cost)" in lines
+    assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)   # not the permeable one
 
 
 def test_bad_repeat_is_refused():
