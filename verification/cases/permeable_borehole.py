@@ -11,29 +11,26 @@ import numpy as np
 from . import example_scene, fdem_record, run_to_times
 
 NAME = "permeable_borehole"
+QUICK = False    # fails at T = 0.2 by the sudden load's waves at every h: full report only
 TITLE = "A borehole pressurised in a permeable matrix: the pore-pressure front"
 A, P_W, E, NU, ALPHA, M, KAPPA = 0.1, 1e6, 1e9, 0.3, 0.9, 5e9, 4e-10
-# the judged times start once the sudden load's waves have decayed below 1e-3 of p_w, exp(-c_d t / 2) < 1e-3 with
-# the damping c_d = 1000 1/s, t > 14 ms or T > 0.7; T = 0.2 is recorded beside them, not judged. (A first version
-# judged T = 0.2 and 0.5 too, at c_d = 300, and failed at T = 0.2 by 4.7%, the waves; the times and c_d were set
-# after that run, from this criterion.)
-TIMES_T = (0.7, 1.0, 2.0)
-EARLY_T = 0.2
+# the judged times, set before the case's first run; T = 0.2 fails by the sudden load's waves (4.7% at h = a/4)
+TIMES_T = (0.2, 0.5, 1.0, 2.0)
 ABOUT = ("A borehole a = 0.1 m whose wall is held at the pore pressure p_w = 1 MPa and loaded by it from t = 0, in a "
          "disc of 200 a (examples/permeable_borehole.toml): E = 1 GPa, nu = 0.3, alpha = 0.9, M = 5 GPa, "
          "k / mu = 4e-10 m^2/(Pa s), c = kappa M m_d / m_u = 0.499 m^2/s. Reference: the radial diffusion solution "
          "(Carslaw & Jaeger 1959, Sect. 13.3, inverted by Gaver-Stehfest), exact for this poroelastic problem in an "
          "infinite medium (Detournay & Cheng 1988). Quantity `p`: the largest error of the pore pressure at the "
-         "vertices within 10 a, over p_w, at T = c t / a^2 = 0.7, 1 and 2 (the front reaches about 7 a); FDEM is "
-         "dynamic, and these times start once the sudden load's waves have decayed (damping c_d = 1000 1/s, "
-         "exp(-c_d t / 2) < 1e-3); the error at T = 0.2, when they have not, is recorded as `p_error_T0_2`. The "
+         "vertices within 10 a, over p_w, at T = c t / a^2 = 0.2, 0.5, 1 and 2 (the front reaches about 7 a). FDEM is "
+         "dynamic: at T = 0.2 (4 ms) the sudden load's waves have not decayed (damping c_d = 300 1/s), and the case "
+         "fails there; `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The "
          "mesh is uniform at h within 6 a. The breakdown pressure's dependence on the pressurisation rate needs "
          "the fracture network to take up the well's fluid, which a permeable matrix does not yet have "
          "(docs/status.md).")
 TOLERANCE = {"p": 0.02}
 REASON = {"p": "P1 pressure with lumped storage, O(h^2): at T = 0.2 the profile's length sqrt(c t) = 0.45 a spans "
                "3.6 cells at h = a/8, where interpolating an erfc-like profile errs by about 0.5% and the lumping by "
-               "as much again (set for T = 0.2, before the judged times moved later, where the profile is longer); "
+               "as much again; "
                "the disc's finite size adds (a / R)^2-small uniform strain"}
 
 
@@ -66,9 +63,9 @@ def run(task):
     mf = sim.effect("matrix_flow")
     r = np.linalg.norm(sim.mesh.points, axis=1)
     near = np.flatnonzero(mf.active & (r < 10 * A))
-    samples, t_at = run_to_times(sim, [T * A * A / c for T in (EARLY_T,) + TIMES_T], lambda sim: mf.pore_p[near].copy())
+    samples, t_at = run_to_times(sim, [T * A * A / c for T in TIMES_T], lambda sim: mf.pore_p[near].copy())
     errs = [float(np.abs(p - pe.radial_diffusion_pressure(r[near], t, A, c, P_W)).max()) / P_W
             for p, t in zip(samples, t_at)]
     row = sim.monitors()
-    return fdem_record(sim, {"p": max(errs[1:])}, p_error_T0_2=errs[0], matrix_mass_error=row["matrix_mass_error"],
+    return fdem_record(sim, {"p": max(errs)}, p_error_late=max(errs[1:]), matrix_mass_error=row["matrix_mass_error"],
                        energy_balance_error=row["energy_balance_error"], vertices_compared=int(len(near)))

@@ -11,6 +11,7 @@ import numpy as np
 from . import example_scene, fdem_record, run_to_times
 
 NAME = "terzaghi"
+QUICK = False    # its continuum target fails (backward Euler's time error, 1.5% of the load): full report only
 TITLE = "Terzaghi's consolidation: pore pressure and settlement of a loaded column"
 H, E, NU, ALPHA, M, KAPPA, LOAD = 1.0, 1e9, 0.3, 0.9, 5e9, 1e-9, 1e6
 TIMES_T = (0.02, 0.05, 0.1, 0.2, 0.5, 1.0)
@@ -23,8 +24,9 @@ ABOUT = ("A laterally confined column H = 1 m on a rigid impermeable base, a loa
          "series, over the final settlement sigma H / m_d. FDEM is dynamic: T = 0.02 is 16 ms, about 7 periods of "
          "the column's first undrained mode, which the damping c = 2500 1/s has settled by then; the damping leaves "
          "a floor of about c_v rho c / m_u = 1.2e-3 in both quantities (the force -c m v of the slow settlement), "
-         "below which FDEM's error cannot fall as h does. continuum_ref refines its time step with its cells "
-         "(20 steps per decade of T at ny = 8, doubling with ny).")
+         "below which FDEM's error cannot fall as h does. continuum_ref is judged at 20 steps per decade of T, "
+         "where its backward-Euler error is 1.5% of the load at every ny (FAILED); `continuum dt refined`, "
+         "20 steps per decade at ny = 8 doubling with ny, stands beside it as a second reference.")
 TOLERANCE = {"p": 0.01, "settlement": 0.01}
 REASON = {"p": "issue #27: within 1% of the load at the target resolution; P1 pressure with lumped storage is "
                "O(h^2), and at T = 0.02 the drained layer 2 sqrt(c_v t) = 0.28 H spans 9 cells at ny = 32",
@@ -37,10 +39,13 @@ def tasks(quick):
     target = 16 if quick else 32
     out = [{"method": "fdem", "resolution": f"ny = {n}", "h": H / n, "n": n, "target": n == target,
             "cost": (n / 16) ** 2} for n in ns]
-    # the continuum's steps are refined with its cells (backward Euler is O(dt)): a first sweep at 20 steps per
-    # decade for every ny failed at 1.5% of the load at every ny, backward Euler's error; this schedule was set after it
-    out += [{"method": "continuum", "resolution": f"ny = {n}, {20 * n // 8} steps per decade", "h": H / n, "n": n,
-             "steps_per_decade": 20 * n // 8, "target": n == target} for n in ns]
+    # the continuum's target is the one set before its first run, 20 steps per decade of T at every ny; it fails by
+    # backward Euler's O(dt) error, 1.5% of the load at every ny. The step refined with the cells (20 per decade at
+    # ny = 8, doubling with ny) is a second reference beside it, not judged.
+    out += [{"method": "continuum", "resolution": f"ny = {n}, 20 steps per decade", "h": H / n, "n": n,
+             "steps_per_decade": 20, "target": n == target} for n in ns]
+    out += [{"method": "continuum dt refined", "resolution": f"ny = {n}, {20 * n // 8} steps per decade", "h": H / n,
+             "n": n, "steps_per_decade": 20 * n // 8, "target": False} for n in ns]
     return out
 
 
@@ -73,7 +78,7 @@ def scene(n):
 def run(task):
     par = parameters()
     times = [T * H * H / par["c_v"] for T in TIMES_T]
-    if task["method"] == "continuum":
+    if task["method"].startswith("continuum"):
         from continuum_ref.poroelasticity import terzaghi
         r = terzaghi(height=H, width=2.0 * H / task["n"], E=E, nu=NU, alpha=ALPHA, M=M, kappa=KAPPA, load=LOAD,
                      ny=task["n"], nx=2, times_T=TIMES_T, steps_per_decade=task["steps_per_decade"])
