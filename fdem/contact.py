@@ -42,6 +42,7 @@ class PairScratch:
     chunks of the list for the parallel passes, the candidate indices, their coordinate and result rows."""
 
     def __init__(self, n_pairs, n_triangles, n_nodes, n_chunks=None, node_parts=None):
+        ck.compile_row_kernels()        # vectorised, before the passes that call them compile
         n_chunks = n_chunks or 4 * numba.get_num_threads()
         # the scatter's ranges of nodes, one per thread, and the pairs each must read (all, until scatter_ranges)
         self.node_lo = np.linspace(0, n_nodes, (node_parts or numba.get_num_threads()) + 1).astype(np.int64)

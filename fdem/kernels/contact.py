@@ -10,14 +10,17 @@ import math
 
 import llvmlite.binding as _llvm
 import numpy as np
-from numba import njit, prange
+from numba import float64, int64, njit, prange, uint8
 
-# normal_forces is straight-line code over flat rows; LLVM vectorises it (4 rows per AVX2 instruction, about 3x
-# faster, docs/performance.md) only when it may check more run-time assumptions on the row indices than its
-# default 16. The option changes which loops vectorise, not what any loop computes (no fast-math reassociation).
-# It must be set before the kernels compile, so here, at import. An LLVM that lacks the option ignores it (llvmlite
-# parses options without exiting on errors; checked with a made-up option): the kernels then run scalar.
-_llvm.set_option("fdem", "-vectorize-scev-check-threshold=512")
+# The row kernels of passes 2 and 3 (_separated_rows, _normal_rows) are straight-line code over flat rows; LLVM
+# vectorises them (4 rows per AVX2 instruction, about 3x faster, docs/performance.md) only when it may check more
+# run-time assumptions on the row indices than its default of 16. The option changes which loops vectorise, not what
+# any loop computes (no fast-math reassociation). LLVM's options are global to the process, so it is raised only
+# while those two compile (compile_row_kernels) and put back at once: no other kernel, and nothing else the process
+# compiles with LLVM, sees it. An LLVM that lacks the option ignores it (llvmlite parses options without exiting on
+# errors; checked with a made-up option): the kernels then run scalar.
+_SCEV_CHECKS_ROWS = "-vectorize-scev-check-threshold=512"
+_SCEV_CHECKS_DEFAULT = "-vectorize-scev-check-threshold=16"
 
 
 @njit(cache=True)
@@ -129,17 +132,20 @@ ROW_W = 22      # a result row: forces on c's nodes (x, y) x 3, on t's x 3, Fx F
                 # the slip x y after this step, the work lost in sliding, 1 where friction acted
 
 
-@njit(inline="always")
+# The smallest helpers are left to LLVM's inliner (plain @njit): numba's own inlining (inline="always") copies IR at
+# each of their some 200 call sites in pass 3, which took 20 of its 32 s of compile; LLVM inlines them all the same
+# (the row kernels still vectorise, and give the same bits).
+@njit
 def _mn(a, b):
     return a if a < b else b
 
 
-@njit(inline="always")
+@njit
 def _mx(a, b):
     return a if a > b else b
 
 
-@njit(inline="always")
+@njit
 def _nz(d):
     return d if d != 0.0 else 1.0
 
@@ -205,7 +211,7 @@ def _edge_force(ax, ay, bx, by, la0, la1, la2, lb0, lb1, lb2, pn):
             ax + sc * ex, ay + sc * ey)
 
 
-@njit(inline="always", fastmath={"contract"})
+@njit(fastmath={"contract"})
 def _cross(px, py, qx, qy, rx, ry):
     """(q - p) x (r - p): twice the signed area of p, q, r (> 0 when r is left of p -> q)."""
     return (qx - px) * (ry - py) - (qy - py) * (rx - px)
@@ -433,6 +439,25 @@ def _normal_rows(cand_x, cand_row, n, dt):
         cand_row[o + 18], cand_row[o + 19] = sx, sy
         cand_row[o + 20] = lost if on else 0.0
         cand_row[o + 21] = 1.0 if on else 0.0
+
+
+_ROW_KERNEL_SIGNATURES = ((_separated_rows, (float64[::1], uint8[::1], int64)),
+                         (_normal_rows, (float64[::1], float64[::1], int64, float64)))
+
+
+def compile_row_kernels():
+    """Compile the row kernels of passes 2 and 3 (or load them from the cache) with LLVM allowed the run-time checks
+    that vectorise them, and restore LLVM's default before any other kernel compiles. Call it before the first call
+    of screen_edges or normal_forces, which then link these builds; without it they run scalar (the same bits).
+    A plain Python function: it compiles, it computes nothing."""
+    if all(sig in k.overloads for k, sig in _ROW_KERNEL_SIGNATURES):
+        return
+    _llvm.set_option("fdem", _SCEV_CHECKS_ROWS)
+    try:
+        for kernel, sig in _ROW_KERNEL_SIGNATURES:
+            kernel.compile(sig)
+    finally:
+        _llvm.set_option("fdem", _SCEV_CHECKS_DEFAULT)
 
 
 @njit(parallel=True, cache=True)

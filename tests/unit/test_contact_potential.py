@@ -115,3 +115,16 @@ def test_chunking_changes_no_bit():
     for r in results[1:]:
         assert np.array_equal(r[0], results[0][0]) and np.array_equal(r[1], results[0][1])
         assert np.array_equal(r[2], results[0][2]) and r[3] == results[0][3]
+
+
+def test_the_passes_link_the_row_kernels_compiled_for_vectorising():
+    """compile_row_kernels builds pass 2's and 3's row kernels with LLVM's wider run-time check budget (the only
+    builds that vectorise, docs/performance.md); a pass whose call resolved to other argument types would compile a
+    second, scalar build of its own. After a contact call each row kernel must hold exactly its one build."""
+    import pytest
+    from fdem.kernels import contact as ck
+    if not hasattr(ck._normal_rows, "overloads"):
+        pytest.skip("NUMBA_DISABLE_JIT: no builds to check")
+    _kernel_magnitude(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), np.array([[0.2, 0.2], [1.2, 0.2], [0.2, 1.2]]))
+    for kernel, sig in ck._ROW_KERNEL_SIGNATURES:
+        assert list(kernel.overloads) == [sig], (kernel.py_func.__name__, list(kernel.overloads))
