@@ -189,30 +189,9 @@ def _plots(case, outdir):
     have = [(q, [r for r in runs if q in r["error"] and r["wall_s"] and abs(r["error"][q]) > 0]) for q in quantities]
     have = [(q, rs) for q, rs in have if rs]
     if have:
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-        markers = {"fdem": "o-", "continuum": "s--"}
-        for q, rs in have:
-            for m in sorted({r["method"] for r in rs}):
-                sel = sorted([r for r in rs if r["method"] == m], key=lambda r: r["wall_s"])
-                style = markers.get(m.split(":")[0], "^-.")
-                axes[0].loglog([r["wall_s"] for r in sel], [abs(r["error"][q]) for r in sel], style, label=f"{m}: {q}")
-                hs = sorted([r for r in sel if r["h"]], key=lambda r: r["h"])
-                if hs:
-                    axes[1].loglog([r["h"] for r in hs], [abs(r["error"][q]) for r in hs], style, label=f"{m}: {q}")
-            axes[0].axhline(case["tolerance"][q], color="grey", lw=0.8, ls=":")
-            axes[1].axhline(case["tolerance"][q], color="grey", lw=0.8, ls=":")
-        axes[0].set_xlabel("wall time of the solve (s)")
-        axes[0].set_ylabel("|error|")
-        axes[0].set_title(f"{case['name']}: error against cost")
-        axes[1].set_xlabel("resolution h (mesh size, or time step)")
-        axes[1].set_title("convergence (dotted: tolerance)")
-        for ax in axes:
-            ax.grid(True, which="both", alpha=0.3)
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=7)
-        fig.tight_layout()
         path = os.path.join(outdir, f"{case['name']}_cost.png")
-        fig.savefig(path, dpi=90)
+        fig = _cost_figure(plt, case, have)
+        fig.savefig(path, dpi=90, bbox_inches="tight")
         plt.close(fig)
         files.append(os.path.basename(path))
     mod = catalogue.load(case["name"])
@@ -228,6 +207,85 @@ def _plots(case, outdir):
             case["failures"].append(f"figure: {type(e).__name__}: {e}")
     case["figures"] = files
     return files
+
+
+MAX_SERIES_PER_PANEL = 6      # a reader tells about six series apart at a glance (#23); more go to a second panel
+
+
+def _method_styles(methods):
+    """A colour and marker per method, the same in every panel, so that one legend serves the figure."""
+    colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive",
+               "tab:cyan", "tab:gray"]
+    markers = {"fdem": "o", "continuum": "s", "cohesive continuum": "D", "dolfinx": "s"}
+    others = "^v<>PX*"
+    out = {}
+    for i, m in enumerate(methods):
+        mk = markers.get(m, markers.get(m.split(":")[0], others[i % len(others)]))
+        ls = "--" if "continuum" in m or m == "dolfinx" else "-"
+        out[m] = (colours[i % len(colours)], mk, ls)
+    return out
+
+
+def _cost_figure(plt, case, have):
+    """Error against wall time (left) and against resolution (right), one row of panels per judged quantity and at
+    most MAX_SERIES_PER_PANEL methods a panel (a quantity with more gets further rows), the tolerance drawn as a
+    dotted line (the CI bound too, where a quick run carries its own), the target runs ringed, one legend beside the
+    panels rather than over the data."""
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import NullFormatter
+    methods = sorted({r["method"] for _, rs in have for r in rs})
+    style = _method_styles(methods)
+    rows = []
+    for q, rs in have:
+        ms = sorted({r["method"] for r in rs})
+        for k in range(0, len(ms), MAX_SERIES_PER_PANEL):
+            rows.append((q, [r for r in rs if r["method"] in ms[k:k + MAX_SERIES_PER_PANEL]]))
+    fig, axes = plt.subplots(len(rows), 2, figsize=(10, 2.6 * len(rows) + 0.4), squeeze=False)
+    bounds_drawn = False
+    for (q, rs), (ax_cost, ax_h) in zip(rows, axes):
+        for m in sorted({r["method"] for r in rs}):
+            colour, marker, ls = style[m]
+            sel = sorted([r for r in rs if r["method"] == m], key=lambda r: r["wall_s"])
+            ax_cost.loglog([r["wall_s"] for r in sel], [abs(r["error"][q]) for r in sel], marker=marker, ls=ls,
+                           color=colour, ms=5)
+            hs = sorted([r for r in sel if r["h"]], key=lambda r: r["h"])
+            if hs:
+                ax_h.loglog([r["h"] for r in hs], [abs(r["error"][q]) for r in hs], marker=marker, ls=ls, color=colour,
+                            ms=5)
+            for r in sel:
+                if r["target"]:
+                    ax_cost.scatter([r["wall_s"]], [abs(r["error"][q])], s=160, facecolors="none", edgecolors="k",
+                                    lw=1.2, zorder=5)
+                    if r["h"]:
+                        ax_h.scatter([r["h"]], [abs(r["error"][q])], s=160, facecolors="none", edgecolors="k",
+                                     lw=1.2, zorder=5)
+        quick = {r["tolerance"][q] for r in rs if r.get("tolerance") and q in r["tolerance"]} - {case["tolerance"][q]}
+        for ax in (ax_cost, ax_h):
+            ax.axhline(case["tolerance"][q], color="k", lw=0.9, ls=":")
+            for b in quick:
+                ax.axhline(b, color="grey", lw=0.9, ls="-.")
+                bounds_drawn = True
+            ax.grid(True, which="both", alpha=0.3)
+            ax.yaxis.set_minor_formatter(NullFormatter())     # decades only: minor labels crowd a short panel
+            ax.xaxis.set_minor_formatter(NullFormatter())
+        ax_cost.set_ylabel(f"|error| of {q}", fontsize=8)
+        ax_cost.set_title(f"{q}: error against cost", fontsize=9)
+        ax_h.set_title(f"{q}: convergence", fontsize=9)
+    axes[-1, 0].set_xlabel("wall time of the solve (s)")
+    axes[-1, 1].set_xlabel("resolution h (mesh size, or time step)")
+    handles = [Line2D([], [], color=style[m][0], marker=style[m][1], ls=style[m][2]) for m in methods]
+    labels = list(methods)
+    handles += [Line2D([], [], color="k", lw=0.9, ls=":"),
+                Line2D([], [], ls="", marker="o", ms=11, mfc="none", mec="k")]
+    labels += ["tolerance", "target run"]
+    if bounds_drawn:
+        handles.append(Line2D([], [], color="grey", lw=0.9, ls="-."))
+        labels.append("the CI run's own bound")
+    height = fig.get_size_inches()[1]
+    fig.suptitle(case["name"], fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / height))     # the title's band above the panels' own titles
+    fig.legend(handles, labels, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)
+    return fig
 
 
 # -- writing ---------------------------------------------------------------------------------------------------

@@ -127,3 +127,28 @@ def test_add_runs_refuses_to_merge_into_another_commits_report():
     r = subprocess.run([sys.executable, os.path.join(root, "scripts", "add_runs.py"), "sneddon"], cwd=root,
                        capture_output=True, text=True, timeout=300, env={**os.environ, "PYTHONPATH": root})
     assert r.returncode == 2 and "one commit" in r.stderr, r.stderr
+
+
+def test_the_cost_figure_has_a_row_per_quantity_six_series_a_panel_the_tolerance_and_the_target_ringed():
+    """#23 item 7: one row of panels per judged quantity, at most six methods a panel (a seventh goes to a row of its
+    own), the tolerance a dotted line in every panel, each target run ringed, the legend outside the axes."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    methods = [f"fdem variant {k}" for k in range(7)]
+    runs = [{"method": m, "h": h, "wall_s": 1.0 / h, "target": (m == methods[0] and h == 0.25), "error": {"a": h, "b": h / 2}}
+            for m in methods for h in (1.0, 0.5, 0.25)]
+    case = {"name": "fake", "tolerance": {"a": 0.1, "b": 0.2}}
+    have = [(q, runs) for q in ("a", "b")]
+    fig = report._cost_figure(plt, case, have)
+    axes = fig.axes
+    assert len(axes) == 2 * 4                   # two quantities, each 7 methods -> 6 + 1: four rows of two panels
+    for ax in axes:
+        data = [ln for ln in ax.get_lines() if len(ln.get_xdata()) > 1 and ln.get_linestyle() != ":"]
+        assert 1 <= len(data) <= report.MAX_SERIES_PER_PANEL
+        tol = [ln for ln in ax.get_lines() if ln.get_linestyle() == ":"]
+        assert len(tol) == 1 and tol[0].get_ydata()[0] in (0.1, 0.2)
+    ringed = [ax for ax in axes if ax.collections]
+    assert len(ringed) == 4                     # the target's method sits in the first row of each quantity: 2 x 2
+    assert fig.legends and not any(ax.get_legend() for ax in axes)
+    plt.close(fig)
