@@ -152,14 +152,20 @@ class Cohesion(Effect):
         m = sim.model
         s0 = sim.scene["in_situ_stress"]
         sig = np.array([[s0["sxx"], s0["sxy"]], [s0["sxy"], s0["syy"]]])
-        if not sig.any():
+        # in the permeable matrix the breakable joints carry the effective traction sigma0 . n + p0 (the pore
+        # pressure pushes their faces apart with p: fdem.matrix_flow.pore_joints, docs/physics.md)
+        p_in = np.zeros(m.n_joints)
+        if "matrix_flow" in sim.enabled and s0["pore_pressure"]:
+            from .matrix_flow import pore_joints
+            p_in[pore_joints(sim)] = s0["pore_pressure"]
+        if not sig.any() and not p_in.any():
             return np.zeros((m.n_joints, 2)), np.zeros((m.n_joints, 2))
         x = m.node_x0
         t = 0.5 * (x[m.joint_nodes[:, 1]] + x[m.joint_nodes[:, 3]] - x[m.joint_nodes[:, 0]] - x[m.joint_nodes[:, 2]])
         t /= np.linalg.norm(t, axis=1)[:, None]
         n = np.column_stack([t[:, 1], -t[:, 0]])       # outward from triangle A, as in the kernel
         trac = n @ sig                                  # sigma0 . n (sigma0 symmetric)
-        sig_n, tau = (trac * n).sum(axis=1), (trac * t).sum(axis=1)
+        sig_n, tau = (trac * n).sum(axis=1) + p_in, (trac * t).sum(axis=1)
         h, pf = self.h, self.pf
         o_off, s_off = sig_n * h / pf, tau * h / pf     # the linear law of unbreakable joints and of compression
         brk = m.joint_breakable & ~self.broken

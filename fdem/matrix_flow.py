@@ -22,7 +22,9 @@ from .kernels import poro
 
 
 class MatrixFlow:
-    """Pore pressure of the permeable triangles (docstring of the module); `pore_p` (nv,) Pa on the mesh vertices."""
+    """Pore pressure of the permeable triangles (docstring of the module); `pore_p` (nv,) Pa on the mesh vertices.
+    The state is `pore_q` = p - p0 (nv,) Pa: the change is what the content, the fluxes and the coupling use, and
+    held apart from p0 it keeps its own rounding (a change of 1e-12 Pa on 10 MPa is lost in p itself)."""
     name = "matrix_flow"
 
     def __init__(self, sim):
@@ -67,10 +69,20 @@ class MatrixFlow:
             held[verts] = True
         self.held = np.flatnonzero(held)
         self.free = np.flatnonzero(self.active & ~held)
-        self.pore_p = np.full(nv, self.p0)
+        self.pore_q = np.zeros(nv)
         self.apply_boundaries(sim.time)
+        # the pore pressure inside the breakable joints: their gap's area at each end joins its vertex's content,
+        # and p pushes the faces apart (poro.joint_pore_forces); a joint that breaks keeps its last gap in the
+        # content (frozen) and leaves the push to the fracture network's fluid
+        self.joint_in_matrix = pore_joints(sim) if sim.has("cohesion") else np.zeros(m.n_joints, dtype=np.bool_)
+        self.joint_pored = np.flatnonzero(self.joint_in_matrix)                       # (k,) joints pushed now
+        self.joint_vertex = m.node_vertex[m.joint_nodes[:, :2]] if m.n_joints else np.zeros((0, 2), np.int64)
+        self.joint_gap0 = np.zeros((m.n_joints, 2))                                   # m^2 at the start
+        if len(self.joint_pored):
+            poro.joint_gap_volumes(sim.node_x, m.joint_nodes, self.joint_pored, self.joint_gap0)
+        self.joint_gap = self.joint_gap0.copy()                                       # now (frozen once broken)
         self.vertex_dA = np.zeros(nv)                     # alpha (A - A0) / 3 per vertex now, m^2
-        poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, area0, self.tri_alpha, self.vertex_dA)
+        self._volume_change(sim)
         self.vertex_dA_prev = self.vertex_dA.copy()
         self.content0 = self.content()
         self.boundary_in = 0.0          # m^2 per m through the held vertices
@@ -177,24 +189,54 @@ class MatrixFlow:
 
     def apply_boundaries(self, t):
         for verts, sch, value in self.bc:
-            self.pore_p[verts] = float(sch.at(t)[0]) if sch is not None else value
+            self.pore_q[verts] = (float(sch.at(t)[0]) if sch is not None else value) - self.p0
+
+    def _volume_change(self, sim):
+        """vertex_dA: the triangles' alpha (A - A0) / 3 and the joints' gap change at each end's vertex."""
+        m = sim.model
+        poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, m.tri_area0, self.tri_alpha, self.vertex_dA)
+        if self.joint_in_matrix.any():
+            poro.joint_gap_volumes(sim.node_x, m.joint_nodes, self.joint_pored, self.joint_gap)
+            d = (self.joint_gap - self.joint_gap0)[self.joint_in_matrix]
+            np.add.at(self.vertex_dA, self.joint_vertex[self.joint_in_matrix].ravel(), d.ravel())
+
+    def joints_broken(self, sim, js):
+        """Joints js broke: their gap stays in the content as it was (frozen), and the pore pressure stops pushing
+        them (the fracture network's fluid acts on their faces from now on)."""
+        if len(self.joint_pored) and self.joint_in_matrix[js].any():
+            self.joint_pored = np.setdiff1d(self.joint_pored, js)
+
+    def joint_prestress_work(self):
+        """J/m: the work of the initial pore pressure p0 on the joints' gaps, p0 (V - V0): the pore pressure pushes
+        with p, of which only p - p0 is the coupling's transposed pair; p0's part is a constant load, as the in-situ
+        stress is."""
+        return self.p0 * float((self.joint_gap - self.joint_gap0)[self.joint_in_matrix].sum()) if self.p0 else 0.0
+
+    @property
+    def pore_p(self):
+        """(nv,) Pa: the pore pressure, p0 + pore_q (a new array)."""
+        return self.p0 + self.pore_q
 
     def content(self):
         """Fluid content of the matrix relative to p0 and A0 (m^2 per m): sum S (p - p0) + alpha (A - A0) / 3."""
         a = self.active
-        return float((self.storage[a] * (self.pore_p[a] - self.p0)).sum() + self.vertex_dA[a].sum())
+        return float((self.storage[a] * self.pore_q[a]).sum() + self.vertex_dA[a].sum())
 
     # -- hooks ----------------------------------------------------------------------------------------------
     def solid_forces(self, sim):
-        poro.pore_pressure_forces(sim.node_x, sim.model.tri_nodes, self.tri_vertices, self.tri_alpha, self.pore_p,
-                                  self.p0, sim.node_f)
+        poro.pore_pressure_forces(sim.node_x, sim.model.tri_nodes, self.tri_vertices, self.tri_alpha, self.pore_q,
+                                  0.0, sim.node_f)
+        if len(self.joint_pored):
+            poro.joint_pore_forces(sim.node_x, sim.model.joint_nodes, self.joint_pored, self.joint_vertex, self.pore_q,
+                                   self.p0,
+                                   sim.node_f)
 
     def after_node_update(self, sim, dt):
         """Backward Euler for p at the end of the step just integrated (positions x^(n+1), time t + dt)."""
         m = sim.model
         self.vertex_dA_prev[:] = self.vertex_dA
-        poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, m.tri_area0, self.tri_alpha, self.vertex_dA)
-        p_old = self.pore_p.copy()
+        self._volume_change(sim)
+        q_old = self.pore_q.copy()
         self.apply_boundaries(sim.time + dt)
         f, h = self.free, self.held
         dC = self.vertex_dA - self.vertex_dA_prev
@@ -207,30 +249,31 @@ class MatrixFlow:
                 A = (diags(diag) + dt * self.K)[f][:, f]
                 self._lu, self._lu_dt = splu(A.tocsc()), dt
                 self._K_fh = self.K[f][:, h]
-            rhs = self.storage[f] * p_old[f] - dC[f]
+            # for q = p - p0 (K has the constants in its kernel, so K p = K q)
+            rhs = self.storage[f] * q_old[f] - dC[f]
             if len(h):
-                rhs -= dt * (self._K_fh @ self.pore_p[h])
+                rhs -= dt * (self._K_fh @ self.pore_q[h])
             if self.exchange:
-                rhs += dt * self.vertex_T[f] * self.vertex_p_net[f]
-            self.pore_p[f] = self._lu.solve(rhs)
+                rhs += dt * self.vertex_T[f] * (self.vertex_p_net[f] - self.p0)
+            self.pore_q[f] = self._lu.solve(rhs)
         if self.exchange:
             # backward Euler's exchange over the step, owed by the network's nodes until they pay (fluid_losses)
             live = np.flatnonzero(self.vertex_T > 0)
-            vol = dt * self.vertex_T[live] * (self.vertex_p_net[live] - self.pore_p[live])
+            vol = dt * self.vertex_T[live] * ((self.vertex_p_net[live] - self.p0) - self.pore_q[live])
             self.exchange_in += float(vol.sum())
-            self.boundary_work += float(((self.pore_p[live] - self.p0) * vol).sum())
+            self.boundary_work += float((self.pore_q[live] * vol).sum())
             np.add.at(self.exchange_due, self.vertex_node[live], vol)
-        q = self.pore_p - self.p0
+        q = self.pore_q
         Kq = self.K @ q
         if len(h):
-            inflow = self.storage[h] * (self.pore_p[h] - p_old[h]) + dC[h] + dt * Kq[h]
+            inflow = self.storage[h] * (q[h] - q_old[h]) + dC[h] + dt * Kq[h]
             self.boundary_in += float(inflow.sum())
             self.boundary_work += float((q[h] * inflow).sum())
-        dp = self.pore_p - p_old
+        dp = q - q_old
         self.dissipated += dt * float(q @ Kq) + 0.5 * float((self.storage * dp * dp).sum())
-        if not np.isfinite(self.pore_p).all():
+        if not np.isfinite(self.pore_q).all():
             from .errors import NumericalError
-            v = int(np.flatnonzero(~np.isfinite(self.pore_p))[0])
+            v = int(np.flatnonzero(~np.isfinite(self.pore_q))[0])
             raise NumericalError(f"step {sim.step_count}: pore pressure at vertex {v} is not finite; likely cause: "
                                  f"{sim._load_cause()}", step=sim.step_count, entity=f"vertex {v}", cause="non-finite pore pressure")
 
@@ -244,17 +287,17 @@ class MatrixFlow:
     def mass_balance(self):
         stored = self.content() - self.content0
         scale = max(abs(stored), abs(self.boundary_in),
-                    float((self.storage * np.abs(self.pore_p - self.p0)).sum()), float(np.abs(self.vertex_dA).sum()), 1e-300)
+                    float((self.storage * np.abs(self.pore_q)).sum()), float(np.abs(self.vertex_dA).sum()), 1e-300)
         return stored, (stored - self.boundary_in - self.exchange_in) / scale
 
     def energies(self, sim):
         stored, err = self.mass_balance()
-        q = self.pore_p - self.p0
+        q = self.pore_q
         return {"pore_energy": 0.5 * float((self.storage * q * q).sum()), "pore_dissipated": self.dissipated,
                 "pore_boundary_work": self.boundary_work, "matrix_fluid_stored": stored,
                 "matrix_inflow": self.boundary_in, "matrix_mass_error": err, "matrix_from_network": self.exchange_in,
-                "matrix_exchange_owed": float(self.exchange_due.sum()),
-                "max_pore_pressure": float(self.pore_p[self.active].max(initial=self.p0))}
+                "matrix_exchange_owed": float(self.exchange_due.sum()), "pore_prestress_work": self.joint_prestress_work(),
+                "max_pore_pressure": self.p0 + float(self.pore_q[self.active].max(initial=0.0))}
 
     def fields(self, sim):
         return {"pore_pressure": self.pore_p}
@@ -262,6 +305,19 @@ class MatrixFlow:
 
 # the exchange skin: a tenth of the face's triangle (decision, docs/physics.md)
 SKIN = 10.0
+
+
+def pore_joints(sim):
+    """The joints inside the permeable matrix whose strength the pore pressure reaches (decision, docs/physics.md,
+    "Pore pressure in the joints"): breakable joints, not broken at the start, between two permeable triangles;
+    (nj,) bool. The unbreakable joints are numerical glue whose strength never matters: they are left as they are."""
+    m = sim.model
+    if m.n_joints == 0:
+        return np.zeros(0, dtype=np.bool_)
+    mats = [sim.scene["materials"][n] for n in sim.mesh.material_names]
+    permeable = np.array([(mt["permeability"] or 0.0) > 0 for mt in mats])[m.tri_material]
+    a, b = m.edge_tris[m.joint_edge, 0], m.edge_tris[m.joint_edge, 1]
+    return m.joint_breakable & ~m.joint_preset & permeable[a] & permeable[b]
 
 
 def check_scene(file, data, has_fluid):

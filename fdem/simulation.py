@@ -237,6 +237,8 @@ class Simulation:
     def joints_broken(self, js):
         if self.has("contact"):
             self.effect("contact").activate_joints(self, js)
+        if self.has("matrix_flow"):
+            self.effect("matrix_flow").joints_broken(self, js)
         self.joints_to_fluid(js)
 
     def joints_softening(self, js):
@@ -355,7 +357,7 @@ class Simulation:
                 row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + \
                 row.get("damping_dissipated", 0.0) + row.get("pore_energy", 0.0) + row.get("pore_dissipated", 0.0)
             # the pore fluid's boundary work is work done on the system, as the external forces' is
-            supplied = self.work_external + row.get("pore_boundary_work", 0.0)
+            supplied = self.work_external + row.get("pore_boundary_work", 0.0) + row.get("pore_prestress_work", 0.0)
             # the balance of changes since the start: the initial state (initial velocities, rounding-level strain
             # energy) is the reference, so the first row reads 0 and not -1
             if self._stored0 is None:

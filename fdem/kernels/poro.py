@@ -48,3 +48,68 @@ def pore_pressure_forces(node_x, tri_nodes, tri_vertices, tri_alpha, pore_p, por
             m = tri_nodes[t, (k + 2) % 3]
             node_f[i, 0] += s * (node_x[j, 1] - node_x[m, 1])
             node_f[i, 1] += s * (node_x[m, 0] - node_x[j, 0])
+
+
+@njit(inline="always")
+def _quad(x0, y0, x1, y1, x2, y2, x3, y3):
+    """Signed area of the quadrilateral q0 q1 q2 q3 (shoelace, positive counter-clockwise)."""
+    return 0.5 * ((x0 * y1 - x1 * y0) + (x1 * y2 - x2 * y1) + (x2 * y3 - x3 * y2) + (x3 * y0 - x0 * y3))
+
+
+@njit(cache=True)
+def joint_gap_volumes(node_x, joint_nodes, joints, gap):
+    """gap (nj, 2) m^2 per m, at the rows of joints (k,): the area between a joint's two faces, split at the faces'
+    midpoints a = (n0 + n1) / 2, b = (m0 + m1) / 2 into the part at end 0, (n0, m0, b, a), and at end 1,
+    (a, b, m1, n1); positive when the joint is open (B's face beyond A's outward normal), negative when overlapped.
+    joint_nodes (nj, 4) n0 n1 m0 m1 as in fdem.kernels.joints."""
+    for i in range(joints.shape[0]):
+        j = joints[i]
+        n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+        ax, ay = 0.5 * (node_x[n0, 0] + node_x[n1, 0]), 0.5 * (node_x[n0, 1] + node_x[n1, 1])
+        bx, by = 0.5 * (node_x[m0, 0] + node_x[m1, 0]), 0.5 * (node_x[m0, 1] + node_x[m1, 1])
+        gap[j, 0] = _quad(node_x[n0, 0], node_x[n0, 1], node_x[m0, 0], node_x[m0, 1], bx, by, ax, ay)
+        gap[j, 1] = _quad(ax, ay, bx, by, node_x[m1, 0], node_x[m1, 1], node_x[n1, 0], node_x[n1, 1])
+
+
+@njit(inline="always")
+def _push_end(node_f, p, n_own, n_other, m_own, m_other, gnx, gny, gmx, gmy, gax, gay, gbx, gby):
+    """p times the gradient of one end's gap: (gnx, gny) and (gmx, gmy) at the end's own nodes, (gax, gay) and
+    (gbx, gby) at the faces' midpoints a and b, which move with half of each of their two nodes."""
+    node_f[n_own, 0] += p * (gnx + 0.5 * gax)
+    node_f[n_own, 1] += p * (gny + 0.5 * gay)
+    node_f[n_other, 0] += p * 0.5 * gax
+    node_f[n_other, 1] += p * 0.5 * gay
+    node_f[m_own, 0] += p * (gmx + 0.5 * gbx)
+    node_f[m_own, 1] += p * (gmy + 0.5 * gby)
+    node_f[m_other, 0] += p * 0.5 * gbx
+    node_f[m_other, 1] += p * 0.5 * gby
+
+
+@njit(cache=True)
+def joint_pore_forces(node_x, joint_nodes, joints, joint_vertex, pore_q, p_offset, node_f):
+    """Add to node_f (nn, 2) N/m the push of the pore pressure inside the joints listed in joints (k,): p_k dV_k/dx
+    on each of a joint's four nodes, V_k the gap area at end k (joint_gap_volumes) and p_k = pore_q + p_offset (Pa)
+    at that end's vertex (pore_q (nv,), joint_vertex (nj, 2)). It pushes the faces apart, so that the joint's cohesive law
+    carries the Terzaghi effective traction sigma + p (docs/physics.md, "Pore pressure in the joints"); it is the
+    transpose of the gap's share of the vertices' fluid content, as the triangles' coupling is. Serial: two joints
+    share each node."""
+    for i in range(joints.shape[0]):
+        j = joints[i]
+        n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+        p0, p1 = pore_q[joint_vertex[j, 0]] + p_offset, pore_q[joint_vertex[j, 1]] + p_offset
+        xn0, yn0, xn1, yn1 = node_x[n0, 0], node_x[n0, 1], node_x[n1, 0], node_x[n1, 1]
+        xm0, ym0, xm1, ym1 = node_x[m0, 0], node_x[m0, 1], node_x[m1, 0], node_x[m1, 1]
+        ax, ay, bx, by = 0.5 * (xn0 + xn1), 0.5 * (yn0 + yn1), 0.5 * (xm0 + xm1), 0.5 * (ym0 + ym1)
+        # d(area)/d(q_i) of a polygon is (y_next - y_prev, x_prev - x_next) / 2; a and b move with half of each
+        # of their two nodes. End 0: (n0, m0, b, a)
+        gx_n0, gy_n0 = 0.5 * (ym0 - ay), 0.5 * (ax - xm0)
+        gx_m0, gy_m0 = 0.5 * (by - yn0), 0.5 * (xn0 - bx)
+        gx_b, gy_b = 0.5 * (ay - ym0), 0.5 * (xm0 - ax)
+        gx_a, gy_a = 0.5 * (yn0 - by), 0.5 * (bx - xn0)
+        _push_end(node_f, p0, n0, n1, m0, m1, gx_n0, gy_n0, gx_m0, gy_m0, gx_a, gy_a, gx_b, gy_b)
+        # end 1: (a, b, m1, n1)
+        gx_a, gy_a = 0.5 * (by - yn1), 0.5 * (xn1 - bx)
+        gx_b, gy_b = 0.5 * (ym1 - ay), 0.5 * (ax - xm1)
+        gx_m1, gy_m1 = 0.5 * (yn1 - by), 0.5 * (bx - xn1)
+        gx_n1, gy_n1 = 0.5 * (ay - ym1), 0.5 * (xm1 - ax)
+        _push_end(node_f, p1, n1, n0, m1, m0, gx_n1, gy_n1, gx_m1, gy_m1, gx_a, gy_a, gx_b, gy_b)
