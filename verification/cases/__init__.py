@@ -16,7 +16,7 @@ import importlib
 
 CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1", "example4_model2", "sneddon",
          "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "kgd_viscosity",
-         "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff"]
+         "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff", "borehole_breakdown"]
 
 
 def load(name):
