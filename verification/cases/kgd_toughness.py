@@ -18,6 +18,11 @@ import numpy as np
 from . import fdem_record
 
 NAME = "kgd_toughness"
+# Full report only (nineteenth session). Its CI run at 3 cm grows in bursts whose timing moves l by 10% and p by 35%
+# under rounding-level changes, so its bounds could only be set from the errors it gave (1.5 x): a physics bug passed
+# them (issue #23), and 3 minutes of CI bought nothing. KGD stays in CI through kgd_leakoff (toughness-dominated,
+# with leak-off) and kgd_viscosity, each with bounds from reasons.
+QUICK = False
 TITLE = "KGD, toughness-dominated: half-length, inlet opening and pressure against the K-vertex"
 E, NU, GI, FT, Q0, MU, A0 = 10e9, 0.25, 93.75, 3e6, 1e-2, 2.8e-6, 0.3
 T_END = 0.033
@@ -53,22 +58,9 @@ def constants(mu=MU):
     return Ep, Kp, an.dimensionless_toughness(Kp, Ep, mu, Q0), an.cohesive_zone_length(Ep, GI, FT)
 
 
-QUICK_REASON = ("CI regression bounds for this coarse, short run: about 1.5 x the largest errors it has given "
-                "(docs/propagation.md); at 3 cm the fracture grows in bursts, and the time of the last burst before "
-                "the end moves l by 10% and p by 35% under rounding-level changes (measured: the mesh numbering); "
-                "the issue's 5% is judged on the full report's target")
-# l, energy length, w(0), p of the h = 3 cm run against the K-vertex: -0.118, +0.062, -0.050, +0.160 with gmsh's
-# triangle numbering, -0.209, -0.030, +0.085, +0.510 with the RCM numbering (fifth session); x 1.5 of the larger.
-# Against the cohesive continuum (eighth session) the same run gives -0.135, -0.030, +0.068, +0.426: inside them
-QUICK_BOUNDS = {"half_length": 0.31, "energy_length": 0.09, "inlet_opening": 0.13, "inlet_pressure": 0.77}
 
 
 def tasks(quick):
-    if quick:
-        # CI: the middle mesh (about 3 min here); a shorter run would stop just after breakdown
-        return [{"method": "fdem", "resolution": "h = 3 cm on the path", "h": 0.03, "target": True,
-                 "damping": 0.1, "cost": 200.0, "tolerance": QUICK_BOUNDS,
-                 "tolerance_reason": QUICK_REASON}]
     # the target is the issue's h <= 0.01 m along the path
     out = [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": False,
             "damping": 0.1, "cost": 300.0 * (0.02 / h) ** 2} for h in (0.06, 0.0375, 0.03, 0.02, 0.01)]
