@@ -22,7 +22,9 @@ report: setup
 	@$(PY) -m verification.doc_tables
 
 bench: setup
+	@# the solid family with the reference loop, then the coupled family (fluid scenes beside their dry twins)
 	@$(PY) -m fdem.cli bench --repeat 8 --json docs/bench.json
+	@$(PY) -m fdem.cli bench --coupled --repeat 3 --json docs/bench_coupled.json
 	@$(PY) -m verification.doc_tables
 
 clean:

@@ -290,9 +290,11 @@ def build_parser():
                    help="local Dask workers (default: one per core); 0 runs every task in this process")
     v.add_argument("--no-progress", action="store_true", help="no progress bar")
     v.set_defaults(func=cmd_verify)
-    b = sub.add_parser("bench", help="time the solid kernels on a family of scenes", parents=[after])
+    b = sub.add_parser("bench", help="time the kernels on a family of scenes (solid, or --coupled)", parents=[after])
     b.add_argument("--quick", action="store_true")
     b.add_argument("--json", default=None)
+    b.add_argument("--coupled", action="store_true",
+                   help="the coupled family (fluid networks beside their dry twins) instead of the solid one")
     b.add_argument("--repeat", type=int, default=1,
                    help="run the whole family this many times and keep each scene's fastest run (a shared machine)")
     b.set_defaults(func=cmd_bench)

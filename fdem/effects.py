@@ -393,6 +393,7 @@ class FluidFlow(Effect):
         self.boundary_out = 0.0
         self.mass0 = 0.0
         self.subcycles_used = 1
+        self.subcycles_last = 1     # the sub-steps of the latest solid step (1 for the implicit scheme)
         self.apply_boundaries(sim, 0.0)
         if self.fixed_aperture:
             self.crack_aperture[:] = self.a0
@@ -467,14 +468,22 @@ class FluidFlow(Effect):
         self.local = -np.ones(len(self.p), dtype=np.int64)   # row of each unknown node in the implicit system
 
     def refresh(self, sim):
+        # the network's cracks and nodes only: off it, apertures are not read and flows, volumes and conductances
+        # stay zero (a crack or node never leaves the network)
         if not self.fixed_aperture and sim.has("coupling"):
-            un, _ = joints.joint_openings(sim.node_x, sim.model.joint_nodes)
-            fluid.mechanical_apertures(un, self.crack_joint, self.a0, self.ares, self.amax, self.crack_aperture)
-        fluid.crack_flows(self.crack_f0, self.crack_f1, self.crack_in_network, self.crack_aperture, self.crack_length,
+            self.mechanical_apertures(sim, self.net_cracks, self.crack_aperture)
+        fluid.crack_flows(self.net_cracks, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length,
                           self.p, self.s, self.y, self.rho_g, self.mu, self.crack_q)
-        fluid.node_volumes_and_inflow(self.ptr, self.fcrack, self.fsign, self.crack_q, self.crack_in_network,
-                                      self.crack_aperture, self.crack_length, self.mu, self.V, self.Q, self.ksum)
+        fluid.node_volumes_and_inflow(self.net_nodes, self.ptr, self.fcrack, self.fsign, self.crack_q,
+                                      self.crack_in_network, self.crack_aperture, self.crack_length, self.mu, self.V,
+                                      self.Q, self.ksum)
         self.V[self.well_node] += self.well_volume
+
+    def mechanical_apertures(self, sim, cracks, aperture):
+        """Write aperture (nc,) m of the cracks (k,) from the joints' openings in the current configuration (Fig. 5)."""
+        joint_nodes = sim.model.joint_nodes if sim.model.joint_nodes is not None else np.zeros((0, 4), np.int64)
+        fluid.mechanical_apertures(sim.node_x, joint_nodes, cracks, self.crack_joint, self.a0, self.ares, self.amax,
+                                   aperture)
 
     def stable_dt(self, sim):
         if self.implicit:
@@ -536,6 +545,7 @@ class FluidFlow(Effect):
                 if np.isfinite(dtf):
                     nsub = max(1, int(math.ceil(dt / (sim.scene["time"]["safety"] * dtf))))
         self.subcycles_used = max(self.subcycles_used, nsub)
+        self.subcycles_last = nsub
         h = dt / nsub
         # boundaries change between solid steps only (ramps count steps; injection follows the network)
         self.apply_boundaries(sim, sim.time, dt)
@@ -699,9 +709,18 @@ class FluidFlow(Effect):
         return {"wetted_length": float(self.crack_length[wet].sum()),
                 "mean_aperture": float(ap.mean()) if len(ap) else 0.0, "max_aperture": float(ap.max(initial=0.0))}
 
+    def output_apertures(self, sim):
+        """Every candidate crack's aperture for the output: the network's as the flow used them, the others' from
+        the joints' openings of the frame written (the step keeps only the network's up to date)."""
+        if self.fixed_aperture or not sim.has("coupling"):
+            return self.crack_aperture
+        ap = self.crack_aperture.copy()
+        self.mechanical_apertures(sim, np.flatnonzero(~self.crack_in_network), ap)
+        return ap
+
     def fields(self, sim):
         return {"fluid_pressure": self.p, "fluid_saturation": self.s, "fluid_in_network": self.in_network,
-                "crack_aperture": self.crack_aperture, "crack_in_network": self.crack_in_network}
+                "crack_aperture": self.output_apertures(sim), "crack_in_network": self.crack_in_network}
 
 
 class LeakOff(Effect):

@@ -167,7 +167,7 @@ class RunWriter:
                 fl = sim.effect("fluid_flow")
                 ap, pr = np.zeros(len(lines)), np.zeros(len(lines))
                 ok = fl.crack_joint >= 0
-                ap[fl.crack_joint[ok]] = fl.crack_aperture[ok]
+                ap[fl.crack_joint[ok]] = fl.output_apertures(sim)[ok]
                 pr[fl.crack_joint[ok]] = 0.5 * (fl.p[fl.crack_f0[ok]] + fl.p[fl.crack_f1[ok]]) * fl.crack_in_network[ok]
                 cd["fluid_pressure"] = [pr]
                 if "crack_aperture" in want:
@@ -179,7 +179,7 @@ class RunWriter:
             cd = {"crack_in_network": [fl.crack_in_network.astype(np.int32)],
                   "fluid_pressure": [0.5 * (fl.p[fl.crack_f0] + fl.p[fl.crack_f1])], "crack_flow": [fl.crack_q]}
             if "crack_aperture" in want:
-                cd["crack_aperture"] = [fl.crack_aperture]
+                cd["crack_aperture"] = [fl.output_apertures(sim)]
             self._write("cracks", k, sim.time, meshio.Mesh(pts, [("line", lines)], point_data=vpd, cell_data=cd))
         if sim.has("fluid_flow"):
             fl = sim.effect("fluid_flow")

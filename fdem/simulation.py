@@ -235,6 +235,16 @@ class Simulation:
         return out
 
     def joints_broken(self, js):
+        t0 = time.perf_counter() if self.kernel_seconds is not None else 0.0
+        self._joints_broken(js)
+        if self.kernel_seconds is not None:
+            # the network update runs inside the joint effect's call (it breaks the joints): its seconds are moved
+            # from "cohesion" to their own part
+            t = time.perf_counter() - t0
+            self.kernel_seconds["network"] = self.kernel_seconds.get("network", 0.0) + t
+            self.kernel_seconds["cohesion"] = self.kernel_seconds.get("cohesion", 0.0) - t
+
+    def _joints_broken(self, js):
         if self.has("contact"):
             self.effect("contact").activate_joints(self, js)
         if self.has("matrix_flow"):
@@ -267,14 +277,16 @@ class Simulation:
             for name in ("elasticity", "matrix_flow", "cohesion", "gravity", "loads"):
                 if name in self._effects:
                     self._effects[name].solid_forces(self)
-                    if clock and name in ("elasticity", "matrix_flow", "cohesion"):
+                    if clock:
                         t0 = self._clock(name, t0)
             if "fluid_flow" in self._effects:
                 self._effects["fluid_flow"].fluid_advance(self, dt)
+                if clock:
+                    t0 = self._clock("fluid", t0)
             if "coupling" in self._effects:
                 self._effects["coupling"].coupling_forces(self)
-            if clock:
-                t0 = self._clock("fluid_and_loads", t0)
+                if clock:
+                    t0 = self._clock("coupling", t0)
             if "contact" in self._effects:
                 self._effects["contact"].solid_forces(self)
                 if clock:

@@ -450,6 +450,8 @@ def compile_row_kernels():
     that vectorise them, and restore LLVM's default before any other kernel compiles. Call it before the first call
     of screen_edges or normal_forces, which then link these builds; without it they run scalar (the same bits).
     A plain Python function: it compiles, it computes nothing."""
+    if not all(hasattr(k, "overloads") for k, _ in _ROW_KERNEL_SIGNATURES):
+        return      # NUMBA_DISABLE_JIT: plain Python functions, nothing to compile
     if all(sig in k.overloads for k, sig in _ROW_KERNEL_SIGNATURES):
         return
     _llvm.set_option("fdem", _SCEV_CHECKS_ROWS)

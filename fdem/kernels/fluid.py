@@ -12,6 +12,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .joints import _joint_opening
+
 
 @njit(cache=True)
 def saturation_weight(s):
@@ -36,21 +38,22 @@ def crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, flu
 
 
 @njit(parallel=True, cache=True)
-def crack_flows(crack_f0, crack_f1, crack_in_network, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y,
-                rho_g, viscosity, crack_q):
-    """Flow from end 0 to end 1 of each crack (nc,) m^2/s (crack_flow), zero off the network."""
-    for c in prange(crack_f0.shape[0]):
-        if not crack_in_network[c]:
-            crack_q[c] = 0.0
-            continue
+def crack_flows(net_cracks, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g,
+                viscosity, crack_q):
+    """Flow from end 0 to end 1 of each in-network crack net_cracks (k,) into crack_q (nc,) m^2/s (crack_flow); the
+    others keep theirs, zero (a crack never leaves the network, and none flows before it joins)."""
+    for k in prange(net_cracks.shape[0]):
+        c = net_cracks[k]
         crack_q[c] = crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g, viscosity)
 
 
 @njit(parallel=True, cache=True)
-def node_volumes_and_inflow(fluid_ptr, fluid_crack, fluid_sign, crack_q, crack_in_network, crack_aperture,
+def node_volumes_and_inflow(net_nodes, fluid_ptr, fluid_crack, fluid_sign, crack_q, crack_in_network, crack_aperture,
                             crack_length, viscosity, fluid_V, fluid_Q, fluid_ksum):
-    """Per fluid node: volume V (Eq. 8, m^2), net inflow Q (Eq. 6, m^2/s) and the sum of a^3/(12 mu L) (for Eq. 10)."""
-    for n in prange(fluid_ptr.shape[0] - 1):
+    """Per in-network fluid node net_nodes (m,): volume V (Eq. 8, m^2), net inflow Q (Eq. 6, m^2/s) and the sum of
+    a^3/(12 mu L) (for Eq. 10); the other nodes keep theirs, zero (all their cracks are off the network)."""
+    for i in prange(net_nodes.shape[0]):
+        n = net_nodes[i]
         V = 0.0
         Q = 0.0
         ks = 0.0
@@ -181,17 +184,26 @@ def crack_pressure_forces(node_x, joint_nodes, crack_joint, crack_fluid_n0, crac
             node_f[b, 1] += wb * dx
 
 
+@njit(inline="always")
+def mechanical_aperture(u_n, a0, ares, amax):
+    """Hydraulic aperture a = a0 + u_n bounded to [ares, amax] (m), Fig. 5."""
+    a = a0 + u_n
+    if a < ares:
+        return ares
+    if a > amax:
+        return amax
+    return a
+
+
 @njit(cache=True)
-def mechanical_apertures(un, crack_joint, a0, ares, amax, crack_aperture):
-    """a = a0 + u_n bounded to [ares, amax] (Fig. 5) for cracks on joints; others keep a0."""
-    for c in range(crack_joint.shape[0]):
+def mechanical_apertures(node_x, joint_nodes, cracks, crack_joint, a0, ares, amax, crack_aperture):
+    """crack_aperture of the cracks listed in cracks (k,): mechanical_aperture of the joint's opening for cracks on
+    joints, of zero opening (a0, bounded) for the others."""
+    for k in range(cracks.shape[0]):
+        c = cracks[k]
         j = crack_joint[c]
-        a = a0 if j < 0 else a0 + un[j]
-        if a < ares:
-            a = ares
-        elif a > amax:
-            a = amax
-        crack_aperture[c] = a
+        u_n = 0.0 if j < 0 else _joint_opening(node_x, joint_nodes, j)[0]
+        crack_aperture[c] = mechanical_aperture(u_n, a0, ares, amax)
 
 
 # --- implicit (backward Euler) network step ------------------------------------------------------------

@@ -223,6 +223,19 @@ def gather_slots(node_ptr, node_slot, slot_force, node_f):
         node_f[n, 1] += fy
 
 
+@njit(inline="always")
+def _joint_opening(node_x, joint_nodes, j):
+    """Mean normal opening u_n m and length m of joint j in the current configuration."""
+    n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+    tx = 0.5 * (node_x[n1, 0] + node_x[m1, 0] - node_x[n0, 0] - node_x[m0, 0])
+    ty = 0.5 * (node_x[n1, 1] + node_x[m1, 1] - node_x[n0, 1] - node_x[m0, 1])
+    L = math.sqrt(tx * tx + ty * ty)
+    nx, ny = ty / L, -tx / L
+    o0 = (node_x[m0, 0] - node_x[n0, 0]) * nx + (node_x[m0, 1] - node_x[n0, 1]) * ny
+    o1 = (node_x[m1, 0] - node_x[n1, 0]) * nx + (node_x[m1, 1] - node_x[n1, 1]) * ny
+    return 0.5 * (o0 + o1), L
+
+
 @njit(cache=True)
 def joint_openings(node_x, joint_nodes):
     """Mean normal opening u_n (nj,) m and length (nj,) m of each joint in the current configuration."""
@@ -230,13 +243,5 @@ def joint_openings(node_x, joint_nodes):
     un = np.zeros(nj)
     ln = np.zeros(nj)
     for j in range(nj):
-        n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
-        tx = 0.5 * (node_x[n1, 0] + node_x[m1, 0] - node_x[n0, 0] - node_x[m0, 0])
-        ty = 0.5 * (node_x[n1, 1] + node_x[m1, 1] - node_x[n0, 1] - node_x[m0, 1])
-        L = math.sqrt(tx * tx + ty * ty)
-        nx, ny = ty / L, -tx / L
-        o0 = (node_x[m0, 0] - node_x[n0, 0]) * nx + (node_x[m0, 1] - node_x[n0, 1]) * ny
-        o1 = (node_x[m1, 0] - node_x[n1, 0]) * nx + (node_x[m1, 1] - node_x[n1, 1]) * ny
-        un[j] = 0.5 * (o0 + o1)
-        ln[j] = L
+        un[j], ln[j] = _joint_opening(node_x, joint_nodes, j)
     return un, ln

@@ -7,7 +7,9 @@ import sys
 from fdem.bench import targets
 
 KEYS = {"scene", "triangles", "joints", "threads", "steps", "wall_s", "ns_per_element_step", "ns_per_triangle_step",
-        "kernels", "jit_s", "peak_rss_mb", "fragmenting", "runs", "ns_per_element_step_runs"}
+        "kernels", "jit_s", "peak_rss_mb", "fragmenting", "runs", "ns_per_element_step_runs", "family",
+        "ns_per_element_step_median", "kernels_median", "commit", "machine"}
+PARTS = {"triangles", "joints", "contact", "node_update", "matrix", "fluid", "coupling", "network"}
 
 
 def test_quick_bench_writes_the_records(tmp_path):
@@ -20,11 +22,13 @@ def test_quick_bench_writes_the_records(tmp_path):
                                                                  ("block_10k_permeable", False)}
     for x in records:
         assert KEYS <= set(x)
-        assert set(x["kernels"]) == {"triangles", "joints", "contact", "node_update", "matrix"}
+        assert set(x["kernels"]) == PARTS and x["family"] == "solid"
         assert x["runs"] == 2 and x["ns_per_element_step"] == min(x["ns_per_element_step_runs"])
+        # the intact block on one thread is timed beside the reference loop, block for block, and only it
+        assert ("over_reference_median" in x) == (x["scene"] == "block_2k" and x["threads"] == 1)
         # the permeable block's matrix is timed on its own, and only there
         assert (x["kernels"]["matrix"] > 0) == (x["scene"] == "block_10k_permeable")
-    assert "fastest of 2 runs" in r.stdout
+    assert "fastest of 2 runs" in r.stdout and "block_2k: fdem / reference loop on one thread" in r.stdout
 
 
 def test_target_lines_come_from_the_records():
@@ -33,11 +37,21 @@ def test_target_lines_come_from_the_records():
                      rec("block_10k_fragmenting", 2, 60.0), rec("block_2k", 1, 33.0)])
     assert "fragmenting / intact 10k on 1 thread(s): 2.90x (target <= 3)" in lines
     assert "fragmenting / intact 10k on 2 thread(s): 4.00x (target <= 3)" in lines
-    assert "block_10k: 2.00x faster on 2 threads (target >= 1.7)" in lines
+    assert "block_10k: 2.00x faster on 2 threads (target >= 1.8)" in lines
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)
     lines = targets([rec("block_10k", 1, 30.0), rec("block_10k_permeable", 1, 75.0), rec("block_2k", 1, 33.0)])
     assert "permeable / impermeable 10k on 1 thread(s): 2.50x (the matrix effect's cost)" in lines
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)   # not the permeable one
+    # medians where there are several runs, the fastest beside; the coupled scenes against their dry twins
+    lines = targets([dict(rec("block_2k", 1, 30.0), ns_per_element_step_median=33.0, over_reference=1.05,
+                          over_reference_median=1.1), rec("block_10k", 1, 31.0),
+                     dict(rec("network_3k_dry", 1, 60.0), base_scene="network_3k", variant="dry"),
+                     dict(rec("network_3k_explicit", 1, 84.0), base_scene="network_3k", variant="explicit",
+                          fluid_substeps_per_step=3.0)])
+    assert "block_2k: fdem / reference loop on one thread 1.10 (fastest runs 1.05; target <= 1.15)" in lines
+    assert any(line.startswith("intact 2k-40k on 1 thread(s): 31.0-33.0") for line in lines)
+    assert "network_3k_explicit / network_3k_dry on 1 thread(s): 1.40x (3.0 fluid sub-steps per step; target <= 1.5)" \
+        in lines
 
 
 def test_bad_repeat_is_refused():

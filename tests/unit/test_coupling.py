@@ -33,3 +33,29 @@ def test_linearly_varying_pressure_lands_on_the_right_face_ends():
     # and some cracks do have their joint the other way round from their sorted end order
     flipped = m.node_vertex[m.joint_nodes[fl.crack_joint[cracks], 0]] != fl.vertex[fl.crack_f0[cracks]]
     assert flipped.any()
+
+
+def test_the_step_updates_the_network_only_and_the_output_every_crack():
+    """The fluid's refresh computes apertures, flows, volumes and conductances on the network's cracks and nodes only
+    (the others are never read, and flows, volumes and conductances stay zero off it); the output still writes every
+    candidate crack's aperture, from the joints' openings of the frame written (Fig. 5: a0 + u_n in [ares, amax])."""
+    from fdem.bench import coupled
+    from fdem.kernels import joints
+    from fdem.simulation import Simulation
+    sim = Simulation(coupled.network_scene(0.05, "explicit"))
+    coupled.fill_network(sim)
+    for _ in range(10):
+        sim.step()
+    fl = sim.effect("fluid_flow")
+    off = ~fl.crack_in_network
+    assert off.sum() > 100
+    assert (fl.crack_q[off] == 0).all()
+    off_nodes = ~fl.in_network
+    assert off_nodes.sum() > 10 and (fl.V[off_nodes] == 0).all() and (fl.ksum[off_nodes] == 0).all()
+    un, _ = joints.joint_openings(sim.node_x, sim.model.joint_nodes)
+    expect = np.where(fl.crack_joint >= 0, fl.a0 + un[np.maximum(fl.crack_joint, 0)], fl.a0)
+    expect = np.clip(expect, fl.ares, fl.amax)
+    got = fl.output_apertures(sim)
+    assert np.array_equal(got[off], expect[off])
+    assert (got[off] != fl.crack_aperture[off]).any()     # the step left those as they were
+    assert np.array_equal(got[~off], fl.crack_aperture[~off])
