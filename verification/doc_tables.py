@@ -121,12 +121,51 @@ def bench_table(bench: list) -> str:
                      f"{b['ns_per_element_step']:.1f} | {statistics.median(b['ns_per_element_step_runs']):.1f} | "
                      f"{b['ns_per_triangle_step']:.1f} | {k['triangles']:.1f} | {k['joints']:.1f} | {k['contact']:.1f} | "
                      f"{k['node_update']:.1f} | {matrix} | {b['peak_rss_mb']:.0f} |")
-    b = bench[0]
-    if "commit" in b:       # records written since fdem bench names where they came from
-        lines += ["", f"*`{b['command']}` at commit {b['commit'][:7]}{' (with uncommitted changes)' if b['dirty'] else ''} "
-                      f"on {b['machine']}, {b['date'][:10]}; the fastest of each scene's runs, their median beside it "
-                      f"(docs/bench.json).*"]
+    refs = [b for b in bench if "over_reference_median" in b]
+    if refs:
+        lines += ["", "Against the reference loop (fdem/bench/reference.py: the same step as one serial function), one "
+                      "thread, timed block for block in the same runs:", ""]
+        lines += [f"- {b['scene']}: fdem {b['ns_per_element_step_median']:.1f}, reference "
+                  f"{b['reference_ns_per_element_step_median']:.1f} ns per element-step (medians of the runs); "
+                  f"fdem / reference **{b['over_reference_median']:.2f}** (the median of the runs' block-for-block "
+                  f"ratios; fastest runs {b['over_reference']:.2f})" for b in refs]
+    lines += _provenance(bench, "docs/bench.json")
     return "\n".join(lines) + "\n"
+
+
+def _provenance(bench: list, file: str) -> list:
+    b = bench[0]
+    if "commit" not in b:       # records written since fdem bench names where they came from
+        return []
+    return ["", f"*`{b['command']}` at commit {b['commit'][:7]}{' (with uncommitted changes)' if b['dirty'] else ''} "
+                f"on {b['machine']}, {b['date'][:10]}; the fastest of each scene's runs, their median beside it "
+                f"({file}).*"]
+
+
+COUPLED = os.path.join(ROOT, "docs", "bench_coupled.json")
+COUPLED_BLOCK = re.compile(r"(<!-- bench: docs/bench_coupled.json -->\n)(?P<body>.*?)(<!-- end bench -->)", re.S)
+
+
+def coupled_table(bench: list) -> str:
+    """docs/bench_coupled.json (`make bench`, `fdem bench --coupled`) as a table: each coupled scene beside its dry
+    twin (the same mesh and broken joints without the fluid), the fluid's sub-steps and the per-kernel split (ns per
+    element-step, of the fastest run)."""
+    med = {(b["scene"], b["threads"]): b["ns_per_element_step_median"] for b in bench}
+    lines = ["| scene | triangles | threads | fluid | sub-steps per step | ns / element-step | median run | / dry twin "
+             "(medians) | triangles | joints | contact | fluid | coupling | network | node update |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for b in bench:
+        k = b["kernels"]
+        dry = med.get((f"{b['base_scene']}_dry", b["threads"]))
+        wet = b.get("fluid_scheme")
+        ratio = f"{med[(b['scene'], b['threads'])] / dry:.2f}" if wet and dry else "-"
+        lines.append(f"| {b['scene']} | {b['triangles']:,} | {b['threads']} | {wet or 'none'} | "
+                     f"{b['fluid_substeps_per_step']:.1f} | " if wet else
+                     f"| {b['scene']} | {b['triangles']:,} | {b['threads']} | none | - | ")
+        lines[-1] += (f"{b['ns_per_element_step']:.1f} | {b['ns_per_element_step_median']:.1f} | {ratio} | "
+                      f"{k['triangles']:.1f} | {k['joints']:.1f} | {k['contact']:.1f} | {k['fluid']:.1f} | "
+                      f"{k['coupling']:.1f} | {k['network']:.1f} | {k['node_update']:.1f} |")
+    return "\n".join(lines + _provenance(bench, "docs/bench_coupled.json")) + "\n"
 
 
 TABLE_BLOCK = re.compile(r"(<!-- table: data/(?P<file>[a-z0-9_]+\.json)#(?P<name>[a-z0-9_]+) -->\n)(?P<body>.*?)"
@@ -147,10 +186,12 @@ def _data_table(file: str, name: str) -> str:
             f"([data/{file}](data/{file})).*\n")
 
 
-def rewrite(text: str, results: dict, bench: list | None = None) -> str:
+def rewrite(text: str, results: dict, bench: list | None = None, coupled: list | None = None) -> str:
     text = TABLE_BLOCK.sub(lambda m: m.group(1) + _data_table(m.group("file"), m.group("name")) + m.group(5), text)
     if bench is not None:
         text = BENCH_BLOCK.sub(lambda m: m.group(1) + bench_table(bench) + m.group(3), text)
+    if coupled is not None:
+        text = COUPLED_BLOCK.sub(lambda m: m.group(1) + coupled_table(coupled) + m.group(3), text)
     def one(m):
         values = m.group("values").split(",") if m.group("values") else ()
         return m.group(1) + case_table(results, m.group("case"), values, bool(m.group("all")), bool(m.group("pct"))) \
@@ -166,10 +207,11 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     results = json.load(open(RESULTS))
     bench = json.load(open(BENCH)) if os.path.exists(BENCH) else None
+    coupled = json.load(open(COUPLED)) if os.path.exists(COUPLED) else None
     stale = []
     for p in pages():
         text = open(p).read()
-        new = rewrite(text, results, bench)
+        new = rewrite(text, results, bench, coupled)
         if new != text:
             stale.append(os.path.relpath(p, ROOT))
             if "--check" not in argv:

@@ -6,7 +6,7 @@ pulled slowly, at about 2k, 10k and 40k triangles, plus a fragmenting case (half
 contact is busy) and a permeable case (the 10k block as a poroelastic matrix, `matrix_flow`, drained on its left
 edge: the matrix's cost is its own column). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in
 five blocks and the figures are the fastest block's (the median block's is recorded too). The intact blocks on one thread
-are timed beside the reference loop (fdem/bench/reference.py), block for block.
+are timed beside the reference loop (fdem/bench/reference.py, C compiled by the bench), block for block.
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ import numpy as np
 from ..scene import parse_scene
 from ..simulation import Simulation
 from . import coupled
-from .reference import reference_arrays, reference_run
+from .reference import ReferenceUnavailable, library, reference_arrays, reference_run
 
 BLOCKS = 5       # timed blocks per scene and thread count
 FAMILY = [("block_2k", 0.024, False), ("block_10k", 0.0107, False), ("block_40k", 0.0054, False),
@@ -76,7 +76,7 @@ def _timed_blocks(sim, steps, reference=None):
         blocks.append((time.perf_counter() - t0, sim.kernel_seconds, sub))
         if reference is not None:
             t0 = time.perf_counter()
-            reference_run(per_block, sim.dt, *reference)
+            reference_run(per_block, sim.dt, reference)
             ref.append(time.perf_counter() - t0)
     sim.kernel_seconds = None
     return per_block, blocks, ref
@@ -120,9 +120,13 @@ def time_scene(name, h, fragmenting, threads, steps):
     sim.step()
     jit_s = time.perf_counter() - t0
     intact = not fragmenting and not name.endswith("_permeable") and threads == 1
-    reference = reference_arrays(sim) if intact else None
-    if reference is not None:
-        reference_run(1, sim.dt, *reference)       # its compile, outside the timing
+    reference = None
+    if intact:
+        try:
+            library()       # compiled once, outside the timing
+            reference = reference_arrays(sim)
+        except ReferenceUnavailable as e:
+            print(f"fdem bench: no reference loop: {e}", file=sys.stderr)
     per_block, blocks, ref = _timed_blocks(sim, steps, reference)
     r = _record(name, sim, threads, per_block, blocks, jit_s, "solid")
     r["fragmenting"] = fragmenting

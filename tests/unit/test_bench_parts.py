@@ -5,29 +5,36 @@ import numpy as np
 import pytest
 
 from fdem.bench import block_scene, coupled, fragment
-from fdem.bench.reference import reference_arrays, reference_run
+from fdem.bench.reference import ReferenceUnavailable, library, reference_arrays, reference_run
 from fdem.simulation import Simulation
 
 
 def test_the_reference_loop_computes_the_step_fdem_computes():
-    """Same arithmetic, other order: the only difference is the order in which a node's two joint forces are added
-    to its triangle's, so positions agree to a few units in the last place of |x| (1 m here: 8 ulp = 1.8e-15 m),
-    while a wrong factor, sign or missing term moves them by the step's displacements (1e-9-1e-7 m here)."""
+    """Same step, other code: the reference (C) may contract a*b+c into one rounding where Numba does not, and adds a
+    node's joint forces in another order, so it agrees with fdem to rounding, not bit for bit: positions within 8
+    units in the last place of |x| (1 m here: 1.8e-15 m), while a wrong factor, sign or missing term moves them by the
+    step's displacements (1e-9-1e-7 m here); velocities and the joints' openings, which are differences of those
+    positions amplified by the stiffness, within 1e-6 of their scale."""
+    try:
+        library()
+    except ReferenceUnavailable as e:
+        pytest.skip(str(e))
     sim = Simulation(block_scene(0.06))
     a = reference_arrays(sim)
-    node_x, node_v, joint_work = a[0], a[1], a[20]
     steps = 30
-    work, speed2, nbroke = reference_run(steps, sim.dt, *a)
+    work, speed2, nbroke = reference_run(steps, sim.dt, a)
     for _ in range(steps):
         sim.step()
     moved = np.abs(sim.node_x - sim.mesh.points[sim.model.node_vertex]).max()
     assert moved > 1e-9
-    assert np.abs(node_x - sim.node_x).max() <= 8 * np.spacing(1.0)
-    assert np.abs(node_v - sim.node_v).max() <= 1e-6 * np.abs(sim.node_v).max()
+    assert np.abs(a["x"] - sim.node_x).max() <= 8 * np.spacing(1.0)
+    assert np.abs(a["v"] - sim.node_v).max() <= 1e-6 * np.abs(sim.node_v).max()
     coh = sim.effect("cohesion")
-    assert nbroke == 0 and joint_work.sum() == pytest.approx(coh.work.sum(), rel=1e-9)
-    assert work == pytest.approx(sim.work_external, rel=1e-9)
-    assert speed2 == pytest.approx(float((sim.node_v ** 2).sum()), rel=1e-9)
+    assert np.abs(a["state"] - coh.state).max() <= 1e-6 * np.abs(coh.state).max()
+    assert nbroke == 0 and a["work"].sum() == pytest.approx(coh.work.sum(), rel=1e-6)
+    assert np.abs(a["stress"] - sim.effect("elasticity").stress).max() <= 1e-6 * np.abs(a["stress"]).max()
+    assert work == pytest.approx(sim.work_external, rel=1e-6)
+    assert speed2 == pytest.approx(float((sim.node_v ** 2).sum()), rel=1e-6)
 
 
 def test_the_reference_loop_refuses_other_scenes():

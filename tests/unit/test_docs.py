@@ -63,20 +63,22 @@ def test_every_scene_key_has_a_unit_and_a_meaning():
 
 def test_results_blocks_in_the_docs_are_the_reports():
     """Every `<!-- results: CASE -->` block of docs/*.md is the table verification.doc_tables makes from the
-    committed results.json, performance.md's bench table is docs/bench.json's, and each `<!-- table: -->` block
+    committed results.json, performance.md's bench tables are docs/bench.json's and docs/bench_coupled.json's, and each `<!-- table: -->` block
     is its docs/data/ file's, computed by a script from a clean commit (`python -m verification.doc_tables` rewrites
     them all)."""
     from verification import doc_tables
     res = json.load(open(os.path.join(ROOT, "docs", "verification", "results.json")))
     bench = json.load(open(doc_tables.BENCH))
-    blocks = bench_blocks = data_blocks = 0
+    coupled = json.load(open(doc_tables.COUPLED))
+    blocks = bench_blocks = coupled_blocks = data_blocks = 0
     for p in doc_tables.pages():
         text = open(p).read()
         blocks += len(doc_tables.BLOCK.findall(text))
         bench_blocks += len(doc_tables.BENCH_BLOCK.findall(text))
+        coupled_blocks += len(doc_tables.COUPLED_BLOCK.findall(text))
         data_blocks += len(doc_tables.TABLE_BLOCK.findall(text))
-        assert doc_tables.rewrite(text, res, bench) == text, f"{p}: run python -m verification.doc_tables"
-    assert blocks >= 8 and bench_blocks == 1 and data_blocks >= 7
+        assert doc_tables.rewrite(text, res, bench, coupled) == text, f"{p}: run python -m verification.doc_tables"
+    assert blocks >= 8 and bench_blocks == 1 and coupled_blocks == 1 and data_blocks >= 7
     for f in ("continuum_tables.json", "cohesive_tables.json"):
         for name, rec in json.load(open(os.path.join(ROOT, "docs", "data", f)))["tables"].items():
             assert len(rec["commit"]) == 40 and not rec["dirty"] and rec["machine"] and rec["command"], (f, name)
