@@ -113,18 +113,19 @@ def bench_table(bench: list) -> str:
     its runs, the per-kernel split (ns per element-step) and the peak memory."""
     import statistics
     lines = ["| scene | triangles | joints | threads | ns / element-step | median run | ns / triangle-step | triangles "
-             "| joints | contact | node update | matrix | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| joints | contact | node update | matrix | fluid | peak RSS MB |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for b in bench:
         k = b["kernels"]
         matrix = f"{k['matrix']:.1f}" if "matrix" in k else "-"      # records written before the permeable block
+        fluid = f"{k['fluid']:.1f}" if "fluid" in k else "-"         # before the step's clock split the fluid
         lines.append(f"| {b['scene']} | {b['triangles']:,} | {b['joints']:,} | {b['threads']} | "
                      f"{b['ns_per_element_step']:.1f} | {statistics.median(b['ns_per_element_step_runs']):.1f} | "
                      f"{b['ns_per_triangle_step']:.1f} | {k['triangles']:.1f} | {k['joints']:.1f} | {k['contact']:.1f} | "
-                     f"{k['node_update']:.1f} | {matrix} | {b['peak_rss_mb']:.0f} |")
+                     f"{k['node_update']:.1f} | {matrix} | {fluid} | {b['peak_rss_mb']:.0f} |")
     refs = [b for b in bench if "over_reference_median" in b]
     if refs:
-        lines += ["", "Against the reference loop (fdem/bench/reference.py: the same step as one serial function), one "
-                      "thread, timed block for block in the same runs:", ""]
+        lines += ["", "Against the reference loop (fdem/bench/reference.c: the same step in C, one loop per part, compiled "
+                      "by the bench), one thread, timed block for block in the same runs:", ""]
         lines += [f"- {b['scene']}: fdem {b['ns_per_element_step_median']:.1f}, reference "
                   f"{b['reference_ns_per_element_step_median']:.1f} ns per element-step (medians of the runs); "
                   f"fdem / reference **{b['over_reference_median']:.2f}** (the median of the runs' block-for-block "
