@@ -132,3 +132,20 @@ def test_what_propagation_md_and_readme_say_of_the_reports_numbers_holds():
           [abs(k[q]) for q in ("half_length", "inlet_opening", "inlet_pressure")]
     readme = " ".join(open(os.path.join(ROOT, "README.md")).read().split())
     assert f"FDEM within {100 * max(law):.1f}% of the law" in readme
+
+
+def test_what_performance_md_says_of_the_bench_holds():
+    """The sentences of docs/performance.md's section on issue #26 that summarise the bench's records: the reference
+    ratio's range, and which coupled scenes are within 1.5x their dry twins (medians)."""
+    from verification import doc_tables
+    text = " ".join(open(os.path.join(ROOT, "docs", "performance.md")).read().split())
+    ratios = [b["over_reference_median"] for b in json.load(open(doc_tables.BENCH)) if "over_reference_median" in b]
+    assert f"fdem / reference is **{min(ratios):.2f}-{max(ratios):.2f}** on one thread" in text
+    coupled = json.load(open(doc_tables.COUPLED))
+    med = {(b["scene"], b["threads"]): b["ns_per_element_step_median"] for b in coupled}
+    within = {(b["scene"], b["threads"]): med[(b["scene"], b["threads"])] / med[(f"{b['base_scene']}_dry", b["threads"])]
+              <= 1.5 for b in coupled if b["variant"] != "dry"}
+    assert all(within[(f"example3_{n}_explicit", t)] for n in ("12k", "50k") for t in (1, 2))
+    assert within[("example3_3k_explicit", 1)] and not within[("example3_3k_explicit", 2)]
+    ok_network = {k for k, v in within.items() if k[0].startswith("network") and v}
+    assert ok_network == {("network_12k_explicit", 1), ("network_50k_explicit", 1), ("network_50k_implicit", 1)}
