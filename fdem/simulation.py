@@ -102,6 +102,7 @@ class Simulation:
         # the FDEM triangle kernel sets node_f (each node is one triangle's), so only shared-node meshes clear it;
         # node_fext is cleared only where an effect writes it
         self._clear_node_f = m.continuous or "elasticity" not in self._effects
+        self._no_fext = np.zeros((0, 2))
         self._fext_written = "gravity" in self._effects or "coupling" in self._effects or \
             ("loads" in self._effects and self._effects["loads"].writes_fext) or bool(self.solid and self.plates)
         self.quasi_static = scene["time"]["mode"] == "quasi_static"
@@ -298,8 +299,9 @@ class Simulation:
             joint_force = self._effects["cohesion"].node_force if "cohesion" in self._effects else self._no_joint_force
             for nodes, d in self.plates:
                 self._plate_forces(nodes, d, joint_force)
+            fext = self.node_fext if self._fext_written else self._no_fext
             work, damped, speed2 = integrate.central_difference(self.node_x, self.node_v, self.node_f, joint_force,
-                                                                self.node_fext, self.model.node_mass, self.node_fixed,
+                                                                fext, self.model.node_mass, self.node_fixed,
                                                                 self.node_vfix, dt, self.damping_c)
             self.work_external += work
             if "damping" in self._effects:

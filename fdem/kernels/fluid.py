@@ -26,25 +26,27 @@ def saturation_weight(s):
 
 
 @njit(cache=True)
-def crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g, viscosity):
-    """Flow (m^2/s) from end 0 to end 1 of crack c: fs(upstream) a^3 / (12 mu L) (p0 - p1 + rho g (y0 - y1)), Eqs. 2-5."""
-    i, j = crack_f0[c], crack_f1[c]
-    a = crack_aperture[c]
-    k = a * a * a / (12.0 * viscosity * crack_length[c])
-    q = k * (fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[i] - fluid_y[j]))
+def cubic_law_flow(a, length, viscosity, p_i, p_j, y_i, y_j, rho_g, s_i, s_j):
+    """Flow (m^2/s) from end i to end j of a crack of aperture a and length m: fs(upstream) a^3 / (12 mu L)
+    (p_i - p_j + rho g (y_i - y_j)), Eqs. 2-5. Scalars only: numba passes an array to a function with reference
+    counting that a hot loop pays for at every call."""
+    k = a * a * a / (12.0 * viscosity * length)
+    q = k * (p_i - p_j + rho_g * (y_i - y_j))
     if q > 0.0:
-        return q * saturation_weight(fluid_s[i])
-    return q * saturation_weight(fluid_s[j])
+        return q * saturation_weight(s_i)
+    return q * saturation_weight(s_j)
 
 
 @njit(parallel=True, cache=True)
 def crack_flows(net_cracks, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g,
                 viscosity, crack_q):
-    """Flow from end 0 to end 1 of each in-network crack net_cracks (k,) into crack_q (nc,) m^2/s (crack_flow); the
+    """Flow from end 0 to end 1 of each in-network crack net_cracks (k,) into crack_q (nc,) m^2/s (cubic_law_flow); the
     others keep theirs, zero (a crack never leaves the network, and none flows before it joins)."""
     for k in prange(net_cracks.shape[0]):
         c = net_cracks[k]
-        crack_q[c] = crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g, viscosity)
+        i, j = crack_f0[c], crack_f1[c]
+        crack_q[c] = cubic_law_flow(crack_aperture[c], crack_length[c], viscosity, fluid_p[i], fluid_p[j], fluid_y[i],
+                                    fluid_y[j], rho_g, fluid_s[i], fluid_s[j])
 
 
 @njit(parallel=True, cache=True)
@@ -82,38 +84,41 @@ def stable_step(fluid_V, fluid_ksum, fluid_in_network, fluid_Kw):
 
 
 @njit(cache=True)
-def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, fluid_Kw, dt,
-                fluid_p, fluid_s):
-    """Advance node n's excess volume by (Q + injection) dt - dV, hold its boundary, recover p and s (Eqs. 7, 9).
-
-    bc_kind: 0 free, 1 prescribed pressure, 2 seepage face (drains: p <= 0). Returns the volume the boundary added (positive) or removed (negative) in this update (m^2).
-    """
-    V = fluid_V[n]
-    e = fluid_e[n] + (fluid_Q[n] + fluid_inject[n]) * dt - (V - fluid_Vprev[n])
-    fluid_Vprev[n] = V
-    kind = fluid_bc_kind[n]
+def node_update(e_old, inflow, dt, V, V_prev, bc_kind, bc_p, Kw):
+    """A node's excess volume advanced by inflow dt - dV (inflow m^2/s: the cracks' and the injection), its boundary
+    held, and its pressure and saturation recovered (Eqs. 7, 9): (e m^2, the volume the boundary added (positive) or
+    removed (negative) m^2, p Pa, s). bc_kind: 0 free, 1 prescribed pressure bc_p, 2 seepage face (drains: p <= 0).
+    Scalars only (see cubic_law_flow)."""
+    e = e_old + inflow * dt - (V - V_prev)
     supply = 0.0
-    if kind == 1:
-        target = V * fluid_bc_p[n] / fluid_Kw[n]
+    if bc_kind == 1:
+        target = V * bc_p / Kw
         supply = target - e
         e = target
-    elif kind == 2 and e > 0.0:
+    elif bc_kind == 2 and e > 0.0:
         supply = -e
         e = 0.0
-    fluid_e[n] = e
     if V + e < 0.0:
         # more left than was there: a time step above the stable one (the guard reports it)
-        fluid_p[n] = 0.0
-        fluid_s[n] = 0.0
-    elif V <= 0.0:
-        fluid_p[n] = 0.0
-        fluid_s[n] = 1.0 if e > 0.0 else 0.0
-    elif e >= 0.0:
-        fluid_s[n] = 1.0
-        fluid_p[n] = fluid_Kw[n] * e / V
-    else:
-        fluid_s[n] = 1.0 + e / V
-        fluid_p[n] = 0.0
+        return e, supply, 0.0, 0.0
+    if V <= 0.0:
+        return e, supply, 0.0, (1.0 if e > 0.0 else 0.0)
+    if e >= 0.0:
+        return e, supply, Kw * e / V, 1.0
+    return e, supply, 0.0, 1.0 + e / V
+
+
+@njit(cache=True)
+def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, fluid_Kw, dt,
+                fluid_p, fluid_s):
+    """node_update of node n in the arrays (nf,); returns the volume its boundary added or removed (m^2)."""
+    V = fluid_V[n]
+    e, supply, p, s = node_update(fluid_e[n], fluid_Q[n] + fluid_inject[n], dt, V, fluid_Vprev[n], fluid_bc_kind[n],
+                                  fluid_bc_p[n], fluid_Kw[n])
+    fluid_Vprev[n] = V
+    fluid_e[n] = e
+    fluid_p[n] = p
+    fluid_s[n] = s
     return supply
 
 
@@ -133,8 +138,9 @@ def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_a
         if it > 0:
             for k in range(net_cracks.shape[0]):
                 c = net_cracks[k]
-                crack_q[c] = crack_flow(c, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y,
-                                        rho_g, viscosity)
+                i, j = crack_f0[c], crack_f1[c]
+                crack_q[c] = cubic_law_flow(crack_aperture[c], crack_length[c], viscosity, fluid_p[i], fluid_p[j],
+                                            fluid_y[i], fluid_y[j], rho_g, fluid_s[i], fluid_s[j])
             for k in range(net_nodes.shape[0]):
                 n = net_nodes[k]
                 Q = 0.0
@@ -144,8 +150,14 @@ def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_a
                         Q += fluid_sign[i] * crack_q[c]
                 fluid_Q[n] = Q
         for k in range(net_nodes.shape[0]):
-            sup = update_node(net_nodes[k], fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p,
-                              fluid_Kw, dt, fluid_p, fluid_s)
+            n = net_nodes[k]
+            V = fluid_V[n]
+            e, sup, p, s = node_update(fluid_e[n], fluid_Q[n] + fluid_inject[n], dt, V, fluid_Vprev[n],
+                                       fluid_bc_kind[n], fluid_bc_p[n], fluid_Kw[n])
+            fluid_Vprev[n] = V
+            fluid_e[n] = e
+            fluid_p[n] = p
+            fluid_s[n] = s
             if sup > 0.0:
                 added += sup
             else:

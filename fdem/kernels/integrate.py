@@ -9,7 +9,8 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
     """Advance v (to t+dt/2) and x (to t+dt), (nn,2); node_fixed (nn,2) holds v = node_vfix there; force -c m v.
 
     The total force is node_f (internal forces gathered so far) + the node's two joint slots node_joint_force
-    (nn,2,2) (an empty array where there are no joints) + node_fext (the external part); it is left in node_f.
+    (nn,2,2) (an empty array where there are no joints) + node_fext (the external part; an empty array where no
+    effect writes one); it is left in node_f.
     Returns the work (J/m) done in this step by the external forces and by the reactions at held components,
     f . (x_{n+1} - x_{n-1}) / 2, the work dissipated by the mass damping, c m v_mid^2 dt, and the sum over nodes
     of the squared new speed (m2/s2): not finite if any velocity is not, and at least the largest squared speed,
@@ -23,6 +24,7 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
     damped = 0.0
     speed2 = 0.0
     joints = node_joint_force.shape[0] > 0
+    external = node_fext.shape[0] > 0      # not read where nothing writes it: 16 bytes a node less to move
     for i in prange(node_x.shape[0]):
         m = node_mass[i]
         inv_m = 1.0 / m
@@ -30,7 +32,7 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
         dmp = 0.0
         s2 = 0.0
         for d in range(2):
-            fe = node_fext[i, d]
+            fe = node_fext[i, d] if external else 0.0
             f = node_f[i, d] + fe
             if joints:
                 f += node_joint_force[i, 0, d] + node_joint_force[i, 1, d]
