@@ -369,6 +369,7 @@ class FluidFlow(Effect):
         self.limited_nodes = 0                 # the most nodes the limiter has held below Kw in one step
         self.Kw_min_ratio = 1.0                # the smallest Kw_node / Kw it has used
         self._min_node_mass = None
+        self._face_length = None       # scratch of the coupling limiter
         self.s = np.zeros(nf)
         self.e = np.zeros(nf)       # excess of fluid volume over pore volume: stored fluid = V + e
         self.V = np.zeros(nf)
@@ -466,6 +467,14 @@ class FluidFlow(Effect):
         self.net_cracks = np.flatnonzero(self.crack_in_network)
         self.net_nodes = np.flatnonzero(self.in_network)
         self.local = -np.ones(len(self.p), dtype=np.int64)   # row of each unknown node in the implicit system
+        # the compact graph of the network that the explicit sub-steps run on (kernels.fluid.network_csr)
+        self.net_graph = fluid.network_csr(self.net_nodes, self.net_cracks, self.crack_f0, self.crack_f1, self.ptr,
+                                           self.fcrack, self.fsign, self.crack_in_network,
+                                           np.empty(len(self.p), np.int64), np.empty(len(self.crack_f0), np.int64))
+
+    def after_restore(self, sim):
+        """After a checkpoint's arrays are restored: the network's index arrays and compact graph, from its flags."""
+        self.index_network()
 
     def refresh(self, sim):
         # the network's cracks and nodes only: off it, apertures are not read and flows, volumes and conductances
@@ -510,19 +519,14 @@ class FluidFlow(Effect):
             ok = f >= 0
             np.minimum.at(mm, f[ok], sim.model.node_mass[ok])
             self._min_node_mass = mm
-        ell = np.zeros(len(self.p))
-        c = self.net_cracks
-        np.add.at(ell, self.crack_f0[c], 0.5 * self.crack_length[c])
-        np.add.at(ell, self.crack_f1[c], 0.5 * self.crack_length[c])
-        n = self.net_nodes
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # a node with no crack of the network yet (a well before any crack joins) carries no face: no limit
-            cap = np.where(ell[n] > 0.0, self._min_node_mass[n] * self.V[n] / (dt * dt * ell[n] ** 2), np.inf)
-        self.Kw_node[n] = np.minimum(self.Kw, cap)
-        limited = int((cap < self.Kw).sum())
+        if self._face_length is None:
+            self._face_length = np.zeros(len(self.p))
+        limited, least = fluid.coupling_limit(self.net_cracks, self.net_nodes, self.crack_f0, self.crack_f1,
+                                              self.crack_length, self._min_node_mass, self.V, self.Kw, dt,
+                                              self._face_length, self.Kw_node)
         if limited:
             self.limited_nodes = max(self.limited_nodes, limited)
-            self.Kw_min_ratio = min(self.Kw_min_ratio, float(cap.min() / self.Kw))
+            self.Kw_min_ratio = min(self.Kw_min_ratio, least)
 
     def fluid_advance(self, sim, dt):
         fresh = False   # refresh() depends on p, s and apertures only, which the boundaries do not change
@@ -552,9 +556,9 @@ class FluidFlow(Effect):
         if not fresh:
             self.refresh(sim)
         added, removed = fluid.advance_network(
-            nsub, h, self.net_cracks, self.net_nodes, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length,
-            self.y, self.rho_g, self.mu, self.ptr, self.fcrack, self.fsign, self.crack_in_network, self.V, self.Vprev,
-            self.inject, self.bc_kind, self.bc_p, self.Kw_node, self.e, self.p, self.s, self.crack_q, self.Q)
+            nsub, h, self.net_cracks, self.net_nodes, *self.net_graph, self.crack_aperture, self.crack_length, self.y,
+            self.rho_g, self.mu, self.V, self.Vprev, self.inject, self.bc_kind, self.bc_p, self.Kw_node, self.e, self.p,
+            self.s, self.crack_q, self.Q)
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * h * nsub
@@ -614,10 +618,8 @@ class FluidFlow(Effect):
                 f"passes; likely cause: a time step {dt:.3e} s so long that the wet region jumps back and forth",
                 step=sim.step_count, entity="fluid network", cause="implicit active set not converged")
         self.active_set_iterations = max(self.active_set_iterations, it)
-        added, removed = fluid.advance_network(
-            1, dt, cracks, nodes, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length, self.y, self.rho_g,
-            self.mu, self.ptr, self.fcrack, self.fsign, self.crack_in_network, self.V, self.Vprev, self.inject, self.bc_kind,
-            self.bc_p, self.Kw_node, self.e, self.p, self.s, self.crack_q, self.Q)
+        added, removed = fluid.update_nodes(nodes, dt, self.V, self.Vprev, self.Q, self.inject, self.bc_kind,
+                                            self.bc_p, self.Kw_node, self.e, self.p, self.s)
         self.boundary_in += added
         self.boundary_out += removed
         self.injected += float(self.inject.sum()) * dt
@@ -642,10 +644,10 @@ class FluidFlow(Effect):
         return self.crack_in_network & (self.s[self.crack_f0] > 0) & (self.s[self.crack_f1] > 0)
 
     def check(self, sim):
-        stored = self.V + self.e
-        bad = np.flatnonzero(~np.isfinite(self.p) | (self.in_network & (stored < -1e-12 * max(self.V.max(initial=0.0), 1e-30))))
-        if len(bad):
-            n = int(bad[0])
+        # off the network p, V and e stay zero: the network's nodes are the ones to watch
+        n, pmax = fluid.network_trouble(self.net_nodes, self.p, self.V, self.e)
+        if n >= 0:
+            stored = self.V + self.e
             raise NumericalError(
                 f"step {sim.step_count}: fluid node {n} (vertex {int(self.vertex[n])}, y = {self.y[n]:.4g} m) has "
                 f"{'non-finite pressure' if not np.isfinite(self.p[n]) else 'negative stored volume %.3e m^2' % stored[n]}; "
@@ -663,7 +665,6 @@ class FluidFlow(Effect):
                     f"the largest boundary pressure plus head {bound:.6g} Pa (maximum principle); likely cause: "
                     f"dt = {sim.dt:.4e} s above the fluid stable step {dtf:.4e} s (Eq. 10)",
                     step=sim.step_count, entity=f"fluid node {n}", cause="dt above the fluid stable step")
-        pmax = float(np.abs(self.p).max(initial=0.0))
         if pmax > sim.pressure_limit:
             n = int(np.argmax(np.abs(self.p)))
             raise NumericalError(
@@ -775,8 +776,8 @@ class Coupling(Effect):
 
     def coupling_forces(self, sim):
         f = self.fl
-        fluid.crack_pressure_forces(sim.node_x, sim.model.joint_nodes, f.crack_joint, self.fluid_n0, self.fluid_n1,
-                                    f.crack_in_network, f.p, sim.node_fext)
+        fluid.crack_pressure_forces(sim.node_x, sim.model.joint_nodes, f.net_cracks, f.crack_joint, self.fluid_n0,
+                                    self.fluid_n1, f.p, sim.node_fext)
         if len(self.wall_faces):
             self.wall_pressure[:] = f.p[self.wall_fluid_node]
             integrate.face_pressure_forces(sim.node_x, self.wall_faces, self.wall_pressure, self.wall_pressure,

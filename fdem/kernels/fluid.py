@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .joints import _joint_opening
+from .joints import joint_mean_opening
 
 
 @njit(cache=True)
@@ -84,6 +84,52 @@ def stable_step(fluid_V, fluid_ksum, fluid_in_network, fluid_Kw):
 
 
 @njit(cache=True)
+def coupling_limit(net_cracks, net_nodes, crack_f0, crack_f1, crack_length, node_min_mass, fluid_V, Kw, dt, face_length,
+                   fluid_Kw):
+    """The coupling limiter (FluidFlow.limit_coupling_stiffness): each network node's bulk modulus fluid_Kw (nf,) Pa
+    = min(Kw, m V / (dt^2 l^2)), l its cracks' half lengths summed (into face_length (nf,), scratch, zeroed here on
+    the network), m the least mass (kg/m) of the solid nodes at its vertex; a node with no crack of the network has
+    no face and no limit. Returns (the nodes limited, the least cap / Kw)."""
+    for k in range(net_nodes.shape[0]):
+        face_length[net_nodes[k]] = 0.0
+    for k in range(net_cracks.shape[0]):
+        c = net_cracks[k]
+        face_length[crack_f0[c]] += 0.5 * crack_length[c]
+    for k in range(net_cracks.shape[0]):
+        c = net_cracks[k]
+        face_length[crack_f1[c]] += 0.5 * crack_length[c]
+    limited = 0
+    least = np.inf
+    for k in range(net_nodes.shape[0]):
+        n = net_nodes[k]
+        ell = face_length[n]
+        cap = node_min_mass[n] * fluid_V[n] / (dt * dt * (ell * ell)) if ell > 0.0 else np.inf
+        fluid_Kw[n] = min(Kw, cap)
+        if cap < Kw:
+            limited += 1
+        least = min(least, cap)
+    return limited, least / Kw
+
+
+@njit(cache=True)
+def network_trouble(net_nodes, fluid_p, fluid_V, fluid_e):
+    """The first network node (in net_nodes' order) whose pressure is not finite or whose stored fluid V + e (m^2) is
+    below -1e-12 of the network's largest pore volume, else -1; and the largest |p| (Pa) on the network."""
+    vmax = 0.0
+    for k in range(net_nodes.shape[0]):
+        vmax = max(vmax, fluid_V[net_nodes[k]])
+    tol = -1e-12 * max(vmax, 1e-30)
+    pmax = 0.0
+    for k in range(net_nodes.shape[0]):
+        n = net_nodes[k]
+        p = fluid_p[n]
+        if not np.isfinite(p) or fluid_V[n] + fluid_e[n] < tol:
+            return n, pmax
+        pmax = max(pmax, abs(p))
+    return -1, pmax
+
+
+@njit(cache=True)
 def node_update(e_old, inflow, dt, V, V_prev, bc_kind, bc_p, Kw):
     """A node's excess volume advanced by inflow dt - dV (inflow m^2/s: the cracks' and the injection), its boundary
     held, and its pressure and saturation recovered (Eqs. 7, 9): (e m^2, the volume the boundary added (positive) or
@@ -123,59 +169,136 @@ def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_b
 
 
 @njit(cache=True)
-def advance_network(nsub, dt, net_cracks, net_nodes, crack_f0, crack_f1, crack_aperture, crack_length, fluid_y, rho_g,
-                    viscosity, fluid_ptr, fluid_crack, fluid_sign, crack_in_network, fluid_V, fluid_Vprev, fluid_inject,
-                    fluid_bc_kind, fluid_bc_p, fluid_Kw, fluid_e, fluid_p, fluid_s, crack_q, fluid_Q):
-    """nsub explicit sub-steps of dt (s) on the network alone: net_cracks (k,) and net_nodes (m,) index the
-    in-network cracks and nodes, so the cost is that of the network, not of every candidate crack.
+def network_csr(net_nodes, net_cracks, crack_f0, crack_f1, fluid_ptr, fluid_crack, fluid_sign, crack_in_network,
+                fluid_local, crack_local):
+    """The network as a compact graph for the sub-steps: each in-network crack's ends as positions in net_nodes
+    (net_f0, net_f1 (k,)), and each network node's in-network cracks as positions in net_cracks with their signs, in
+    the order of the full CSR (net_ptr (m+1,), net_crack, net_sign), so that a node sums its inflow in the same order
+    as node_volumes_and_inflow. fluid_local (nf,) and crack_local (nc,) are scratch."""
+    m, k = net_nodes.shape[0], net_cracks.shape[0]
+    for i in range(m):
+        fluid_local[net_nodes[i]] = i
+    for i in range(k):
+        crack_local[net_cracks[i]] = i
+    net_f0 = np.empty(k, np.int64)
+    net_f1 = np.empty(k, np.int64)
+    for i in range(k):
+        net_f0[i] = fluid_local[crack_f0[net_cracks[i]]]
+        net_f1[i] = fluid_local[crack_f1[net_cracks[i]]]
+    net_ptr = np.zeros(m + 1, np.int64)
+    for i in range(m):
+        n = net_nodes[i]
+        count = 0
+        for q in range(fluid_ptr[n], fluid_ptr[n + 1]):
+            if crack_in_network[fluid_crack[q]]:
+                count += 1
+        net_ptr[i + 1] = net_ptr[i] + count
+    net_crack = np.empty(net_ptr[m], np.int64)
+    net_sign = np.empty(net_ptr[m])
+    for i in range(m):
+        n = net_nodes[i]
+        w = net_ptr[i]
+        for q in range(fluid_ptr[n], fluid_ptr[n + 1]):
+            c = fluid_crack[q]
+            if crack_in_network[c]:
+                net_crack[w] = crack_local[c]
+                net_sign[w] = fluid_sign[q]
+                w += 1
+    return net_f0, net_f1, net_ptr, net_crack, net_sign
 
-    crack_q and fluid_Q must hold the flows of the current state on entry (refresh). Returns the boundary
-    volumes (added, removed) over the sub-steps (m^2). Serial: the sub-steps are sequential and small.
-    """
+
+@njit(cache=True)
+def update_nodes(net_nodes, dt, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, fluid_Kw,
+                 fluid_e, fluid_p, fluid_s):
+    """One node update (node_update) of every network node net_nodes (m,) with the inflow fluid_Q; returns the
+    boundary volumes (added, removed) (m^2)."""
     added = 0.0
     removed = 0.0
-    for it in range(nsub):
-        if it > 0:
-            for k in range(net_cracks.shape[0]):
-                c = net_cracks[k]
-                i, j = crack_f0[c], crack_f1[c]
-                crack_q[c] = cubic_law_flow(crack_aperture[c], crack_length[c], viscosity, fluid_p[i], fluid_p[j],
-                                            fluid_y[i], fluid_y[j], rho_g, fluid_s[i], fluid_s[j])
-            for k in range(net_nodes.shape[0]):
-                n = net_nodes[k]
-                Q = 0.0
-                for i in range(fluid_ptr[n], fluid_ptr[n + 1]):
-                    c = fluid_crack[i]
-                    if crack_in_network[c]:
-                        Q += fluid_sign[i] * crack_q[c]
-                fluid_Q[n] = Q
-        for k in range(net_nodes.shape[0]):
-            n = net_nodes[k]
-            V = fluid_V[n]
-            e, sup, p, s = node_update(fluid_e[n], fluid_Q[n] + fluid_inject[n], dt, V, fluid_Vprev[n],
-                                       fluid_bc_kind[n], fluid_bc_p[n], fluid_Kw[n])
-            fluid_Vprev[n] = V
-            fluid_e[n] = e
-            fluid_p[n] = p
-            fluid_s[n] = s
-            if sup > 0.0:
-                added += sup
-            else:
-                removed -= sup
+    for k in range(net_nodes.shape[0]):
+        n = net_nodes[k]
+        V = fluid_V[n]
+        e, sup, p, s = node_update(fluid_e[n], fluid_Q[n] + fluid_inject[n], dt, V, fluid_Vprev[n], fluid_bc_kind[n],
+                                   fluid_bc_p[n], fluid_Kw[n])
+        fluid_Vprev[n] = V
+        fluid_e[n] = e
+        fluid_p[n] = p
+        fluid_s[n] = s
+        if sup > 0.0:
+            added += sup
+        else:
+            removed -= sup
     return added, removed
 
 
 @njit(cache=True)
-def crack_pressure_forces(node_x, joint_nodes, crack_joint, crack_fluid_n0, crack_fluid_n1, crack_in_network, fluid_p,
+def advance_network(nsub, dt, net_cracks, net_nodes, net_f0, net_f1, net_ptr, net_crack, net_sign, crack_aperture,
+                    crack_length, fluid_y, rho_g, viscosity, fluid_V, fluid_Vprev, fluid_inject, fluid_bc_kind,
+                    fluid_bc_p, fluid_Kw, fluid_e, fluid_p, fluid_s, crack_q, fluid_Q):
+    """nsub explicit sub-steps of dt (s) on the network alone (net_cracks (k,), net_nodes (m,) and the compact graph
+    of network_csr), so the cost is that of the network, not of every candidate crack. The network's values are
+    gathered into compact arrays first and scattered back at the end: the network's cracks and nodes lie scattered
+    over arrays as long as the mesh, and each sub-step would otherwise miss the cache at every one of them. The same
+    arithmetic in the same order as sub-steps on the full arrays.
+
+    crack_q and fluid_Q must hold the flows of the current state on entry (refresh). Returns the boundary
+    volumes (added, removed) over the sub-steps (m^2). Serial: the sub-steps are sequential and small.
+    """
+    if nsub == 1:
+        return update_nodes(net_nodes, dt, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p,
+                            fluid_Kw, fluid_e, fluid_p, fluid_s)
+    m, k = net_nodes.shape[0], net_cracks.shape[0]
+    a, L, q = np.empty(k), np.empty(k), np.empty(k)
+    for i in range(k):
+        c = net_cracks[i]
+        a[i], L[i] = crack_aperture[c], crack_length[c]
+    y, V, Vp, Q, inj, kind, bcp, Kw = (np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m),
+                                       np.empty(m, np.int64), np.empty(m), np.empty(m))
+    e, p, s = np.empty(m), np.empty(m), np.empty(m)
+    for i in range(m):
+        n = net_nodes[i]
+        y[i], V[i], Vp[i], Q[i], inj[i] = fluid_y[n], fluid_V[n], fluid_Vprev[n], fluid_Q[n], fluid_inject[n]
+        kind[i], bcp[i], Kw[i] = fluid_bc_kind[n], fluid_bc_p[n], fluid_Kw[n]
+        e[i], p[i], s[i] = fluid_e[n], fluid_p[n], fluid_s[n]
+    added = 0.0
+    removed = 0.0
+    for it in range(nsub):
+        if it > 0:
+            for i in range(k):
+                u, w = net_f0[i], net_f1[i]
+                q[i] = cubic_law_flow(a[i], L[i], viscosity, p[u], p[w], y[u], y[w], rho_g, s[u], s[w])
+            for i in range(m):
+                inflow = 0.0
+                for r in range(net_ptr[i], net_ptr[i + 1]):
+                    inflow += net_sign[r] * q[net_crack[r]]
+                Q[i] = inflow
+        for i in range(m):
+            e[i], sup, p[i], s[i] = node_update(e[i], Q[i] + inj[i], dt, V[i], Vp[i], kind[i], bcp[i], Kw[i])
+            Vp[i] = V[i]
+            if sup > 0.0:
+                added += sup
+            else:
+                removed -= sup
+    for i in range(m):
+        n = net_nodes[i]
+        fluid_Vprev[n], fluid_Q[n], fluid_e[n], fluid_p[n], fluid_s[n] = Vp[i], Q[i], e[i], p[i], s[i]
+    for i in range(k):
+        crack_q[net_cracks[i]] = q[i]
+    return added, removed
+
+
+@njit(cache=True)
+def crack_pressure_forces(node_x, joint_nodes, net_cracks, crack_joint, crack_fluid_n0, crack_fluid_n1, fluid_p,
                           node_f):
-    """Fluid pressure on both faces of each in-network crack as consistent nodal forces (Eq. 11); serial.
+    """Fluid pressure on both faces of each in-network crack net_cracks (k,) as consistent nodal forces (Eq. 11);
+    serial.
 
     crack_fluid_n0 / crack_fluid_n1 (nc,) are the fluid nodes at the vertices of the crack's joint nodes n0 and n1
     (not the crack's own end order, which follows the edge's sorted vertices), so that a pressure varying along
     the crack is laid on the face the right way round."""
-    for c in range(crack_joint.shape[0]):
+    for k in range(net_cracks.shape[0]):
+        c = net_cracks[k]
         j = crack_joint[c]
-        if j < 0 or not crack_in_network[c]:
+        if j < 0:
             continue
         pa, pb = fluid_p[crack_fluid_n0[c]], fluid_p[crack_fluid_n1[c]]
         if pa == 0.0 and pb == 0.0:
@@ -214,7 +337,11 @@ def mechanical_apertures(node_x, joint_nodes, cracks, crack_joint, a0, ares, ama
     for k in range(cracks.shape[0]):
         c = cracks[k]
         j = crack_joint[c]
-        u_n = 0.0 if j < 0 else _joint_opening(node_x, joint_nodes, j)[0]
+        u_n = 0.0
+        if j >= 0:
+            n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+            u_n = joint_mean_opening(node_x[n0, 0], node_x[n0, 1], node_x[n1, 0], node_x[n1, 1], node_x[m0, 0],
+                                     node_x[m0, 1], node_x[m1, 0], node_x[m1, 1])[0]
         crack_aperture[c] = mechanical_aperture(u_n, a0, ares, amax)
 
 

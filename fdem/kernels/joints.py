@@ -223,16 +223,16 @@ def gather_slots(node_ptr, node_slot, slot_force, node_f):
         node_f[n, 1] += fy
 
 
-@njit(inline="always")
-def _joint_opening(node_x, joint_nodes, j):
-    """Mean normal opening u_n m and length m of joint j in the current configuration."""
-    n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
-    tx = 0.5 * (node_x[n1, 0] + node_x[m1, 0] - node_x[n0, 0] - node_x[m0, 0])
-    ty = 0.5 * (node_x[n1, 1] + node_x[m1, 1] - node_x[n0, 1] - node_x[m0, 1])
+@njit(cache=True)
+def joint_mean_opening(x_n0, y_n0, x_n1, y_n1, x_m0, y_m0, x_m1, y_m1):
+    """(mean normal opening u_n m, length m) of a joint from its nodes' positions (n0 n1 on triangle A, m0 m1 on B).
+    Scalars only: numba passes arrays to a function with reference counting that a hot loop pays for at every call."""
+    tx = 0.5 * (x_n1 + x_m1 - x_n0 - x_m0)
+    ty = 0.5 * (y_n1 + y_m1 - y_n0 - y_m0)
     L = math.sqrt(tx * tx + ty * ty)
     nx, ny = ty / L, -tx / L
-    o0 = (node_x[m0, 0] - node_x[n0, 0]) * nx + (node_x[m0, 1] - node_x[n0, 1]) * ny
-    o1 = (node_x[m1, 0] - node_x[n1, 0]) * nx + (node_x[m1, 1] - node_x[n1, 1]) * ny
+    o0 = (x_m0 - x_n0) * nx + (y_m0 - y_n0) * ny
+    o1 = (x_m1 - x_n1) * nx + (y_m1 - y_n1) * ny
     return 0.5 * (o0 + o1), L
 
 
@@ -243,5 +243,7 @@ def joint_openings(node_x, joint_nodes):
     un = np.zeros(nj)
     ln = np.zeros(nj)
     for j in range(nj):
-        un[j], ln[j] = _joint_opening(node_x, joint_nodes, j)
+        n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+        un[j], ln[j] = joint_mean_opening(node_x[n0, 0], node_x[n0, 1], node_x[n1, 0], node_x[n1, 1], node_x[m0, 0],
+                                          node_x[m0, 1], node_x[m1, 0], node_x[m1, 1])
     return un, ln

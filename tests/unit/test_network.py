@@ -104,3 +104,44 @@ def test_random_triangulations_match_connected_components(seed):
     src_labels = set(label[sources])
     expected = np.array([broken[i] and label[e[i, 0]] in src_labels for i in range(len(e))])
     assert np.array_equal(g.in_net, expected)
+
+
+def test_the_compact_sub_steps_are_sub_steps_on_the_full_arrays():
+    """advance_network gathers the network into compact arrays and runs its sub-steps there (kernels.fluid); the same
+    sub-steps done with the full-array kernels (crack_flows, node_volumes_and_inflow, update_nodes) give the same
+    bits: the same arithmetic, each node's inflow summed in the same order."""
+    import numpy as np
+    from fdem.bench import coupled
+    from fdem.kernels import fluid
+    from fdem.simulation import Simulation
+    sim = Simulation(coupled.network_scene(0.05, "explicit"))
+    coupled.fill_network(sim)
+    for _ in range(5):
+        sim.step()
+    fl = sim.effect("fluid_flow")
+    fl.refresh(sim)
+    state = ("e", "p", "s", "Vprev", "Q", "crack_q")
+    before = {k: getattr(fl, k).copy() for k in state}
+    h, nsub = sim.dt / 4, 4
+    got = fluid.advance_network(nsub, h, fl.net_cracks, fl.net_nodes, *fl.net_graph, fl.crack_aperture,
+                                fl.crack_length, fl.y, fl.rho_g, fl.mu, fl.V, fl.Vprev, fl.inject, fl.bc_kind, fl.bc_p,
+                                fl.Kw_node, fl.e, fl.p, fl.s, fl.crack_q, fl.Q)
+    after = {k: getattr(fl, k).copy() for k in state}
+    for k in state:
+        getattr(fl, k)[:] = before[k]
+    V, ksum = fl.V.copy(), fl.ksum.copy()
+    added = removed = 0.0
+    for it in range(nsub):
+        if it > 0:
+            fluid.crack_flows(fl.net_cracks, fl.crack_f0, fl.crack_f1, fl.crack_aperture, fl.crack_length, fl.p, fl.s,
+                              fl.y, fl.rho_g, fl.mu, fl.crack_q)
+            fluid.node_volumes_and_inflow(fl.net_nodes, fl.ptr, fl.fcrack, fl.fsign, fl.crack_q, fl.crack_in_network,
+                                          fl.crack_aperture, fl.crack_length, fl.mu, V, fl.Q, ksum)
+        a, r = fluid.update_nodes(fl.net_nodes, h, fl.V, fl.Vprev, fl.Q, fl.inject, fl.bc_kind, fl.bc_p, fl.Kw_node,
+                                  fl.e, fl.p, fl.s)
+        added += a
+        removed += r
+    assert np.abs(fl.p - before["p"]).max() > 0          # the sub-steps moved the pressures
+    for k in state:
+        assert np.array_equal(getattr(fl, k), after[k]), k
+    assert got == (added, removed)
