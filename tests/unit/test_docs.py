@@ -145,7 +145,5 @@ def test_what_performance_md_says_of_the_bench_holds():
     med = {(b["scene"], b["threads"]): b["ns_per_element_step_median"] for b in coupled}
     within = {(b["scene"], b["threads"]): med[(b["scene"], b["threads"])] / med[(f"{b['base_scene']}_dry", b["threads"])]
               <= 1.5 for b in coupled if b["variant"] != "dry"}
-    assert all(within[(f"example3_{n}_explicit", t)] for n in ("12k", "50k") for t in (1, 2))
-    assert within[("example3_3k_explicit", 1)] and not within[("example3_3k_explicit", 2)]
-    ok_network = {k for k, v in within.items() if k[0].startswith("network") and v}
-    assert ok_network == {("network_12k_explicit", 1), ("network_50k_explicit", 1), ("network_50k_implicit", 1)}
+    assert "**every explicit scene meets it**" in text and "**the implicit ones do not**, except the 50k network" in text
+    assert all(v == (k[0].endswith("_explicit") or k == ("network_50k_implicit", 1)) for k, v in within.items())
