@@ -61,7 +61,9 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
             head[cid[t] + 1] += 1
     for k in range(nx * ny):
         head[k + 1] += head[k]
-    fill = head[:-1].copy()
+    fill = np.empty(nx * ny, dtype=np.int64)
+    for k in range(nx * ny):
+        fill[k] = head[k]
     items = np.empty(head[-1], dtype=np.int64)
     for t in range(nt):
         if cid[t] >= 0:
@@ -105,14 +107,22 @@ def broad_phase(node_x, tri_nodes, tri_active, tri_neighbors, tri_neighbor_bonde
                     if bonded:
                         continue
                     if npairs == cap:
+                        # element by element: a slice assignment compiles numba's general setitem (with its
+                        # shape-mismatch message formatting), seconds of compile for one copy
                         new = np.empty((2 * cap, 2), dtype=np.int64)
-                        new[:cap] = pairs
+                        for q in range(cap):
+                            new[q, 0] = pairs[q, 0]
+                            new[q, 1] = pairs[q, 1]
                         pairs = new
                         cap *= 2
                     pairs[npairs, 0] = t
                     pairs[npairs, 1] = u
                     npairs += 1
-    return pairs[:npairs].copy()
+    out = np.empty((npairs, 2), dtype=np.int64)
+    for q in range(npairs):
+        out[q, 0] = pairs[q, 0]
+        out[q, 1] = pairs[q, 1]
+    return out
 
 
 # -- the pair kernels -------------------------------------------------------------------------------------------
@@ -478,6 +488,19 @@ def normal_forces(tri_xy, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, p
             _normal_rows(tile, cand_row[ROW_W * a:ROW_W * b], b - a, dt)
 
 
+@njit
+def _lower_bound(a, lo, hi, x):
+    """The first index i in [lo, hi) with a[i] >= x (hi if none), a ascending there: np.searchsorted's 'left', written
+    out because numba's searchsorted compiles for seconds."""
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if a[mid] < x:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @njit(parallel=True, cache=True)
 def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chunk_n, cand, cand_row, node_lo,
                    part_pairs, row_lost, node_force):
@@ -500,8 +523,9 @@ def scatter_forces(tri_nodes, pairs, pair_slip, pair_stamp, stamp, chunk_lo, chu
             lo = chunk_lo[k]
             if chunk_lo[k + 1] <= p_lo or lo >= p_hi:
                 continue
-            rows = cand[lo:lo + chunk_n[k]]          # ascending pair indices
-            for i in range(lo + np.searchsorted(rows, p_lo), lo + np.searchsorted(rows, p_hi)):
+            # cand[lo:lo + chunk_n[k]] holds ascending pair indices
+            hi = lo + chunk_n[k]
+            for i in range(_lower_bound(cand, lo, hi, p_lo), _lower_bound(cand, lo, hi, p_hi)):
                 o = R * i
                 p = cand[i]
                 c, t = pairs[p, 0], pairs[p, 1]
@@ -572,7 +596,7 @@ def power(node_force, node_v):
 def carry_slip(old_keys, old_slip, new_keys, new_slip):
     """Copy the carried slip of pairs that persist (keys sorted ascending in old_keys); new pairs start at 0."""
     for i in range(new_keys.shape[0]):
-        j = np.searchsorted(old_keys, new_keys[i])
+        j = _lower_bound(old_keys, 0, old_keys.shape[0], new_keys[i])
         if j < old_keys.shape[0] and old_keys[j] == new_keys[i]:
             new_slip[i, 0] = old_slip[j, 0]
             new_slip[i, 1] = old_slip[j, 1]
