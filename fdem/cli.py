@@ -103,6 +103,8 @@ def _run(scene, args):
     _compile_notice()
     if meta is None:
         check_size(scene, max_memory=args.max_memory)
+        from . import warmup
+        warmup.start_for(scene)      # the contact kernels compile beside the meshing and the other kernels
         sim = Simulation(scene)
     target = args.steps if args.steps is not None else (meta["target_steps"] if meta and meta["target_steps"] else sim.n_steps)
     _handle_sigterm()            # again: gmsh's library resets the signal handlers when it meshes

@@ -13,6 +13,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from . import warmup
 from .effects import Effect, _material_array
 from .kernels import contact as ck
 
@@ -188,6 +189,7 @@ class Contact(Effect):
         bonded = self.bonded(sim)
         pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, bonded,
                                fan_labels(sim.mesh.triangles, self.neighbors, bonded), self.cell, self.margin)
+        warmup.wait("contact")      # the pair kernels below: compiled by `fdem run`'s helper process, if it has one
         keys = pairs[:, 0] * m.n_triangles + pairs[:, 1]
         order = np.argsort(keys, kind="stable")
         pairs, keys = pairs[order], keys[order]
@@ -211,6 +213,7 @@ class Contact(Effect):
         """After a checkpoint's arrays are restored: the scratch that hangs on the restored pair list."""
         if not self.stale:
             m = sim.model
+            warmup.wait("contact")
             self.scratch = PairScratch(len(self.pairs), m.n_triangles, m.n_nodes)
             self.scratch.scatter_ranges(self.pairs, m.tri_nodes)
 
