@@ -10,7 +10,7 @@ mass-balance monitor checks; keeping e rather than m avoids cancellation in p.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .joints import joint_mean_opening
 
@@ -37,24 +37,26 @@ def cubic_law_flow(a, length, viscosity, p_i, p_j, y_i, y_j, rho_g, s_i, s_j):
     return q * saturation_weight(s_j)
 
 
-@njit(parallel=True, cache=True)
+# serial, as the sub-steps are: they run over the network only, which is small beside the mesh (a parallel loop's
+# launch and its compile cost more than it saves there)
+@njit(cache=True)
 def crack_flows(net_cracks, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_y, rho_g,
                 viscosity, crack_q):
     """Flow from end 0 to end 1 of each in-network crack net_cracks (k,) into crack_q (nc,) m^2/s (cubic_law_flow); the
     others keep theirs, zero (a crack never leaves the network, and none flows before it joins)."""
-    for k in prange(net_cracks.shape[0]):
+    for k in range(net_cracks.shape[0]):
         c = net_cracks[k]
         i, j = crack_f0[c], crack_f1[c]
         crack_q[c] = cubic_law_flow(crack_aperture[c], crack_length[c], viscosity, fluid_p[i], fluid_p[j], fluid_y[i],
                                     fluid_y[j], rho_g, fluid_s[i], fluid_s[j])
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def node_volumes_and_inflow(net_nodes, fluid_ptr, fluid_crack, fluid_sign, crack_q, crack_in_network, crack_aperture,
                             crack_length, viscosity, fluid_V, fluid_Q, fluid_ksum):
     """Per in-network fluid node net_nodes (m,): volume V (Eq. 8, m^2), net inflow Q (Eq. 6, m^2/s) and the sum of
     a^3/(12 mu L) (for Eq. 10); the other nodes keep theirs, zero (all their cracks are off the network)."""
-    for i in prange(net_nodes.shape[0]):
+    for i in range(net_nodes.shape[0]):
         n = net_nodes[i]
         V = 0.0
         Q = 0.0
