@@ -56,7 +56,7 @@ def material_law(pf, ft, c, tanphi, GI, GII):
         return np.column_stack([pf, 1.0 / pf, ft, 0.5 / ft, c, 0.5 / c, tanphi, zint * ft / GI, zint * c / GII])
 
 
-@njit(inline="always")
+@njit(fastmath={"contract", "arcp"})
 def _peak_slip(o, k_n, c, tanphi, h_inv_pf, sp_t, inv_sp_t):
     """(shear strength fs Pa, peak slip sp m, 1/sp) at opening o: compression (o < 0) raises the strength."""
     if o < 0.0:
@@ -65,7 +65,7 @@ def _peak_slip(o, k_n, c, tanphi, h_inv_pf, sp_t, inv_sp_t):
     return c, sp_t, inv_sp_t
 
 
-@njit(inline="always")
+@njit(fastmath={"contract", "arcp"})
 def _traction(o, sl, D, breakable, k_n, ft, c, tanphi, h_inv_pf, inv_op, sp_t, inv_sp_t):
     """(sigma, tau) Pa at opening o and slip sl (m) with damage D: the linear penalty law of unbreakable joints and
     of compression, else Munjiza's pre-peak curves f (2x - x^2) scaled by the softening multiplier z(D)."""
