@@ -43,7 +43,6 @@ class PairScratch:
     chunks of the list for the parallel passes, the candidate indices, their coordinate and result rows."""
 
     def __init__(self, n_pairs, n_triangles, n_nodes, n_chunks=None, node_parts=None):
-        ck.compile_row_kernels()        # vectorised, before the passes that call them compile
         n_chunks = n_chunks or 4 * numba.get_num_threads()
         # the scatter's ranges of nodes, one per thread, and the pairs each must read (all, until scatter_ranges)
         self.node_lo = np.linspace(0, n_nodes, (node_parts or numba.get_num_threads()) + 1).astype(np.int64)
@@ -81,6 +80,8 @@ class PairScratch:
         boxes_now: boxes() was called at these positions already."""
         if not boxes_now:
             self.boxes(node_x, tri_nodes, node_x)
+        warmup.wait("contact")          # the pair kernels: compiled by `fdem run`'s helper process, if it has one
+        ck.compile_row_kernels()        # vectorised, before the passes that call them compile (once)
         return ck.pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp,
                               stamp, dt, self.tri_box, self.tri_xy, self.chunk_lo, self.chunk_n, self.cand,
                               self.edge_x, self.cand_x, self.cand_row, self.keep, self.node_lo, self.part_pairs,
@@ -189,7 +190,6 @@ class Contact(Effect):
         bonded = self.bonded(sim)
         pairs = ck.broad_phase(sim.node_x, m.tri_nodes, self.active, self.neighbors, bonded,
                                fan_labels(sim.mesh.triangles, self.neighbors, bonded), self.cell, self.margin)
-        warmup.wait("contact")      # the pair kernels below: compiled by `fdem run`'s helper process, if it has one
         keys = pairs[:, 0] * m.n_triangles + pairs[:, 1]
         order = np.argsort(keys, kind="stable")
         pairs, keys = pairs[order], keys[order]
@@ -213,7 +213,6 @@ class Contact(Effect):
         """After a checkpoint's arrays are restored: the scratch that hangs on the restored pair list."""
         if not self.stale:
             m = sim.model
-            warmup.wait("contact")
             self.scratch = PairScratch(len(self.pairs), m.n_triangles, m.n_nodes)
             self.scratch.scatter_ranges(self.pairs, m.tri_nodes)
 

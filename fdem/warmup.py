@@ -6,8 +6,8 @@ some 18 s compiling the contact pair kernels and some 14 s on everything else, o
 kernels are not in Numba's cache yet: that process builds a tiny jointed block with broken joints, calls the contact
 effect once (which compiles the pair kernels with the same argument types as any run, and writes them to the cache)
 and exits. The run meanwhile meshes and compiles its other kernels; the contact effect waits for the process before
-its first pair kernel, then loads them from the cache. The broad phase, which the run's contact effect calls before
-that wait, is compiled by the run itself: the helper builds its tiny pair list with the broad phase's Python source.
+its first pair kernel, then loads them from the cache. The kernels the contact effect calls before that wait (the
+broad phase, the carried slip, the triangles' boxes) the run compiles itself: the helper runs their Python source.
 
 Only the command line starts the helper (`fdem run`, `fdem resume`); a script that builds a Simulation compiles as
 before. FDEM_NO_WARMUP=1 turns it off. If the helper fails, or runs past WAIT_S, the run compiles the kernels itself
@@ -81,8 +81,9 @@ def compile_contact():
     from .bench import block_scene, fragment
     from .kernels import contact as ck
     from .simulation import Simulation
-    # the run compiles the broad phase itself (it calls it before it waits); here its Python source does
-    ck.broad_phase = ck.broad_phase.py_func
+    # the run compiles these itself (it calls them before it waits); here their Python source does
+    for name in ("broad_phase", "carry_slip", "triangle_boxes"):
+        setattr(ck, name, getattr(ck, name).py_func)
     sim = Simulation(block_scene(0.2))
     fragment(sim)
     co = sim.effect("contact")
