@@ -9,9 +9,11 @@ and exits. The run meanwhile meshes and compiles its other kernels; the contact 
 its first pair kernel, then loads them from the cache. The kernels the contact effect calls before that wait (the
 broad phase, the carried slip, the triangles' boxes) the run compiles itself: the helper runs their Python source.
 
-Only the command line starts the helper (`fdem run`, `fdem resume`); a script that builds a Simulation compiles as
-before. FDEM_NO_WARMUP=1 turns it off. If the helper fails, or runs past WAIT_S, the run compiles the kernels itself
-(it only ever loses the helper's head start).
+Only `fdem run` starts the helper (not `fdem resume`, and not a script that builds a Simulation); runs started
+together share one (a lock file in the cache folder), and FDEM_NO_WARMUP=1 turns it off (the test suite does, except
+in the test of the helper). If the helper fails, or runs past WAIT_S, the run compiles the kernels itself: it only
+ever loses the helper's head start. A run that never calls the pair kernels does not wait: its helper finishes on
+its own and leaves the kernels in the cache.
 """
 from __future__ import annotations
 
@@ -36,16 +38,47 @@ def _cold(group):
     return not os.path.exists(index)
 
 
+def _lock_path():
+    """A file beside Numba's cache that one helper holds while it compiles (None: no cache folder to lock)."""
+    cache = os.environ.get("NUMBA_CACHE_DIR")
+    return os.path.join(cache, "fdem-contact-helper.lock") if cache else None
+
+
+def _take_lock(path):
+    """Create the lock (True), or False if another helper holds it: runs started together (a job array, the test
+    suite) start one helper between them, not one each compiling the same kernels. A lock older than WAIT_S is a
+    crashed helper's and is taken over."""
+    for _ in range(2):
+        try:
+            os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+            return True
+        except FileExistsError:
+            try:
+                if time.time() - os.path.getmtime(path) < WAIT_S:
+                    return False
+                os.unlink(path)
+            except OSError:
+                return False
+        except OSError:
+            return False
+    return False
+
+
 def start_for(scene):
-    """Start the contact helper if scene has contact, the JIT is on, the kernels are not cached and it is allowed."""
+    """Start the contact helper if scene has contact, the JIT is on, the kernels are not cached, it is allowed and
+    no other run's helper is compiling them."""
     if "contact" not in scene.effects or os.environ.get("FDEM_NO_WARMUP") == "1" or "contact" in _helpers:
         return
     if os.environ.get("NUMBA_DISABLE_JIT") == "1" or not _cold("contact"):
         return
+    lock = _lock_path()
+    if lock is None or not _take_lock(lock):
+        return
     try:
-        proc = subprocess.Popen([sys.executable, "-m", "fdem.warmup", "contact"], stdin=subprocess.DEVNULL,
+        proc = subprocess.Popen([sys.executable, "-m", "fdem.warmup", "contact", lock], stdin=subprocess.DEVNULL,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=os.environ.copy())
     except OSError as e:
+        os.unlink(lock)
         log.info(f"no contact compile helper ({e}); the run compiles the contact kernels itself")
         return
     _helpers["contact"] = (proc, time.perf_counter())
@@ -94,7 +127,14 @@ def compile_contact():
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] != ["contact"]:
-        print("usage: python -m fdem.warmup contact", file=sys.stderr)
+    if len(sys.argv) not in (2, 3) or sys.argv[1] != "contact":
+        print("usage: python -m fdem.warmup contact [LOCK]", file=sys.stderr)
         sys.exit(2)
-    compile_contact()
+    try:
+        compile_contact()
+    finally:
+        if len(sys.argv) == 3:          # the lock start_for took for this helper
+            try:
+                os.unlink(sys.argv[2])
+            except OSError:
+                pass

@@ -6,6 +6,9 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLES = os.path.join(ROOT, "examples")
 sys.path.insert(0, ROOT)
+# `fdem run`'s contact compile helper (fdem/warmup.py) is for a user's first run; the suite's many short runs share
+# one cache and compile as before (tests/unit/test_warmup.py runs the helper itself)
+os.environ.setdefault("FDEM_NO_WARMUP", "1")
 
 
 @pytest.fixture

@@ -1,0 +1,89 @@
+"""The cold start of every shipped example (issue #26, item 1), the table of docs/performance.md, measured:
+    .venv/bin/python scripts/cold_start.py [--only cold_start] [--examples NAME ...]
+Each example runs as a user runs it, `fdem run EXAMPLE --steps 20 --out DIR`, in a new process with an empty Numba
+cache of its own (NUMBA_CACHE_DIR in a fresh temporary folder), one after the other on this machine's default threads.
+The clock starts when the process is started and stops at its first progress line (printed after the first step
+that completes a twentieth of the run: here the first step); the table gives that time, the whole command's time
+(with writing the run folder's pictures), and the largest peak memory of the run and its helper process (the
+largest, not their sum: RUSAGE_CHILDREN). With `fdem run`'s contact helper on, as shipped, and, for the examples
+with contact, off (FDEM_NO_WARMUP=1) beside it. Writes docs/data/cold_start.json with the commit, the machine and
+the command, and the docs' blocks, as scripts/continuum_tables.py does.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+DATA = os.path.join(ROOT, "docs", "data", "cold_start.json")
+ONLY = None      # --examples
+
+
+def first_progress(example, helper=True):
+    """(s to the first progress line, s to the end, peak RSS MB of the largest process) of a cold `fdem run`."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=tempfile.mkdtemp(prefix="fdem-cold-"))
+    if not helper:
+        env["FDEM_NO_WARMUP"] = "1"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    with tempfile.TemporaryDirectory(prefix="fdem-cold-run-") as out:
+        t0 = time.perf_counter()
+        p = subprocess.Popen([sys.executable, "-m", "fdem.cli", "run", os.path.join(ROOT, "examples", example),
+                              "--steps", "20", "--out", os.path.join(out, "run")], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, env=env, cwd=ROOT)
+        first, line, log = None, b"", []
+        while True:
+            ch = p.stdout.read(1)
+            if not ch:
+                break
+            if ch in (b"\n", b"\r"):
+                text = line.decode(errors="replace")
+                log.append(text)
+                if first is None and "%  step" in text:
+                    first = time.perf_counter() - t0
+                line = b""
+            else:
+                line += ch
+        p.wait()
+        total = time.perf_counter() - t0
+    if p.returncode != 0 or first is None:
+        raise RuntimeError(f"{example}: exit {p.returncode}, no progress line; its output:\n" + "\n".join(log[-20:]))
+    peak = max(before, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024.0
+    return first, total, peak
+
+
+def cold_start():
+    from fdem.scene import load_scene
+    rows = []
+    names = sorted(f for f in os.listdir(os.path.join(ROOT, "examples")) if f.endswith(".toml"))
+    for name in names:
+        if ONLY and name not in ONLY:
+            continue
+        contact = "contact" in load_scene(os.path.join(ROOT, "examples", name)).effects
+        first, total, peak = first_progress(name)
+        row = [name, "yes" if contact else "no", f"{first:.1f}", f"{total:.1f}", f"{peak:.0f}"]
+        if contact:
+            f2, t2, p2 = first_progress(name, helper=False)
+            row += [f"{f2:.1f}", f"{p2:.0f}"]
+        else:
+            row += ["-", "-"]
+        print(" | ".join(row), flush=True)
+        rows.append(row)
+    return {"header": ["example", "contact", "first progress s", "whole command s", "peak MB",
+                       "first progress s, no helper", "peak MB, no helper"], "rows": rows}
+
+
+if __name__ == "__main__":
+    import continuum_tables
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--examples", nargs="*", default=None)
+    known, rest = ap.parse_known_args()
+    ONLY = known.examples
+    sys.exit(continuum_tables.main(rest, tables={"cold_start": cold_start}, data=DATA,
+                                   command="python scripts/cold_start.py"))

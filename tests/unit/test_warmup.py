@@ -1,0 +1,75 @@
+"""`fdem run`'s contact compile helper (fdem/warmup.py): what it compiles is what a run's contact calls, so the run
+loads the pair kernels from the cache instead of compiling them; and it stays off where it must."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from fdem import warmup
+
+CHECK = r"""
+import json
+from fdem.bench import block_scene, fragment
+from fdem.kernels import contact as ck
+from fdem.simulation import Simulation
+sim = Simulation(block_scene(0.12))       # another mesh than the helper's: the types, not the sizes, must match
+fragment(sim, seed=5)
+co = sim.effect("contact")
+co.solid_forces(sim)
+co.after_step(sim)
+kernels = ("pair_forces", "normal_forces", "screen_edges", "screen_boxes", "scatter_forces", "_normal_rows",
+           "_separated_rows", "add_forces", "power")
+print(json.dumps({k: [sum(getattr(ck, k).stats.cache_hits.values()), sum(getattr(ck, k).stats.cache_misses.values())]
+                  for k in kernels}))
+"""
+
+
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="no JIT, nothing to compile")
+def test_the_helper_compiles_what_a_run_loads(tmp_path):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    env.pop("FDEM_NO_WARMUP", None)
+    lock = tmp_path / "cache" / "fdem-contact-helper.lock"
+    os.makedirs(lock.parent)
+    lock.touch()
+    r = subprocess.run([sys.executable, "-m", "fdem.warmup", "contact", str(lock)], env=env, capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert not lock.exists()                      # the helper gives its lock back
+    r = subprocess.run([sys.executable, "-c", CHECK], env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    stats = json.loads(r.stdout.strip().splitlines()[-1])
+    # every pair kernel the run called came from the cache: no compile of its own (the passes that pair_forces calls
+    # come linked into it, and count no call of their own)
+    for name, (hits, misses) in stats.items():
+        assert not misses, (name, hits, misses)
+    assert all(stats[k][0] for k in ("pair_forces", "add_forces", "power")), stats
+
+
+def test_the_helper_is_off_where_it_must_be(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+    started = []
+    monkeypatch.setattr(warmup.subprocess, "Popen", lambda *a, **k: started.append(a) or SimpleNamespace())
+    monkeypatch.setattr(warmup, "_cold", lambda group: True)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("FDEM_NO_WARMUP", raising=False)
+    monkeypatch.delenv("NUMBA_DISABLE_JIT", raising=False)
+    jointed, seepage = SimpleNamespace(effects=["elasticity", "cohesion", "contact"]), SimpleNamespace(effects=["fluid_flow"])
+    warmup.start_for(seepage)
+    assert not started                            # no contact, nothing to compile beside the run
+    monkeypatch.setenv("FDEM_NO_WARMUP", "1")
+    warmup.start_for(jointed)
+    assert not started                            # turned off
+    monkeypatch.delenv("FDEM_NO_WARMUP")
+    lock = tmp_path / "fdem-contact-helper.lock"
+    lock.touch()
+    warmup.start_for(jointed)
+    assert not started                            # another run's helper holds the lock
+    lock.unlink()
+    warmup.start_for(jointed)
+    try:
+        assert len(started) == 1 and "contact" in warmup._helpers and lock.exists()
+        assert started[0][0][-2:] == ["contact", str(lock)]
+    finally:
+        warmup._helpers.clear()
