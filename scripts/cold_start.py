@@ -3,7 +3,8 @@
 Each example runs as a user runs it, `fdem run EXAMPLE --steps 20 --out DIR`, in a new process with an empty Numba
 cache of its own (NUMBA_CACHE_DIR in a fresh temporary folder), one after the other on this machine's default threads.
 The clock starts when the process is started and stops at its first progress line (printed after the first step
-that completes a twentieth of the run: here the first step); the table gives that time, the whole command's time
+that completes a twentieth of the run: here the first step; a steady scene, which prints none, at the end of its
+solve); the table gives that time, the whole command's time
 (with writing the run folder's pictures), and the largest peak memory of the run and its helper process (the
 largest, not their sum: RUSAGE_CHILDREN). With `fdem run`'s contact helper on, as shipped, and, for the examples
 with contact, off (FDEM_NO_WARMUP=1) beside it. Writes docs/data/cold_start.json with the commit, the machine and
@@ -13,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -24,6 +24,8 @@ sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 DATA = os.path.join(ROOT, "docs", "data", "cold_start.json")
 ONLY = None      # --examples
+WRAPPER = ("import resource, subprocess, sys; r = subprocess.call(sys.argv[1:]); "
+           "print('PEAK_KB', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, flush=True); sys.exit(r)")
 
 
 def first_progress(example, helper=True):
@@ -31,13 +33,14 @@ def first_progress(example, helper=True):
     env = dict(os.environ, NUMBA_CACHE_DIR=tempfile.mkdtemp(prefix="fdem-cold-"))
     if not helper:
         env["FDEM_NO_WARMUP"] = "1"
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     with tempfile.TemporaryDirectory(prefix="fdem-cold-run-") as out:
         t0 = time.perf_counter()
-        p = subprocess.Popen([sys.executable, "-m", "fdem.cli", "run", os.path.join(ROOT, "examples", example),
-                              "--steps", "20", "--out", os.path.join(out, "run")], stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, env=env, cwd=ROOT)
-        first, line, log = None, b"", []
+        # a wrapper process per run, so that its RUSAGE_CHILDREN holds this run's peak (the run's and its helper's)
+        p = subprocess.Popen([sys.executable, "-c", WRAPPER, sys.executable, "-m", "fdem.cli", "run",
+                              os.path.join(ROOT, "examples", example), "--steps", "20", "--out",
+                              os.path.join(out, "run")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                             cwd=ROOT)
+        first, end, peak, line, log = None, None, None, b"", []
         while True:
             ch = p.stdout.read(1)
             if not ch:
@@ -47,15 +50,23 @@ def first_progress(example, helper=True):
                 log.append(text)
                 if first is None and "%  step" in text:
                     first = time.perf_counter() - t0
+                if end is None and " steps in " in text:       # the end of the stepping
+                    end = time.perf_counter() - t0
+                if text.startswith("PEAK_KB "):
+                    peak = int(text.split()[1]) / 1024.0
                 line = b""
             else:
                 line += ch
         p.wait()
         total = time.perf_counter() - t0
-    if p.returncode != 0 or first is None:
-        raise RuntimeError(f"{example}: exit {p.returncode}, no progress line; its output:\n" + "\n".join(log[-20:]))
-    peak = max(before, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024.0
-    return first, total, peak
+    # a run that never called the pair kernels left its helper compiling: let it finish before the next measurement
+    lock = os.path.join(env["NUMBA_CACHE_DIR"], "fdem-contact-helper.lock")
+    while os.path.exists(lock) and time.perf_counter() - t0 < 900:
+        time.sleep(0.5)
+    if p.returncode != 0 or end is None or peak is None:
+        raise RuntimeError(f"{example}: exit {p.returncode}; its output:\n" + "\n".join(log[-20:]))
+    # a steady scene solves in one go and prints no progress line: the end of its solve stands for it
+    return (first if first is not None else end), total, peak
 
 
 def cold_start():
