@@ -5,6 +5,13 @@ import subprocess
 import sys
 
 from fdem.bench import targets
+from fdem.bench.reference import ReferenceUnavailable, library
+
+try:
+    library()
+    HAVE_CC = True
+except ReferenceUnavailable:
+    HAVE_CC = False
 
 KEYS = {"scene", "triangles", "joints", "threads", "steps", "wall_s", "ns_per_element_step", "ns_per_triangle_step",
         "kernels", "jit_s", "peak_rss_mb", "fragmenting", "runs", "ns_per_element_step_runs", "family",
@@ -24,11 +31,14 @@ def test_quick_bench_writes_the_records(tmp_path):
         assert KEYS <= set(x)
         assert set(x["kernels"]) == PARTS and x["family"] == "solid"
         assert x["runs"] == 2 and x["ns_per_element_step"] == min(x["ns_per_element_step_runs"])
-        # the intact block on one thread is timed beside the reference loop, block for block, and only it
-        assert ("over_reference_median" in x) == (x["scene"] == "block_2k" and x["threads"] == 1)
+        # the intact block on one thread is timed beside the reference loop, block for block, and only it (where a C
+        # compiler builds the reference: the bench says so otherwise)
+        assert ("over_reference_median" in x) == (HAVE_CC and x["scene"] == "block_2k" and x["threads"] == 1)
         # the permeable block's matrix is timed on its own, and only there
         assert (x["kernels"]["matrix"] > 0) == (x["scene"] == "block_10k_permeable")
-    assert "fastest of 2 runs" in r.stdout and "block_2k: fdem / reference loop on one thread" in r.stdout
+    assert "fastest of 2 runs" in r.stdout
+    assert ("block_2k: fdem / reference loop on one thread" in r.stdout) == HAVE_CC
+    assert HAVE_CC or "no reference loop: no C compiler" in r.stderr
 
 
 def test_target_lines_come_from_the_records():

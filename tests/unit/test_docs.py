@@ -147,3 +147,18 @@ def test_what_performance_md_says_of_the_bench_holds():
               <= 1.5 for b in coupled if b["variant"] != "dry"}
     assert "**every explicit scene meets it**" in text and "**the implicit ones do not**, except the 50k network" in text
     assert all(v == (k[0].endswith("_explicit") or k == ("network_50k_implicit", 1)) for k, v in within.items())
+
+
+def test_what_performance_md_says_of_the_cold_start_holds():
+    """The verdict under docs/performance.md's cold-start table: the ranges it quotes are the table's (data/cold_start.json),
+    and 'not met' while any example's first progress is past 20 s."""
+    rows = json.load(open(os.path.join(ROOT, "docs", "data", "cold_start.json")))["tables"]["cold_start"]["rows"]
+    text = " ".join(open(os.path.join(ROOT, "docs", "performance.md")).read().split())
+    without = [float(r[2]) for r in rows if r[1] == "no"]
+    helper = [float(r[2]) for r in rows if r[1] == "yes"]
+    no_helper = [float(r[5]) for r in rows if r[1] == "yes"]
+    assert f"The examples without contact start in {min(without):.1f}-{max(without):.1f} s" in text
+    assert f"those with contact start in {min(helper):.1f}-{max(helper):.1f} s" in text
+    assert f"Without the helper they take {min(no_helper):.1f}-{max(no_helper):.1f} s" in text
+    assert ("**not met**" in text.split("cold_start.json#cold_start")[1][:2000]) == (max(without + helper) > 20.0)
+    assert f"The largest process peaks at {max(int(r[4]) for r in rows)} MB" in text
