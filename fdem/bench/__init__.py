@@ -1,12 +1,15 @@
-"""`fdem bench`: cost of the solid kernels per element-step on a named family of scenes.
+"""`fdem bench`: the cost of a step per element-step on named families of scenes.
 
-The solid family (the default; `--coupled` runs the coupled one, fdem/bench/coupled.py).
-Scenes: a 1.0 m x 0.5 m jointed block (E = 30 GPa, nu = 0.25, rho = 2700), left edge fixed, right edge
-pulled slowly, at about 2k, 10k and 40k triangles, plus a fragmenting case (half the joints broken, so
+The solid family (the default): a 1.0 m x 0.5 m jointed block (E = 30 GPa, nu = 0.25, rho = 2700), left edge fixed,
+right edge pulled slowly, at about 2k, 10k and 40k triangles, plus a fragmenting case (half the joints broken, so
 contact is busy) and a permeable case (the 10k block as a poroelastic matrix, `matrix_flow`, drained on its left
-edge: the matrix's cost is its own column). Each runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in
-five blocks and the figures are the fastest block's (the median block's is recorded too). The intact blocks on one thread
-are timed beside the reference loop (fdem/bench/reference.py, C compiled by the bench), block for block.
+edge: the matrix's cost is its own column). The intact blocks on one thread are timed beside the reference loop
+(fdem/bench/reference.py: C compiled by the bench), block for block. `--coupled`: the coupled family
+(fdem/bench/coupled.py), fluid scenes beside their dry twins.
+
+Each scene runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in five blocks and
+the figures are the fastest block's (the median block's is recorded too); `--repeat N` runs the family N times and
+records every run's figure and their median.
 """
 from __future__ import annotations
 
