@@ -162,3 +162,16 @@ def test_what_performance_md_says_of_the_cold_start_holds():
     assert f"Without the helper they take {min(no_helper):.1f}-{max(no_helper):.1f} s" in text
     assert ("**not met**" in text.split("cold_start.json#cold_start")[1][:2000]) == (max(without + helper) > 20.0)
     assert f"The largest process peaks at {max(int(r[4]) for r in rows)} MB" in text
+
+
+def test_what_performance_md_says_of_the_scale_holds():
+    """The sentences under docs/performance.md's scale table: its ranges and memory figures are the table's."""
+    rows = json.load(open(os.path.join(ROOT, "docs", "data", "scale.json")))["tables"]["scale"]["rows"]
+    text = " ".join(open(os.path.join(ROOT, "docs", "performance.md")).read().split())
+    ns = {k: [float(r[6]) for r in rows if r[1] == k] for k in ("dry", "fluid")}
+    assert f"stays within {min(ns['dry']):.1f}-{max(ns['dry']):.1f} ns dry and {min(ns['fluid']):.1f}-" \
+           f"{max(ns['fluid']):.1f} with the fluid" in text
+    mb = {(r[0], r[1]): (float(r[7]), int(r[3].replace(",", ""))) for r in rows}
+    per = lambda k: (mb[("1M", k)][0] - mb[("250k", k)][0]) / (mb[("1M", k)][1] - mb[("250k", k)][1]) * 1e3
+    assert f"about {per('dry'):.2f} kB per element" in text and f"{per('fluid'):.2f} with the fluid network" in text
+    assert f"1M triangles hold {mb[('1M', 'dry')][0] / 1e3:.1f} GB dry and {mb[('1M', 'fluid')][0] / 1e3:.1f} GB" in text
