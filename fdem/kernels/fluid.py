@@ -157,20 +157,6 @@ def node_update(e_old, inflow, dt, V, V_prev, bc_kind, bc_p, Kw):
 
 
 @njit(cache=True)
-def update_node(n, fluid_e, fluid_V, fluid_Vprev, fluid_Q, fluid_inject, fluid_bc_kind, fluid_bc_p, fluid_Kw, dt,
-                fluid_p, fluid_s):
-    """node_update of node n in the arrays (nf,); returns the volume its boundary added or removed (m^2)."""
-    V = fluid_V[n]
-    e, supply, p, s = node_update(fluid_e[n], fluid_Q[n] + fluid_inject[n], dt, V, fluid_Vprev[n], fluid_bc_kind[n],
-                                  fluid_bc_p[n], fluid_Kw[n])
-    fluid_Vprev[n] = V
-    fluid_e[n] = e
-    fluid_p[n] = p
-    fluid_s[n] = s
-    return supply
-
-
-@njit(cache=True)
 def network_csr(net_nodes, net_cracks, crack_f0, crack_f1, fluid_ptr, fluid_crack, fluid_sign, crack_in_network,
                 fluid_local, crack_local):
     """The network as a compact graph for the sub-steps: each in-network crack's ends as positions in net_nodes

@@ -8,9 +8,10 @@ Detournay 2008; PyFrac's C_L). A step's volume is integrated exactly, so success
 """
 import math
 
+import numpy as np
 from numba import njit
 
-from .fluid import update_node
+from .fluid import update_nodes
 
 
 @njit(cache=True)
@@ -59,19 +60,16 @@ def remove_volumes(net_nodes, volume, no_flow, removal, fluid_e, fluid_V, fluid_
     """Take volume[n] (m^2) out of each network node through the flow's own node update (so p and s follow by
     Eqs. 7 and 9, and a held node is refilled by its boundary). no_flow (nf,) holds zeros; removal (nf,) is scratch.
     Returns the boundary volumes (added, removed) (m^2)."""
-    added = 0.0
-    removed = 0.0
+    losing = np.empty(net_nodes.shape[0], np.int64)
+    m = 0
     for k in range(net_nodes.shape[0]):
         n = net_nodes[k]
         if volume[n] == 0.0:
             continue
-        removal[n] = -volume[n]
         # one unit step with no flow, the pore volume unchanged and the removal as a negative injection
+        removal[n] = -volume[n]
         fluid_Vprev[n] = fluid_V[n]
-        sup = update_node(n, fluid_e, fluid_V, fluid_Vprev, no_flow, removal, fluid_bc_kind, fluid_bc_p, fluid_Kw, 1.0,
-                          fluid_p, fluid_s)
-        if sup > 0.0:
-            added += sup
-        else:
-            removed -= sup
-    return added, removed
+        losing[m] = n
+        m += 1
+    return update_nodes(losing[:m], 1.0, fluid_V, fluid_Vprev, no_flow, removal, fluid_bc_kind, fluid_bc_p, fluid_Kw,
+                        fluid_e, fluid_p, fluid_s)
