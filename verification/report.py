@@ -330,8 +330,14 @@ def report_markdown(results):
          "|---|---|---|---|---|---|"]
     for c in results["cases"]:
         for q, tol in c["tolerance"].items():
-            tgt = [r for r in c["runs"] if r["target"] and not r["failed"] and q in r["error"]]
-            err = ", ".join(f"{r['method']} {_fmt(r['error'][q])}" for r in tgt) or "-"
+            # the target runs that judge q, each with its own bound where it has one (a quick run's)
+            tgt = [r for r in c["runs"] if r["target"] and not r["failed"] and q in r["error"]
+                   and q in (r.get("tolerance") or c["tolerance"])]
+            err = ", ".join(f"{r['method']} {_fmt(r['error'][q])}"
+                            + (f" (its bound {r['tolerance'][q]:g})" if r.get("tolerance") and r["tolerance"][q] != tol
+                               else "") for r in tgt)
+            if not tgt:
+                err = "not judged by the target runs here" if any(q in r["error"] for r in c["runs"]) else "-"
             verdict = {"PASS": "PASS", "FAIL": "**FAIL**", "SKIPPED": f"skipped: {c.get('skipped')}"}[_verdict(c)]
             L.append(f"| [{c['name']}](#{c['name']}) | {verdict} | {q} | {tol:g} | {err} | "
                      f"{_fmt(c['observed_order'].get(q), '.2f')} |")

@@ -5,7 +5,12 @@ l(t) = 0.6152 (E' Q0^3 t^4 / mu')^(1/6); the inlet opening and pressure against 
 The scene is examples/kgd_viscosity.toml with the path mesh h. Errors are relative at t = 0.05 s (analytical
 l = 0.82 m): `half_length` (tip at D = 1), `inlet_opening`, `inlet_pressure` (net pressure at the inlet: the fluid pressure less
 the confining stress sigma_0 = 10 MPa that the scene sets so that the fluid lag, which the M-vertex leaves out, is
-negligible).
+negligible), and `profile`, the opening profile w(x)/w(0) at x / l = 0.1 ... 0.8 against the M-vertex's from the
+project's own solver of the similarity equations (verification/analytical/m_vertex.py), the largest relative error.
+l there is the M-vertex l(t), not FDEM's D = 1 tip: the M-vertex opening closes at l, FDEM's closes at the end of its
+cohesive zone, ahead of the D = 1 tip by up to l_cz (5% of l here, which at x / l = 0.8 moves w / w(0) by 15%), so
+the profiles are compared at the same x and t. `profile_tip` (x / l = 0.9) and `profile_d1` (x / l with FDEM's
+D = 1 half-length) are reported beside it.
 """
 import os
 
@@ -23,8 +28,16 @@ ABOUT = ("The KGD rock with K_Ic = 0.1 MPa m^0.5 (GI = 0.9375 J/m^2) and ft = 0.
          "step, fluid entering softening joints, fracture confined to y = 0. Errors at t = 0.05 s against the "
          "M-vertex (zero toughness, no lag): l(t) is judged; w(0, t) and p(0, t) from the self-similar series are "
          "reported. docs/propagation.md.")
-TOLERANCE = {"half_length": 0.05}
-REASON = {"half_length": "the issue's 5% on l for the M-vertex"}
+TOLERANCE = {"half_length": 0.05, "profile": 0.02}
+REASON = {"half_length": "the issue's 5% on l for the M-vertex",
+          "profile": ("the issue's 2% on w(x)/w(0) for x/l <= 0.8, against the M-vertex of the project's similarity "
+                      "solver (itself within 0.5% of Adachi & Detournay's series, tests/unit/test_m_vertex.py), x/l with "
+                      "the M-vertex l(t); at x/l = 0.9 the cohesive zone (l_cz = 5% of l) and the tip element bend the "
+                      "profile, which is reported (`profile_tip`), not judged")}
+QUICK_REASON = ("the issue's 5% on l at the coarse mesh; the profile is judged at the target mesh only: at h = 4 cm "
+                "and l = 0.42 m the opening's end is known to an element, 10% of l, which moves w/w(0) at x/l = 0.8 by "
+                "about 30%")
+PROFILE_XI = tuple(k / 10.0 for k in range(1, 9))
 
 
 def constants():
@@ -38,7 +51,8 @@ def tasks(quick):
     if quick:
         # CI: the coarsest mesh to t = 0.02 s (l = 0.42 m, about a minute), judged against the issue's 5%
         return [{"method": "fdem", "resolution": "h = 4 cm on the path, to t = 0.02 s", "h": 0.04, "target": True,
-                 "end_time": 0.02, "cost": 60.0}]
+                 "end_time": 0.02, "cost": 60.0, "tolerance": {"half_length": TOLERANCE["half_length"]},
+                 "tolerance_reason": QUICK_REASON}]
     return [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
              "cost": 400.0 * (0.02 / h) ** 2} for h in (0.04, 0.03, 0.025, 0.02)]
 
@@ -63,7 +77,35 @@ def run(task):
     del err["energy_length"]       # no energy length for the M-vertex: its dissipation is viscous
     rec = kgd_record(sim, err, series, K_dimless, l_cz, "M-vertex (viscosity-dominated, K <= 1)")
     rec["profile"] = opening_profile(sim)
+    rec["error"].update(profile_errors(rec["profile"], series["half_length"][-1]))
     return rec
+
+
+def profile_errors(profile, half_length_d1):
+    """The profile's relative errors against the M-vertex (module docstring): {"profile" (x/l = 0.1 ... 0.8, the
+    signed error of largest size), "profile_tip" (x/l = 0.9), "profile_d1" (0.1 ... 0.8, l = FDEM's D = 1 tip)}.
+    FDEM's w(x) is the mean of its two wings, each interpolated linearly between joint midpoints in |x|; w(0) is
+    taken at the midpoint nearest the inlet, x0, and the reference's ratio at x0 / l with it."""
+    from verification.analytical import m_vertex as mv
+    Ep, _, _ = constants()
+    x, w = np.asarray(profile["x"]), np.asarray(profile["w"])
+    wings = [(np.abs(x[m]), w[m]) for m in (x > 0, x < 0)]
+    wings = [(xs[np.argsort(xs)], ws[np.argsort(xs)]) for xs, ws in wings]
+    x0 = max(xs[0] for xs, _ in wings)
+
+    def fdem_w(at):
+        return np.mean([np.interp(at, xs, ws) for xs, ws in wings], axis=0)
+
+    def worst(xi, l):
+        ratio = fdem_w(xi * l) / fdem_w(x0)
+        ref = mv.opening_ratio(xi) / mv.opening_ratio(np.array([x0 / l]))[0]
+        e = ratio / ref - 1.0
+        return float(e[np.argmax(np.abs(e))])
+
+    xi = np.array(PROFILE_XI)
+    l_ref = mv.half_length(profile["t"], Ep, MU, Q0)
+    return {"profile": worst(xi, l_ref), "profile_tip": worst(np.array([0.9]), l_ref),
+            "profile_d1": worst(xi, half_length_d1)}
 
 
 def opening_profile(sim):
@@ -94,9 +136,13 @@ def figure(runs, path):
         if not prof:
             return
         tp = prof[0]["profile"]["t"]
-        lm = an.kgd_m_half_length(tp, Ep, MU, Q0)
+        from verification.analytical import m_vertex as mv
+        lm = mv.half_length(tp, Ep, MU, Q0)
         xi = np.linspace(0.0, 0.999, 200)
-        ax.plot(xi * lm, an.kgd_m_opening(xi, tp, Ep, MU, Q0), "k-", lw=1.5, label=f"M-vertex, t = {tp:.3g} s")
+        ax.plot(xi * lm, mv.opening(xi, tp, Ep, MU, Q0), "k-", lw=1.5,
+                label=f"M-vertex (similarity solver), t = {tp:.3g} s")
+        for q in PROFILE_XI:
+            ax.axvline(q * lm, color="0.85", lw=0.5, zorder=0)
         for r in prof:
             x, w = np.asarray(r["profile"]["x"]), np.asarray(r["profile"]["w"])
             ax.plot(np.abs(x), w, ".", ms=2, label=r["resolution"])
