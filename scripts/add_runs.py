@@ -1,9 +1,12 @@
 """Run the tasks of CASE that docs/verification/results.json lacks (all of them for a case it does not have yet)
 and merge them in (then re-render):
-    .venv/bin/python scripts/add_runs.py [--rerun] [--from OTHER/results.json] [--allow-mixed] CASE [CASE ...]
+    .venv/bin/python scripts/add_runs.py [--rerun] [--from OTHER/results.json] [--allow-mixed] [--skip TEXT ...]
+                                         CASE [CASE ...]
 (--rerun: drop the runs the file has for these cases and run all their tasks again; --from: first take these
 cases' runs from another results.json, such as a worktree's that ran them; runs of tasks the case no longer has
-are dropped either way.)
+are dropped either way; --skip TEXT: leave the tasks whose "method resolution" contains TEXT unrun for now, each
+named on stderr: the report then shows them missing, and a missing target fails the case. The largest tasks, by
+their "cost", start first.)
 
 A report is of one commit (issue #23): merging into a results.json of another commit, or from a tree with
 uncommitted changes, is refused (exit 2) unless --allow-mixed, and then every record of another commit is listed
@@ -50,6 +53,14 @@ if "--from" in args:
     k = args.index("--from")
     other = json.load(open(args[k + 1]))
     del args[k:k + 2]
+skip = []
+while "--skip" in args:
+    k = args.index("--skip")
+    if k + 1 >= len(args):
+        print("add_runs.py: --skip needs a TEXT (part of a task's \"method resolution\")", file=sys.stderr)
+        sys.exit(2)
+    skip.append(args[k + 1])
+    del args[k:k + 2]
 names = [a for a in args if a not in ("--rerun", "--allow-mixed")]
 if other is not None:
     for name in names:
@@ -71,7 +82,14 @@ for name in names:
     keys = {(t["method"], t["resolution"]) for t in wanted}
     case["runs"] = [r for r in case["runs"] if (r["method"], r["resolution"]) in keys]   # the case as it now is
     have = {(r["method"], r["resolution"]) for r in case["runs"]}
-    jobs += [("case", name, t) for t in wanted if (t["method"], t["resolution"]) not in have]
+    for t in wanted:
+        if (t["method"], t["resolution"]) in have:
+            continue
+        if any(text in f"{t['method']} {t['resolution']}" for text in skip):
+            print(f"add_runs.py: left unrun (--skip): {name} {t['method']} {t['resolution']}", file=sys.stderr)
+            continue
+        jobs.append(("case", name, t))
+jobs.sort(key=lambda j: -float(j[2].get("cost", 1.0)))
 print(f"{len(jobs)} new tasks")
 with ProcessPoolExecutor(max_workers=len(os.sched_getaffinity(0))) as pool:   # taskset limits it
     new = list(pool.map(execute, *zip(*jobs))) if jobs else []

@@ -15,7 +15,7 @@ A task runs in a fresh worker process (Dask), so run() builds everything it need
 import importlib
 
 CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1", "example4_model2", "sneddon",
-         "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "kgd_viscosity",
+         "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "griffith_size_effect", "kgd_viscosity",
          "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff", "borehole_breakdown"]
 
 

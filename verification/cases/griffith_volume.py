@@ -153,6 +153,29 @@ def griffith_errors(series, Ep, a0=A0):
             "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - a0)) - 1.0}
 
 
+def volume_series(sim, a0, on_sample=None, samples=120):
+    """Step sim to its end in `samples` even blocks, recording {V, p, a (D = 1), a_energy, dissipated} after each;
+    on_sample(sim, series), if given, adds to the series (and may raise to stop the run). Returns (series, wall s)."""
+    fl = sim.effect("fluid_flow")
+    n = sim.n_steps
+    series = {"V": [], "p": [], "a": [], "a_energy": [], "dissipated": []}
+    done = 0
+    t0 = time.perf_counter()
+    for k in range(1, samples + 1):
+        target = int(round(n * k / samples))
+        sim.run(steps=target - done)
+        done = target
+        row = sim.monitors()
+        series["V"].append(fl.injected)
+        series["p"].append(row["inlet_pressure"])
+        series["a"].append(row["fracture_half_length"])
+        series["a_energy"].append(a0 + row["fracture_dissipated"] / (2.0 * GI))
+        series["dissipated"].append(row["fracture_dissipated"])
+        if on_sample is not None:
+            on_sample(sim, series)
+    return series, time.perf_counter() - t0
+
+
 def run(task):
     from fdem.simulation import Simulation
     from verification.analytical import propagation as an
@@ -167,21 +190,7 @@ def run(task):
     a0 = task.get("a0", A0)      # the seed half-length of this task (m)
     sim = Simulation(scaled_scene(task))
     fl = sim.effect("fluid_flow")
-    n = sim.n_steps
-    series = {"V": [], "p": [], "a": [], "a_energy": [], "dissipated": []}
-    done = 0
-    t0 = time.perf_counter()
-    for k in range(1, 121):
-        target = int(round(n * k / 120))
-        sim.run(steps=target - done)
-        done = target
-        row = sim.monitors()
-        series["V"].append(fl.injected)
-        series["p"].append(row["inlet_pressure"])
-        series["a"].append(row["fracture_half_length"])
-        series["a_energy"].append(a0 + row["fracture_dissipated"] / (2.0 * GI))
-        series["dissipated"].append(row["fracture_dissipated"])
-    wall = time.perf_counter() - t0
+    series, wall = volume_series(sim, a0)
     err = judged_errors(series, Ep, *reference_geometry(task))
     V = np.asarray(series["V"])
     Vc = an.griffith_critical_volume(a0, Ep, GI)

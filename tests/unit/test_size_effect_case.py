@@ -1,0 +1,50 @@
+"""The size-effect case (verification/cases/griffith_size_effect.py): its sizes are what it says, computed here from
+the definition l_cz = (pi / 8) E' GI / ft^2 (Rice 1968) and not from the case's helpers; every FDEM size resolves its
+zone with h = l_cz / 5; the target is the largest size; the scene changes the strength and nothing of the LEFM
+problem; the sentence on the smallest passing size reads the tolerances."""
+import math
+
+import pytest
+
+from verification.cases import griffith_size_effect as g
+
+
+def test_each_size_is_a0_over_l_cz_and_h_is_a_fifth_of_the_zone():
+    Ep = 10e9 / (1 - 0.25 ** 2)
+    for n in g.SIZES:
+        ft = g.strength(n)
+        l_cz = math.pi / 8 * Ep * 93.75 / ft ** 2
+        assert abs(0.44 / l_cz - n) < 1e-9 * n
+    fdem = [t for t in g.tasks(False) if t["method"] == "fdem"]
+    assert [t["size"] for t in fdem] == list(g.SIZES)
+    for t in fdem:
+        assert abs(t["h"] - 0.44 / t["size"] / 5) < 1e-15
+    assert [t["size"] for t in fdem if t["target"]] == [40]
+    assert not [t for t in g.tasks(False) if t["method"] != "fdem" and t["target"]]
+    assert g.tasks(True) == [] and g.QUICK is False
+
+
+def test_the_scene_changes_the_strength_and_the_strips_only():
+    from verification.cases.griffith_volume import scaled_scene
+    t = [t for t in g.tasks(False) if t["method"] == "fdem" and t["size"] == 20][0]
+    mine, base = g.size_scene(t).data, scaled_scene({"h": t["h"]}).data
+    assert mine["materials"]["path"]["tensile_strength"] == pytest.approx(g.strength(20))
+    assert mine["materials"]["rock"] == base["materials"]["rock"]
+    for k in ("GI", "youngs_modulus", "poisson_ratio", "pf"):
+        assert mine["materials"]["path"][k] == base["materials"]["path"][k]
+    strips = [r for r in mine["geometry"]["rectangles"] if r["name"].startswith("path_")]
+    assert all(r["corner"][0] == -1.3 and r["size"][0] == 2.6 and r["mesh_size"] == t["h"] for r in strips)
+    assert mine["geometry"]["cracks"] == base["geometry"]["cracks"]
+    assert mine["fluid"] == base["fluid"] and mine["hydraulic_bc"] == base["hydraulic_bc"]
+
+
+def test_the_smallest_passing_size_reads_every_tolerance():
+    ok = {q: 0.5 * tol for q, tol in g.TOLERANCE.items()}
+    runs = [{"method": "fdem", "h": 0.44 / n / 5, "error": dict(ok, a_after=0.05 if n < 20 else 0.01)}
+            for n in (5, 10, 20, 40)]
+    assert "fdem (sizes run: 5, 10, 20, 40): every judged quantity within tolerance from a0 / l_cz = 20" in \
+        g.smallest_passing_size(runs)
+    runs[-1]["error"]["energy"] = 0.021
+    runs[-2]["error"]["energy"] = 0.021
+    assert "from a0 / l_cz = 20" not in g.smallest_passing_size(runs)
+    assert "at none of them" in g.smallest_passing_size(runs[:2])
