@@ -16,6 +16,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.sparse.linalg import spsolve
 
 from .errors import NumericalError
+from .kernels.fluid import cubic_law_conductance
 
 
 def kirchhoff_solve(n, f0, f1, k, grav, fixed, p_fixed):
@@ -60,7 +61,7 @@ def solve_steady(sim, max_iter=1000):
     n = len(fl.p)
     on = fl.crack_in_network
     f0, f1 = fl.crack_f0[on], fl.crack_f1[on]
-    k = fl.crack_aperture[on] ** 3 / (12.0 * fl.mu * fl.crack_length[on])
+    k = cubic_law_conductance(fl.crack_aperture[on], fl.crack_length[on], fl.mu)
     grav = fl.rho_g * (fl.y[f0] - fl.y[f1])
     held = fl.bc_kind == 1
     seep = fl.bc_kind == 2

@@ -26,11 +26,19 @@ def saturation_weight(s):
 
 
 @njit(cache=True)
+def cubic_law_conductance(a, length, viscosity):
+    """The cubic law's conductance a^3 / (12 mu L) (m^2/(Pa s)) of a crack of aperture a (m), length L (m), fluid
+    viscosity mu (Pa s): flow between parallel plates (Yan et al. 2016, Eqs. 2-3; Witherspoon et al. 1980). The one
+    place the law is written; scalars or arrays alike."""
+    return a * a * a / (12.0 * viscosity * length)
+
+
+@njit(cache=True)
 def cubic_law_flow(a, length, viscosity, p_i, p_j, y_i, y_j, rho_g, s_i, s_j):
     """Flow (m^2/s) from end i to end j of a crack of aperture a and length m: fs(upstream) a^3 / (12 mu L)
     (p_i - p_j + rho g (y_i - y_j)), Eqs. 2-5. Scalars only: numba passes an array to a function with reference
     counting that a hot loop pays for at every call."""
-    k = a * a * a / (12.0 * viscosity * length)
+    k = cubic_law_conductance(a, length, viscosity)
     q = k * (p_i - p_j + rho_g * (y_i - y_j))
     if q > 0.0:
         return q * saturation_weight(s_i)
@@ -67,7 +75,7 @@ def node_volumes_and_inflow(net_nodes, fluid_ptr, fluid_crack, fluid_sign, crack
                 a = crack_aperture[c]
                 V += 0.5 * a * crack_length[c]
                 Q += fluid_sign[k] * crack_q[c]
-                ks += a * a * a / (12.0 * viscosity * crack_length[c])
+                ks += cubic_law_conductance(a, crack_length[c], viscosity)
         fluid_V[n] = V
         fluid_Q[n] = Q
         fluid_ksum[n] = ks
@@ -349,7 +357,7 @@ def implicit_weights(net_cracks, crack_f0, crack_f1, crack_aperture, crack_lengt
         c = net_cracks[k]
         i, j = crack_f0[c], crack_f1[c]
         a = crack_aperture[c]
-        g = a * a * a / (12.0 * viscosity * crack_length[c])
+        g = cubic_law_conductance(a, crack_length[c], viscosity)
         up = i if fluid_p[i] + rho_g * fluid_y[i] >= fluid_p[j] + rho_g * fluid_y[j] else j
         s = 1.0 if node_sat[up] else fluid_s[up]
         crack_w[c] = g * saturation_weight(s)
