@@ -97,6 +97,8 @@ for i, c in enumerate(res["cases"]):
     if c["name"] not in names:
         continue
     res["cases"][i] = assemble_case(c["name"], stored_rows(c) + [n for n in new if n[1] == c["name"]])
+# the catalogue's order (a case new to the file was appended)
+res["cases"].sort(key=lambda c: cases.CASES.index(c["name"]) if c["name"] in cases.CASES else len(cases.CASES))
 write_report(res, out)
 for c in res["cases"]:
     print(c["name"], c["passed"], c["failures"])
