@@ -36,6 +36,9 @@ def test_the_scene_changes_the_strength_and_the_strips_only():
     assert all(r["corner"][0] == -1.3 and r["size"][0] == 2.6 and r["mesh_size"] == t["h"] for r in strips)
     assert mine["geometry"]["cracks"] == base["geometry"]["cracks"]
     assert mine["fluid"] == base["fluid"] and mine["hydraulic_bc"] == base["hydraulic_bc"]
+    # the end is griffith_volume's (its file's 0.024 s), the volume at which the continuum stops too: the first runs
+    # (20eb012) took kgd_toughness's default end time, 0.033 s, and compared with a continuum stopped at 0.024 s
+    assert mine["time"]["end_time"] == base["time"]["end_time"] == g.END_TIME == 0.024
 
 
 def test_the_smallest_passing_size_reads_every_tolerance():

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from . import fdem_record
-from .griffith_volume import A0, GI, E, NU, Q0, SCENE, T_END, _median3, griffith_errors, volume_series
+from .griffith_volume import A0, GI, E, NU, Q0, SCENE, _median3, griffith_errors, volume_series
 from .kgd_toughness import scene
 
 NAME = "griffith_size_effect"
@@ -31,6 +31,7 @@ SIZES = (5, 10, 20, 40)
 CONTINUUM_SIZES = (5, 10, 20, 40, 80)
 TARGET_SIZE = 40
 STRIP_HALF_LENGTH = 1.3
+END_TIME = 0.024        # s: griffith_volume's end, V = Q0 t = 2.9e-4 m^2, Griffith's a = 0.91 m
 QUICK = False
 ABOUT = ("The Griffith crack by volume of griffith_volume (a0 = 0.44 m, E = 10 GPa, nu = 0.25, GI = 93.75 J/m^2, the "
          "fixed 16 m plate, fluid of 1e-8 Pa s at 1.2e-2 m^2/s, implicit fluid step), at a0 / l_cz = 5, 10, 20 and 40 "
@@ -82,7 +83,7 @@ def tasks(quick):
 def size_scene(task):
     """griffith_volume's scene at the task's size: ft of the path material, the path mesh h, the strips to
     |x| <= STRIP_HALF_LENGTH."""
-    sc = scene(task["h"], path=SCENE)
+    sc = scene(task["h"], end_time=END_TIME, path=SCENE)
     sc.data["materials"]["path"]["tensile_strength"] = strength(task["size"])
     for r in sc.data["geometry"]["rectangles"]:
         if r["name"] in ("path_top", "path_bottom"):
@@ -97,7 +98,7 @@ def continuum(n, segments_per_l_cz=10):
     Ep = plane_strain_modulus()
     ft = strength(n)
     l_cz = an.cohesive_zone_length(Ep, GI, ft)
-    V_end = Q0 * T_END
+    V_end = Q0 * END_TIME
     a_end, p_end = an.griffith_half_length(V_end, A0, Ep, GI), an.griffith_pressure(V_end, A0, Ep, GI)
     window = 1.5 * (a_end - A0) + 8 * l_cz
     w_res = GI / (softening_area() * ft)

@@ -1,0 +1,106 @@
+"""The deliberate physics bugs that the quick CI cases must catch (issue #23, item 5; docs/verification.md, "What a
+quick case catches"), applied one at a time to this tree's source:
+
+    .venv/bin/python scripts/quick_bug_checks.py [--out DIR] [CASE ...]
+
+For each bug (of the named cases, or all): the source line is replaced, `fdem verify --quick --cases CASE` runs,
+and the file is restored (always, and checked byte for byte). Each result is appended to DIR/log.jsonl (default
+runs/quick-bug-checks): whether the case passed (it must not), its failures and its target runs' errors. Run it on
+a clean tree; it leaves the tree as it found it. A bug whose run does not finish is stopped by a ^C of its verify
+process; the file is restored all the same.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# (case, file, the source as it is, the source with the bug, the bug in words)
+BUGS = [
+    ("sneddon", "fdem/kernels/integrate.py",
+     "wa = (2.0 * pa + pb) / 6.0\n        wb = (pa + 2.0 * pb) / 6.0\n        node_f[a, 0]",
+     "wa = (2.0 * pa + pb) / 12.0\n        wb = (pa + 2.0 * pb) / 12.0\n        node_f[a, 0]",
+     "the face pressure's consistent nodal forces halved (/ 12 for / 6)"),
+    ("lame_borehole", "fdem/kernels/elastic.py",
+     "    S00 = lam * tr + 2.0 * mu * E00\n    S11 = lam * tr + 2.0 * mu * E11\n    S01 = 2.0 * mu * E01",
+     "    S00 = lam * tr + mu * E00\n    S11 = lam * tr + mu * E11\n    S01 = mu * E01",
+     "Hooke's law with mu for 2 mu"),
+    ("wave_speed", "fdem/kernels/elastic.py", "    if plane_stress:\n        lam = 2.0", "    if True:\n        lam = 2.0",
+     "plane stress's reduced lambda in a plane-strain scene"),
+    ("joint_energy", "fdem/kernels/joints.py", "    zint = SOFTENING_INTEGRAL", "    zint = 0.5",
+     "the softening opening from int z dD = 0.5 instead of 0.38631"),
+    ("block_stiffness", "fdem/kernels/joints.py", "k_n = material_law[law, LAW_PF] / h ",
+     "k_n = material_law[law, LAW_PF] * h ", "the joint penalty pf h for pf / h"),
+    ("example1_dam", "fdem/effects.py", 'p = self.rho_g * (bc["level"] - self.y[nodes])',
+     'p = 0.9 * self.rho_g * (bc["level"] - self.y[nodes])', "the hydrostatic boundary's pressure at 0.9 rho g (level - y)"),
+    ("example2_crack", "fdem/kernels/fluid.py", "                V += 0.5 * a * crack_length[c]",
+     "                V += a * crack_length[c]",
+     "each crack's volume counted whole at both its nodes (a L for a L / 2, Eq. 8): the storage doubled"),
+    ("griffith_volume", "fdem/kernels/fluid.py",
+     "            wa = (2.0 * p0 + p1) / 6.0\n            wb = (p0 + 2.0 * p1) / 6.0",
+     "            wa = 0.9 * (2.0 * p0 + p1) / 6.0\n            wb = 0.9 * (p0 + 2.0 * p1) / 6.0",
+     "the crack fluid's face forces at 0.9 p (Eq. 11)"),
+    ("kgd_viscosity", "fdem/kernels/fluid.py", "    return a * a * a / (12.0 * viscosity * length)",
+     "    return a * a * a / (6.0 * viscosity * length)", "the cubic law with 6 mu for 12 mu"),
+    ("notched_borehole", "fdem/kernels/integrate.py",
+     "wa = (2.0 * pa + pb) / 6.0\n        wb = (pa + 2.0 * pb) / 6.0\n        node_f[a, 0]",
+     "wa = (2.0 * pa + pb) / 12.0\n        wb = (pa + 2.0 * pb) / 12.0\n        node_f[a, 0]",
+     "the face pressure's consistent nodal forces halved (/ 12 for / 6)"),
+    ("notched_borehole", "fdem/kernels/joints.py", "        sig = ft * (2.0 * x - x * x) * z if x < 1.0 else ft * z",
+     "        sig = 0.8 * ft * (2.0 * x - x * x) * z if x < 1.0 else 0.8 * ft * z",
+     "the joints' tensile curve at 0.8 ft (not caught: docs/verification.md)"),
+]
+
+
+def main(argv):
+    out = "runs/quick-bug-checks"
+    if "--out" in argv:
+        k = argv.index("--out")
+        out = argv[k + 1]
+        del argv[k:k + 2]
+    unknown = set(argv) - {b[0] for b in BUGS}
+    if unknown:
+        print(f"quick_bug_checks.py: no bug listed for {sorted(unknown)}; cases with bugs: "
+              f"{sorted({b[0] for b in BUGS})}", file=sys.stderr)
+        return 2
+    os.makedirs(out, exist_ok=True)
+    log = open(os.path.join(out, "log.jsonl"), "a")
+    for case, rel, old, new, what in BUGS:
+        if argv and case not in argv:
+            continue
+        path = os.path.join(ROOT, rel)
+        src = open(path).read()
+        if src.count(old) != 1:
+            print(f"quick_bug_checks.py: {rel}: the line of the bug for {case} is not there once "
+                  f"({src.count(old)} times): update BUGS", file=sys.stderr)
+            return 2
+        shutil.copy(path, path + ".bugbak")
+        case_out = os.path.join(out, case)
+        try:
+            open(path, "w").write(src.replace(old, new))
+            shutil.rmtree(case_out, ignore_errors=True)
+            r = subprocess.run([sys.executable, "-m", "fdem.cli", "verify", "--quick", "--cases", case, "--no-progress",
+                                "--workers", "0", "--out", case_out], cwd=ROOT, capture_output=True, text=True,
+                               env=dict(os.environ, FDEM_NO_WARMUP="1", NUMBA_NUM_THREADS="1"))
+        finally:
+            shutil.copy(path + ".bugbak", path)
+            os.remove(path + ".bugbak")
+        assert open(path).read() == src
+        rec = {"case": case, "bug": what, "file": rel, "rc": r.returncode}
+        try:
+            c = json.load(open(os.path.join(case_out, "results.json")))["cases"][0]
+            rec.update(passed=c["passed"], failures=c["failures"],
+                       targets=[{"run": f"{x['method']} {x['resolution']}", "error": x["error"], "failed": x.get("failed")}
+                                for x in c["runs"] if x["target"]])
+        except (OSError, ValueError, KeyError, IndexError) as e:
+            rec.update(passed=None, note=f"no results ({e!r}): the run did not finish", stderr=r.stderr[-2000:])
+        log.write(json.dumps(rec) + "\n")
+        log.flush()
+        print(f"{case}: {'CAUGHT' if rec['passed'] is False else 'NOT CAUGHT' if rec['passed'] else 'no result'} "
+              f"({what})", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
