@@ -8,9 +8,9 @@ size has the same LEFM answer and the same end volume; only the cohesive zone sh
 zone alike, h = l_cz / 5 on the path, so h = a0 / (5 n) and the report's observed order in h is the rate at which
 each error falls with l_cz / a0. Cost grows as n^2 (n times the elements along the path, n times the steps).
 
-The scene is griffith_volume's (examples/griffith_volume.toml: the fixed 16 m plate, fluid of 1e-8 Pa s injected at
-1.2e-2 m^2/s, implicit fluid step, fluid entering softening joints, the fracture confined to y = 0) with the path
-strips shortened to |x| <= 1.3 m (Griffith's a at the end is 0.91 m; a run whose damaged zone comes within 5 cm
+The scene is griffith_volume's (examples/griffith_volume.toml: fluid of 1e-8 Pa s injected at 1.2e-2 m^2/s,
+implicit fluid step, fluid entering softening joints, the fracture confined to y = 0) in a fixed 48 m plate (its
+long runs' plate: PLATE, below) with the path strips shortened to |x| <= 1.3 m (Griffith's a at the end is 0.91 m; a run whose damaged zone comes within 5 cm
 of the strips' end fails). Errors as griffith_volume defines them, all against Griffith: `p_before` at V_c / 2,
 `p_peak` against p_c, at the end `p_after`, `a_after` (the D = 1 tip), `a_energy` (a0 + dissipated / (2 GI)),
 `energy` (GI x 2 (a - a0)); `a_damaged` (the D > 0 tip, the far end of the cohesive zone) beside them, not judged.
@@ -23,7 +23,7 @@ import numpy as np
 
 from . import fdem_record
 from .griffith_volume import A0, GI, E, NU, Q0, SCENE, _median3, griffith_errors, volume_series
-from .kgd_toughness import scene
+from .kgd_toughness import scale_domain, scene
 
 NAME = "griffith_size_effect"
 TITLE = "Griffith crack by volume at a0 / l_cz = 5 to 40: the LEFM error of p(V) and a(V) against the size, and its cost"
@@ -32,9 +32,14 @@ CONTINUUM_SIZES = (5, 10, 20, 40, 80)
 TARGET_SIZE = 40
 STRIP_HALF_LENGTH = 1.3
 END_TIME = 0.024        # s: griffith_volume's end, V = Q0 t = 2.9e-4 m^2, Griffith's a = 0.91 m
+# m: the fixed square plate, three times griffith_volume's (as its long runs): LEFM's plate is infinite, and fixed
+# edges stiffen the crack by about (a / W)^2; in the continuum of the same law at a0 = 20 l_cz the end pressure is
+# +2.5% against Griffith in the 16 m plate and +0.6% in the 48 m one (measured once, on the reference, before any
+# judged run)
+PLATE = 48.0
 QUICK = False
-ABOUT = ("The Griffith crack by volume of griffith_volume (a0 = 0.44 m, E = 10 GPa, nu = 0.25, GI = 93.75 J/m^2, the "
-         "fixed 16 m plate, fluid of 1e-8 Pa s at 1.2e-2 m^2/s, implicit fluid step), at a0 / l_cz = 5, 10, 20 and 40 "
+ABOUT = ("The Griffith crack by volume of griffith_volume (a0 = 0.44 m, E = 10 GPa, nu = 0.25, GI = 93.75 J/m^2, a "
+         "fixed 48 m plate (three times griffith_volume's: fixed edges stiffen the crack by about (a / W)^2), fluid of 1e-8 Pa s at 1.2e-2 m^2/s, implicit fluid step), at a0 / l_cz = 5, 10, 20 and 40 "
          "through the strength (ft = 2.12, 3.00, 4.24 and 6.00 MPa), every size at h = l_cz / 5 on the path, so that h "
          "is a0 / (5 n) and the observed order in h is the rate at which each error falls with l_cz / a0. Griffith's "
          "p(V) and a(V) do not depend on ft: every size has one LEFM answer. Judged against LEFM (Griffith): "
@@ -84,6 +89,7 @@ def size_scene(task):
     """griffith_volume's scene at the task's size: ft of the path material, the path mesh h, the strips to
     |x| <= STRIP_HALF_LENGTH."""
     sc = scene(task["h"], end_time=END_TIME, path=SCENE)
+    scale_domain(sc, PLATE / 16.0, 1.0)
     sc.data["materials"]["path"]["tensile_strength"] = strength(task["size"])
     for r in sc.data["geometry"]["rectangles"]:
         if r["name"] in ("path_top", "path_bottom"):
@@ -91,8 +97,9 @@ def size_scene(task):
     return sc
 
 
-def continuum(n, segments_per_l_cz=10):
-    """The same law in a continuum at size n, to the end volume: (V, p, a_D=1, a_D>0, record)."""
+def continuum(n, segments_per_l_cz=10, width=PLATE):
+    """The same law in a continuum at size n in a fixed square plate of side `width` (m), to the end volume:
+    (V, p, a_D=1, a_D>0, record)."""
     from continuum_ref.cohesive import cohesive_crack, softening_area
     from verification.analytical import propagation as an
     Ep = plane_strain_modulus()
@@ -103,7 +110,7 @@ def continuum(n, segments_per_l_cz=10):
     window = 1.5 * (a_end - A0) + 8 * l_cz
     w_res = GI / (softening_area() * ft)
     w_end = 4 * p_end / Ep * math.sqrt(a_end ** 2 - A0 ** 2)
-    r = cohesive_crack(a0=A0, E=E, nu=NU, ft=ft, GI=GI, width=16.0, outer="fixed", window=window,
+    r = cohesive_crack(a0=A0, E=E, nu=NU, ft=ft, GI=GI, width=width, outer="fixed", window=window,
                        n_segments=int(math.ceil(window / l_cz * segments_per_l_cz)), zone_pressure=True,
                        tip_opening_max=3.0 * w_end / w_res, n_steps=600, stop_volume=1.02 * V_end)
     P = r["path"]
