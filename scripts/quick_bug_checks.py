@@ -34,6 +34,8 @@ BUGS = [
      "k_n = material_law[law, LAW_PF] * h ", "the joint penalty pf h for pf / h"),
     ("example1_dam", "fdem/effects.py", 'p = self.rho_g * (bc["level"] - self.y[nodes])',
      'p = 0.9 * self.rho_g * (bc["level"] - self.y[nodes])', "the hydrostatic boundary's pressure at 0.9 rho g (level - y)"),
+    ("example3_network", "fdem/kernels/network.py", "        if fluid_in_network[a] or fluid_in_network[b]:\n",
+     "        if True:\n", "every active crack joins the network, connected to it or not"),
     ("example2_crack", "fdem/kernels/fluid.py", "                V += 0.5 * a * crack_length[c]",
      "                V += a * crack_length[c]",
      "each crack's volume counted whole at both its nodes (a L for a L / 2, Eq. 8): the storage doubled"),
