@@ -24,17 +24,18 @@ def test_each_size_is_a0_over_l_cz_and_h_is_a_fifth_of_the_zone():
     assert g.tasks(True) == [] and g.QUICK is False
 
 
-def test_the_scene_changes_the_strength_the_plate_and_the_strips_only():
+def test_the_scene_changes_the_strength_and_the_strips_only():
     from verification.cases.griffith_volume import scaled_scene
     t = [t for t in g.tasks(False) if t["method"] == "fdem" and t["size"] == 20][0]
     mine, base = g.size_scene(t).data, scaled_scene({"h": t["h"]}).data
     assert mine["materials"]["path"]["tensile_strength"] == pytest.approx(g.strength(20))
     assert mine["materials"]["rock"] == base["materials"]["rock"]
-    # the plate three times griffith_volume's 16 m square, its far-field mesh with it (LEFM's plate is infinite)
+    # griffith_volume's 16 m plate (the 48 m plate is the continuum's further reference only)
     rock = lambda d: next(r for r in d["geometry"]["rectangles"] if r["name"] == "rock")
-    assert rock(mine)["size"] == [48.0, 48.0] and rock(mine)["corner"] == [-24.0, -24.0]
-    assert rock(base)["size"] == [16.0, 16.0]
-    assert mine["geometry"]["mesh_size"] == 3 * base["geometry"]["mesh_size"]
+    assert rock(mine) == rock(base) and rock(mine)["size"] == [16.0, 16.0]
+    assert mine["geometry"]["mesh_size"] == base["geometry"]["mesh_size"]
+    wide = [t for t in g.tasks(False) if t["method"] == "cohesive continuum, 48 m plate"]
+    assert [t["size"] for t in wide] == list(g.CONTINUUM_SIZES) and all(t["width"] == 48.0 and not t["target"] for t in wide)
     for k in ("GI", "youngs_modulus", "poisson_ratio", "pf"):
         assert mine["materials"]["path"][k] == base["materials"]["path"][k]
     strips = [r for r in mine["geometry"]["rectangles"] if r["name"].startswith("path_")]

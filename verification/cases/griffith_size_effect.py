@@ -9,8 +9,8 @@ zone alike, h = l_cz / 5 on the path, so h = a0 / (5 n) and the report's observe
 each error falls with l_cz / a0. Cost grows as n^2 (n times the elements along the path, n times the steps).
 
 The scene is griffith_volume's (examples/griffith_volume.toml: fluid of 1e-8 Pa s injected at 1.2e-2 m^2/s,
-implicit fluid step, fluid entering softening joints, the fracture confined to y = 0) in a fixed 48 m plate (its
-long runs' plate: PLATE, below) with the path strips shortened to |x| <= 1.3 m (Griffith's a at the end is 0.91 m; a run whose damaged zone comes within 5 cm
+implicit fluid step, fluid entering softening joints, the fracture confined to y = 0) in its fixed 16 m plate, with
+the path strips shortened to |x| <= 1.3 m (Griffith's a at the end is 0.91 m; a run whose damaged zone comes within 5 cm
 of the strips' end fails). Errors as griffith_volume defines them, all against Griffith: `p_before` at V_c / 2,
 `p_peak` against p_c, at the end `p_after`, `a_after` (the D = 1 tip), `a_energy` (a0 + dissipated / (2 GI)),
 `energy` (GI x 2 (a - a0)); `a_damaged` (the D > 0 tip, the far end of the cohesive zone) beside them, not judged.
@@ -23,7 +23,7 @@ import numpy as np
 
 from . import fdem_record
 from .griffith_volume import A0, GI, E, NU, Q0, SCENE, _median3, griffith_errors, volume_series
-from .kgd_toughness import scale_domain, scene
+from .kgd_toughness import scene
 
 NAME = "griffith_size_effect"
 TITLE = "Griffith crack by volume at a0 / l_cz = 5 to 40: the LEFM error of p(V) and a(V) against the size, and its cost"
@@ -32,14 +32,15 @@ CONTINUUM_SIZES = (5, 10, 20, 40, 80)
 TARGET_SIZE = 40
 STRIP_HALF_LENGTH = 1.3
 END_TIME = 0.024        # s: griffith_volume's end, V = Q0 t = 2.9e-4 m^2, Griffith's a = 0.91 m
-# m: the fixed square plate, three times griffith_volume's (as its long runs): LEFM's plate is infinite, and fixed
-# edges stiffen the crack by about (a / W)^2; in the continuum of the same law at a0 = 20 l_cz the end pressure is
-# +2.5% against Griffith in the 16 m plate and +0.6% in the 48 m one (measured once, on the reference, before any
-# judged run)
-PLATE = 48.0
+# m: the fixed square plate, griffith_volume's, as the case was designed. LEFM's plate is infinite, and fixed edges
+# stiffen the crack by about (a / W)^2: in the continuum of the same law at a0 = 20 l_cz the end pressure is +2.5%
+# against Griffith in this plate and +0.6% in one three times as large. That was seen after the design, so the plate
+# stays, and the `cohesive continuum, 48 m plate` rows stand beside the judged ones as a further reference.
+PLATE = 16.0
+WIDE_PLATE = 48.0
 QUICK = False
-ABOUT = ("The Griffith crack by volume of griffith_volume (a0 = 0.44 m, E = 10 GPa, nu = 0.25, GI = 93.75 J/m^2, a "
-         "fixed 48 m plate (three times griffith_volume's: fixed edges stiffen the crack by about (a / W)^2), fluid of 1e-8 Pa s at 1.2e-2 m^2/s, implicit fluid step), at a0 / l_cz = 5, 10, 20 and 40 "
+ABOUT = ("The Griffith crack by volume of griffith_volume (a0 = 0.44 m, E = 10 GPa, nu = 0.25, GI = 93.75 J/m^2, the "
+         "fixed 16 m plate, fluid of 1e-8 Pa s at 1.2e-2 m^2/s, implicit fluid step), at a0 / l_cz = 5, 10, 20 and 40 "
          "through the strength (ft = 2.12, 3.00, 4.24 and 6.00 MPa), every size at h = l_cz / 5 on the path, so that h "
          "is a0 / (5 n) and the observed order in h is the rate at which each error falls with l_cz / a0. Griffith's "
          "p(V) and a(V) do not depend on ft: every size has one LEFM answer. Judged against LEFM (Griffith): "
@@ -49,7 +50,9 @@ ABOUT = ("The Griffith crack by volume of griffith_volume (a0 = 0.44 m, E = 10 G
          "(propagation.cohesive_tip_lag) is 2.4% of a; the report names the smallest size at which every quantity is "
          "within its tolerance. The `cohesive continuum` rows solve the same law at each size and at 80 "
          "(continuum_ref.cohesive, segments of l_cz / 10): the law's own LEFM error, which FDEM's should follow; FDEM's "
-         "`*_cohesive` columns are its errors against them. QUICK: none (the smallest FDEM size costs minutes; "
+         "`*_cohesive` columns are its errors against them. The `cohesive continuum, 48 m plate` rows solve it in a plate three "
+         "times as large, not judged: fixed edges stiffen the crack against LEFM's infinite plate by about (a / W)^2, "
+         "which at 20 l_cz puts the 16 m plate's end pressure +2.5% above Griffith (+0.6% at 48 m). QUICK: none (the smallest FDEM size costs minutes; "
          "griffith_volume's quick run covers the same code).")
 TOLERANCE = {"p_before": 0.03, "p_peak": 0.03, "p_after": 0.03, "a_after": 0.03, "a_energy": 0.03, "energy": 0.02}
 _WHY = ("against Griffith (LEFM), at the target size a0 = 40 l_cz with h = l_cz / 5: the cohesive law's departure "
@@ -79,6 +82,9 @@ def tasks(quick):
         return []
     out = [{"method": "cohesive continuum", "resolution": f"a0 = {n} l_cz, segments of l_cz / 10", "size": n,
             "h": zone_length(n) / 10, "target": False, "cost": 2.0 * n} for n in CONTINUUM_SIZES]
+    out += [{"method": "cohesive continuum, 48 m plate", "resolution": f"a0 = {n} l_cz, segments of l_cz / 10",
+             "size": n, "h": zone_length(n) / 10, "target": False, "cost": 2.0 * n, "width": WIDE_PLATE}
+            for n in CONTINUUM_SIZES]
     out += [{"method": "fdem", "resolution": f"a0 = {n} l_cz, h = l_cz / 5 = {zone_length(n) / 5 * 1000:.3g} mm",
              "size": n, "h": zone_length(n) / 5, "target": n == TARGET_SIZE, "cost": 530.0 * (n / 10) ** 2}
             for n in SIZES]
@@ -89,7 +95,6 @@ def size_scene(task):
     """griffith_volume's scene at the task's size: ft of the path material, the path mesh h, the strips to
     |x| <= STRIP_HALF_LENGTH."""
     sc = scene(task["h"], end_time=END_TIME, path=SCENE)
-    scale_domain(sc, PLATE / 16.0, 1.0)
     sc.data["materials"]["path"]["tensile_strength"] = strength(task["size"])
     for r in sc.data["geometry"]["rectangles"]:
         if r["name"] in ("path_top", "path_bottom"):
@@ -135,8 +140,8 @@ def damaged_half_length(sim):
 def run(task):
     n = task["size"]
     Ep = plane_strain_modulus()
-    if task["method"] == "cohesive continuum":
-        V, p, a, a_d, r = continuum(n)
+    if task["method"].startswith("cohesive continuum"):
+        V, p, a, a_d, r = continuum(n, width=task.get("width", PLATE))
         g = griffith_errors({"V": V, "p": p, "a": a, "a_energy": a, "dissipated": np.zeros_like(V)}, Ep)
         err = {q: g[q] for q in ("p_before", "p_peak", "p_after", "a_after")}
         err["a_damaged"] = float(a_d[-1]) / _griffith_a(V[-1]) - 1.0
@@ -191,7 +196,7 @@ def figure(runs, path):
     quantities = ("p_peak", "p_after", "a_after", "a_energy", "energy", "a_damaged")
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
     for q, ax in zip(quantities, axes.ravel()):
-        for method, style in (("fdem", "o-"), ("cohesive continuum", "s--")):
+        for method, style in (("fdem", "o-"), ("cohesive continuum", "s--"), ("cohesive continuum, 48 m plate", "^:")):
             sel = sorted([r for r in runs if r["method"] == method and q in r.get("error", {})], key=lambda r: -r["h"])
             n = np.array([A0 / (r["h"] * (5 if method == "fdem" else 10)) for r in sel])      # h = l_cz / 5 or / 10
             e = np.array([abs(r["error"][q]) for r in sel])
