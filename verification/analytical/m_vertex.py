@@ -188,8 +188,9 @@ def omega(xi, coeffs):
 def pressure(xi, coeffs):
     """Pi(xi) of the coefficients (B, A_1, ..., A_n)."""
     out = coeffs[0] * source_term_pressure(xi)
+    h = weight_hilbert(xi)          # the same for every tip term
     for j, a in enumerate(coeffs[1:], start=1):
-        out = out + a * tip_term_pressure(j, xi)
+        out = out + a * tip_term_pressure(j, xi, h)
     return np.atleast_1d(out)
 
 
@@ -205,14 +206,14 @@ def opening_ratio(xi, **kw):
 
 
 def half_length(t, Ep, mu, Q0, **kw):
-    """l(t) = gamma (E' Q0^3 t^4 / mu')^(1/6), m, gamma from the solution."""
-    return solve(**kw)["gamma"] * (Ep * Q0 ** 3 * t ** 4 / (12.0 * mu)) ** (1.0 / 6.0)
+    """l(t) = gamma L, L = (E' Q0^3 t^4 / mu')^(1/6), m, gamma from the solution (the scales are propagation.py's)."""
+    from .propagation import _m_scales
+    return solve(**kw)["gamma"] * _m_scales(t, Ep, mu, Q0)[0]
 
 
 def opening(xi, t, Ep, mu, Q0, **kw):
     """w(x, t) = eps L gamma Omega(xi), m, at xi = x / l (array in [0, 1])."""
+    from .propagation import _m_scales
     sol = solve(**kw)
-    mup = 12.0 * mu
-    L = (Ep * Q0 ** 3 * t ** 4 / mup) ** (1.0 / 6.0)
-    eps = (mup / (Ep * t)) ** (1.0 / 3.0)
+    L, eps = _m_scales(t, Ep, mu, Q0)
     return eps * L * sol["gamma"] * omega(xi, coefficients(sol))
