@@ -23,7 +23,7 @@ import numpy as np
 
 from . import fdem_record
 from .griffith_volume import A0, GI, E, NU, Q0, SCENE, _median3, griffith_errors, volume_series
-from .kgd_toughness import scene
+from .kgd_toughness import cohesive_reference, scene
 
 NAME = "griffith_size_effect"
 TITLE = "Griffith crack by volume at a0 / l_cz = 5 to 40: the LEFM error of p(V) and a(V) against the size, and its cost"
@@ -105,24 +105,8 @@ def size_scene(task):
 def continuum(n, segments_per_l_cz=10, width=PLATE):
     """The same law in a continuum at size n in a fixed square plate of side `width` (m), to the end volume:
     (V, p, a_D=1, a_D>0, record)."""
-    from continuum_ref.cohesive import cohesive_crack, softening_area
-    from verification.analytical import propagation as an
-    Ep = plane_strain_modulus()
-    ft = strength(n)
-    l_cz = an.cohesive_zone_length(Ep, GI, ft)
-    V_end = Q0 * END_TIME
-    a_end, p_end = an.griffith_half_length(V_end, A0, Ep, GI), an.griffith_pressure(V_end, A0, Ep, GI)
-    window = 1.5 * (a_end - A0) + 8 * l_cz
-    w_res = GI / (softening_area() * ft)
-    w_end = 4 * p_end / Ep * math.sqrt(a_end ** 2 - A0 ** 2)
-    r = cohesive_crack(a0=A0, E=E, nu=NU, ft=ft, GI=GI, width=width, outer="fixed", window=window,
-                       n_segments=int(math.ceil(window / l_cz * segments_per_l_cz)), zone_pressure=True,
-                       tip_opening_max=3.0 * w_end / w_res, n_steps=600, stop_volume=1.02 * V_end)
-    P = r["path"]
-    if P["volume"][-1] < V_end:
-        raise RuntimeError(f"the cohesive continuum at a0 = {n} l_cz stopped at V = {P['volume'][-1]:.4g} m^2 "
-                           f"< {V_end:.4g}")
-    return P["volume"], P["p"], A0 + P["advance"], A0 + P["advance"] + P["zone_length"], r
+    V, p, a, r = cohesive_reference(A0, width, Q0 * END_TIME, segments_per_l_cz, ft=strength(n))
+    return V, p, a, a + r["path"]["zone_length"], r
 
 
 def damaged_half_length(sim):

@@ -165,21 +165,22 @@ def end_errors(series, reference):
 
 
 @functools.lru_cache(maxsize=None)
-def cohesive_reference(a0, width, V_end, segments_per_l_cz=10):
+def cohesive_reference(a0, width, V_end, segments_per_l_cz=10, ft=FT):
     """The same cohesive law in a continuum (continuum_ref.cohesive), inviscid: a seed crack of half-length a0 in
     a fixed square plate of side `width`, under a uniform pressure that also fills the softening zone (the scenes'
     `enter_joints = "softening"`), followed under tip-opening control until its volume passes V_end (m^2); with no
     viscosity the injected volume is the crack's, so V = Q0 t. Returns (V, p, a) along the path (a: a0 + the
-    advance of the D = 1 tip) and the record (its path also holds the inlet opening, "w_centre")."""
+    advance of the D = 1 tip) and the record (its path also holds the inlet opening, "w_centre", and the zone's
+    length, "zone_length"). ft: the law's strength (Pa), the scenes' by default."""
     from continuum_ref.cohesive import cohesive_crack, softening_area
     from verification.analytical import propagation as an
     Ep = an.plane_strain_modulus(E, NU)
-    l_cz = constants()[3]
+    l_cz = an.cohesive_zone_length(Ep, GI, ft)
     a_end, p_end = an.griffith_half_length(V_end, a0, Ep, GI), an.griffith_pressure(V_end, a0, Ep, GI)
     window = 1.5 * (a_end - a0) + 8 * l_cz
-    w_res = GI / (softening_area() * FT)
+    w_res = GI / (softening_area() * ft)
     w_end = 4 * p_end / Ep * math.sqrt(a_end ** 2 - a0 ** 2)    # Griffith's opening at x = a0 at the end
-    r = cohesive_crack(a0=a0, E=E, nu=NU, ft=FT, GI=GI, width=width, outer="fixed", window=window,
+    r = cohesive_crack(a0=a0, E=E, nu=NU, ft=ft, GI=GI, width=width, outer="fixed", window=window,
                        n_segments=int(math.ceil(window / l_cz * segments_per_l_cz)), zone_pressure=True,
                        tip_opening_max=3.0 * w_end / w_res, n_steps=600, stop_volume=1.02 * V_end)
     P = r["path"]
