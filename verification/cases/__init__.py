@@ -15,14 +15,13 @@ A task runs in a fresh worker process (Dask), so run() builds everything it need
 import importlib
 
 CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1", "example4_model2", "sneddon",
-         "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "griffith_size_effect", "kgd_viscosity",
+         "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "griffith_size_effect", "kgd_size_effect",
+         "kgd_viscosity",
          "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff", "borehole_breakdown"]
 
 
-# built and tested (tests/unit/test_kgd_size_effect_case.py), not yet in CASES: the committed report holds every case
-# of CASES, and this one's runs (about 1.5 hours of one core) are not all made; add it to CASES and run
-# `scripts/add_runs.py kgd_size_effect` (docs/propagation.md, "The size effect")
-PENDING = ["kgd_size_effect"]
+# built and tested, not yet in CASES (none today): a case waits here while its runs are made
+PENDING = []
 
 
 def load(name):
