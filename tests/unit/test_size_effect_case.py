@@ -77,3 +77,19 @@ def test_what_propagation_md_says_of_the_committed_runs_holds():
     at20 = next(r for r in case["runs"] if r["method"] == "fdem" and "a0 = 20 l_cz" in r["resolution"])
     assert f"at 20 the D = 1 tip is {-100 * at20['error']['a_after']:.1f}% short" in doc
     assert abs(at20["error"]["a_after"]) > g.TOLERANCE["a_after"]
+
+
+def test_a_panel_fits_each_series_rate_and_legends_what_it_plotted():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    # |e| = 2 n^-1.5 exactly, so the fitted rate is -1.50; the second method has no runs
+    runs = [{"method": "fdem", "h": 1.0 / n, "error": {"q": 2 * n ** -1.5}} for n in (5, 10, 20, 40)]
+    styles = [("fdem", "o-", "fdem"), ("continuum", "s--", "continuum")]
+    fig, (a, b) = plt.subplots(1, 2)
+    g.size_panel(a, runs, "q", styles, lambda r, m: 1.0 / r["h"], 0.05, "n", "e")
+    assert [t.get_text() for t in a.get_legend().get_texts()] == ["fdem (|e| ~ n^-1.50)"]
+    assert [float(x) for x in a.get_xticks()] == [5, 10, 20, 40]
+    g.size_panel(b, [], "q", styles, lambda r, m: 1.0 / r["h"], 0.05, "n", "e")
+    assert b.get_legend() is None          # the tolerance line alone is no series
+    plt.close(fig)

@@ -186,7 +186,8 @@ def _griffith_a(V):
 def size_panel(ax, runs, q, styles, size_of, tolerance, xlabel, ylabel):
     """One quantity's |error| against the size on log axes, a series per (method, style, label) of `styles` with
     the rate fitted over its sizes (size_of(run, method) gives a run's size), the tolerance drawn where there is one."""
-    ticks = set()
+    from matplotlib.ticker import NullLocator
+    ticks, plotted = set(), 0
     for method, style, label in styles:
         sel = sorted([r for r in runs if r["method"] == method and q in r.get("error", {})], key=lambda r: -r["h"])
         n = np.array([size_of(r, method) for r in sel])
@@ -198,21 +199,17 @@ def size_panel(ax, runs, q, styles, size_of, tolerance, xlabel, ylabel):
         if good.sum() >= 2:
             label += f" (|e| ~ n^{np.polyfit(np.log(n[good]), np.log(e[good]), 1)[0]:.2f})"
         ax.loglog(n, e, style, label=label)
+        plotted += 1
     if tolerance is not None:
         ax.axhline(tolerance, color="k", ls=":", lw=1)
     if ticks:                   # the sizes themselves, not log decades' minor labels
         ax.set_xticks(sorted(ticks), [str(t) for t in sorted(ticks)])
-        ax.xaxis.set_minor_locator(plt_null_locator())
+        ax.xaxis.set_minor_locator(NullLocator())
     ax.set_title(q, fontsize=9)
     ax.set_xlabel(xlabel, fontsize=8)
     ax.set_ylabel(ylabel, fontsize=8)
-    if ax.lines[1 if tolerance is not None else 0:]:      # below the axes, off the data
+    if plotted:                 # below the axes, off the data
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
-
-
-def plt_null_locator():
-    from matplotlib.ticker import NullLocator
-    return NullLocator()
 
 
 def wrapped(sentence, width=150):
