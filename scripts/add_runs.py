@@ -20,7 +20,7 @@ import os
 import sys
 
 from verification import cases
-from verification.report import JOURNAL, assemble_case, job_key, read_journal, run_jobs, write_report
+from verification.report import JOURNAL, assemble_case, finished_rows, job_key, read_journal, run_jobs, write_report
 
 
 def stored_rows(case):
@@ -33,20 +33,6 @@ def stored_rows(case):
         rec = {k: v for k, v in r.items() if k not in ("method", "resolution", "h", "target", "tolerance",
                                                        "tolerance_reason")}
         rows.append(("case", case["name"], task, rec))
-    return rows
-
-
-def journal_rows(path):
-    """{task key: row} of the finished (not failed) tasks of a journal (the last line of a task wins)."""
-    rows = {}
-    for line in open(path):
-        try:
-            entry = json.loads(line)
-            row = entry["row"]
-        except (ValueError, KeyError, TypeError):
-            continue
-        if not row[3].get("failed"):
-            rows[entry["key"]] = tuple(row)
     return rows
 
 
@@ -70,7 +56,7 @@ def main():
     if "--from" in args:
         k = args.index("--from")
         if args[k + 1].endswith(".jsonl"):      # a journal: its finished rows, whatever their machine or commit
-            other_rows = journal_rows(args[k + 1])
+            other_rows = finished_rows(args[k + 1])
         else:
             other = json.load(open(args[k + 1]))
         del args[k:k + 2]

@@ -72,6 +72,25 @@ def job_key(job, quick):
     return json.dumps([bool(quick), *job], sort_keys=True, default=float)
 
 
+def journal_entries(path):
+    """(line number, task key, (kind, name, task, record)) for each line of a journal; key and row None for a line
+    that is not an entry (an interrupted write)."""
+    with open(path) as f:
+        for i, line in enumerate(f, 1):
+            try:
+                entry = json.loads(line)
+                kind, name, task, rec = entry["row"]
+                yield i, entry["key"], (kind, name, task, rec)
+            except (ValueError, KeyError, TypeError):
+                yield i, None, None
+
+
+def finished_rows(path):
+    """{task key: row} of a journal's tasks that did not fail, of whatever commit or machine (the last line of a
+    task wins): what `scripts/add_runs.py --from FILE.jsonl` merges, each record keeping its provenance."""
+    return {key: row for _, key, row in journal_entries(path) if row is not None and not row[3].get("failed")}
+
+
 def read_journal(path, jobs, quick, here):
     """The rows of an earlier, interrupted `fdem verify --out` that this invocation may take instead of rerunning:
     those of a task it still has, run at this commit from a clean tree on this CPU model, that did not fail. Returns
@@ -82,27 +101,24 @@ def read_journal(path, jobs, quick, here):
         return [], [f"{path}: not resumed: this tree is "
                     + ("not a git checkout" if here.get("commit") is None else "dirty (uncommitted changes)")
                     + ", so its records could not be told apart from the journal's"]
-    with open(path) as f:
-        for i, line in enumerate(f, 1):
-            try:
-                entry = json.loads(line)
-                key, (kind, name, task, rec) = entry["key"], entry["row"]
-            except (ValueError, KeyError, TypeError):
-                notes.append(f"{path}:{i}: not a journal entry (an interrupted write?), rerun")
-                continue
-            p = rec.get("provenance") or {}
-            if key not in wanted:
-                unwanted += 1
-                continue
-            why = (f"of commit {str(p.get('commit'))[:7]}" if p.get("commit") != here["commit"] else
-                   "from a dirty tree" if p.get("dirty") else
-                   f"from another machine ({p.get('machine')})" if p.get("machine") != here["machine"] else
-                   f"failed ({rec['failed']})" if rec.get("failed") else None)
-            if why:
-                notes.append(f"{path}:{i}: {name} {task.get('method', '')} {task.get('resolution', '')}: {why}, "
-                             "not taken")
-            else:
-                rows[key] = (kind, name, task, rec)
+    for i, key, row in journal_entries(path):
+        if row is None:
+            notes.append(f"{path}:{i}: not a journal entry (an interrupted write?), rerun")
+            continue
+        kind, name, task, rec = row
+        p = rec.get("provenance") or {}
+        if key not in wanted:
+            unwanted += 1
+            continue
+        why = (f"of commit {str(p.get('commit'))[:7]}" if p.get("commit") != here["commit"] else
+               "from a dirty tree" if p.get("dirty") else
+               f"from another machine ({p.get('machine')})" if p.get("machine") != here["machine"] else
+               f"failed ({rec['failed']})" if rec.get("failed") else None)
+        if why:
+            notes.append(f"{path}:{i}: {name} {task.get('method', '')} {task.get('resolution', '')}: {why}, "
+                         "not taken")
+        else:
+            rows[key] = (kind, name, task, rec)
     if unwanted:
         notes.append(f"{path}: {unwanted} line(s) of tasks this invocation does not have (other cases, or tasks a "
                      "case no longer has), not taken")

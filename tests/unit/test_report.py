@@ -222,7 +222,7 @@ def test_without_resume_the_earlier_journal_is_kept_one_level_back(monkeypatch, 
     assert len((tmp_path / report.JOURNAL).read_text().splitlines()) == 3
 
 
-def test_add_runs_reads_a_journals_finished_rows_last_line_winning(tmp_path):
+def test_add_runs_merges_a_journals_finished_rows_last_line_winning(tmp_path):
     import importlib.util
     import os
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -236,5 +236,6 @@ def test_add_runs_reads_a_journals_finished_rows_last_line_winning(tmp_path):
              {"key": "other", "row": ["case", "fake", task, {"failed": "ValueError: y"}]}]
     path = tmp_path / "journal.jsonl"
     path.write_text("\n".join(json.dumps(x) for x in lines) + "\n{not json\n")
-    rows = mod.journal_rows(str(path))
+    assert mod.finished_rows is report.finished_rows      # add_runs --from FILE.jsonl reads it so
+    rows = report.finished_rows(str(path))
     assert list(rows) == [key] and rows[key][3]["error"] == {"q": 0.1}
