@@ -93,3 +93,24 @@ def test_a_panel_fits_each_series_rate_and_legends_what_it_plotted():
     g.size_panel(b, [], "q", styles, lambda r, m: 1.0 / r["h"], 0.05, "n", "e")
     assert b.get_legend() is None          # the tolerance line alone is no series
     plt.close(fig)
+
+
+def test_the_damaged_zone_recorder_measures_on_the_path_and_stops_at_the_strips_end():
+    import numpy as np
+    from types import SimpleNamespace
+    # joints along y = 0 between x = -1, -0.5, ..., 1 (and one off the path, at y = 0.2, damaged further out)
+    xs = np.linspace(-1.0, 1.0, 5)
+    node_x0 = np.array([[x, 0.0] for x in xs] + [[2.0, 0.2], [2.5, 0.2]])
+    joint_nodes = np.array([[i, i + 1, 0, 0] for i in range(4)] + [[5, 6, 0, 0]])
+    damage = np.zeros((5, 2))
+    damage[1] = [0.3, 0.0]                      # joint 1's end at x = -0.5
+    damage[2] = [0.0, 0.3]                      # joint 2's end at x = 0.5
+    sim = SimpleNamespace(model=SimpleNamespace(node_x0=node_x0, joint_nodes=joint_nodes),
+                          effect=lambda name: SimpleNamespace(damage=damage))
+    series = {}
+    g.damaged_zone_recorder("zone", 1.0, "test")(sim, series)
+    assert series == {"zone": [0.5]}            # the damaged ends span x = -0.5 .. 0.5; the off-path joint is not counted
+    damage[0] = [0.1, 0.0]                      # x = -1 and
+    damage[3] = [0.0, 0.1]                      # x = 1: a half length of 1, within 5 cm of a strip ending at 1.0
+    with pytest.raises(RuntimeError, match="test: the damaged zone reached x = 1.000"):
+        g.damaged_zone_recorder("zone", 1.0, "test")(sim, series)

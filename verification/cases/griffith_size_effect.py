@@ -121,6 +121,18 @@ def damaged_half_length(sim):
     return 0.5 * float(xs.max() - xs.min()) if xs.size else 0.0
 
 
+def damaged_zone_recorder(key, strip_half_length, size_label):
+    """An on_sample(sim, series) hook of the samplers (griffith_volume.volume_series, kgd_toughness.sample): appends
+    damaged_half_length to series[key] and stops the run once the zone comes within 5 cm of the path strips' end
+    (beyond it the strength is the rock's, not the size's)."""
+    def on_sample(sim, series):
+        series.setdefault(key, []).append(damaged_half_length(sim))
+        if series[key][-1] > strip_half_length - 0.05:
+            raise RuntimeError(f"{size_label}: the damaged zone reached x = {series[key][-1]:.3f} m, within 5 cm of "
+                               f"the path strips' end ({strip_half_length} m): make the strips longer")
+    return on_sample
+
+
 def run(task):
     n = task["size"]
     Ep = plane_strain_modulus()
@@ -135,13 +147,7 @@ def run(task):
     sim = Simulation(size_scene(task))
     fl = sim.effect("fluid_flow")
 
-    def damaged(sim, series):
-        series.setdefault("a_damaged", []).append(damaged_half_length(sim))
-        if series["a_damaged"][-1] > STRIP_HALF_LENGTH - 0.05:
-            raise RuntimeError(f"a0 = {n} l_cz: the damaged zone reached x = {series['a_damaged'][-1]:.3f} m, within "
-                               f"5 cm of the path strips' end ({STRIP_HALF_LENGTH} m): make the strips longer")
-
-    series, wall = volume_series(sim, A0, damaged)
+    series, wall = volume_series(sim, A0, damaged_zone_recorder("a_damaged", STRIP_HALF_LENGTH, f"a0 = {n} l_cz"))
     err = griffith_errors(series, Ep)
     err["a_damaged"] = series["a_damaged"][-1] / _griffith_a(series["V"][-1]) - 1.0
     Vr, pr, ar, _, _ = continuum(n)

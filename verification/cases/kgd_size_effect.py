@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .griffith_size_effect import damaged_half_length, run_cost, size_panel, wrapped
+from .griffith_size_effect import damaged_zone_recorder, run_cost, size_panel, wrapped
 from .kgd_toughness import (A0, GI, MU, Q0, T_END, E, NU, cohesive_reference, end_errors, k_vertex, kgd_record,
                             sample, scene)
 
@@ -149,13 +149,7 @@ def run(task):
     from fdem.simulation import Simulation
     sim = Simulation(size_scene(task))
 
-    def damaged(series):
-        series.setdefault("damaged_length", []).append(damaged_half_length(sim))
-        if series["damaged_length"][-1] > PATH_HALF_LENGTH - 0.05:
-            raise RuntimeError(f"l_K = {n} l_cz: the damaged zone reached x = {series['damaged_length'][-1]:.3f} m, "
-                               f"within 5 cm of the path strips' end ({PATH_HALF_LENGTH} m)")
-
-    series = sample(sim, A0, GI, extra=damaged)
+    series = sample(sim, A0, GI, on_sample=damaged_zone_recorder("damaged_length", PATH_HALF_LENGTH, f"l_K = {n} l_cz"))
     err = end_errors(series, reference)
     t = series["t"]
     err["damaged_length"] = series["damaged_length"][-1] / reference("half_length", t[-1]) - 1.0

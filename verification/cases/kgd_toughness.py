@@ -136,9 +136,9 @@ def step_sampling(sim, record, samples=60):
         record(sim.monitors())
 
 
-def sample(sim, a0, GI_, samples=60, extra=None):
+def sample(sim, a0, GI_, samples=60, on_sample=None):
     """Step sim to its end, recording the fracture measures at `samples` times, denser early (log axes);
-    extra(series), if given, is called after each sample (to record more, or to stop the run)."""
+    on_sample(sim, series), if given, adds to the series after each sample (and may raise to stop the run)."""
     series = {"t": [], "half_length": [], "energy_length": [], "inlet_opening": [], "inlet_pressure": []}
 
     def record(row):
@@ -147,8 +147,8 @@ def sample(sim, a0, GI_, samples=60, extra=None):
         series["energy_length"].append(a0 + row["fracture_dissipated"] / (2.0 * GI_))
         series["inlet_opening"].append(row["inlet_opening"])
         series["inlet_pressure"].append(row["inlet_pressure"])
-        if extra is not None:
-            extra(series)
+        if on_sample is not None:
+            on_sample(sim, series)
 
     step_sampling(sim, record, samples)
     return series
