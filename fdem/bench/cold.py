@@ -17,6 +17,7 @@ import tempfile
 import time
 
 DEFAULT_SCENES = ("examples/example3_network.toml",)
+TOP_FUNCTIONS = 10      # the slowest compiles listed by function
 
 
 def group_of(module: str | None) -> str | None:
@@ -28,28 +29,38 @@ def group_of(module: str | None) -> str | None:
     return parts[2] if len(parts) > 2 and parts[1] == "kernels" else ".".join(parts[1:]) or "fdem"
 
 
-def exclusive_by_group(events):
-    """events: [(timestamp s, "start" | "end", module)] of nested compiles, in time order. Returns
-    {group: [compiles, exclusive seconds]}; a compile outside fdem is charged to its nearest fdem ancestor, or to
-    "(outside fdem)" when it has none."""
+def exclusive_by(events, label):
+    """events: [(timestamp s, "start" | "end", module[, qualname])] of nested compiles, in time order; label(module,
+    qualname) names a compile's entry, None outside fdem. Returns {entry: [compiles, exclusive seconds]}; a compile
+    outside fdem is charged to its nearest fdem ancestor, or to "(outside fdem)" when it has none."""
     stack, out = [], {}
-    for ts, kind, module in events:
+    for ev in events:
+        ts, kind = ev[0], ev[1]
         if kind == "start":
-            stack.append([ts, module, 0.0])     # start, module, time of the children
+            stack.append([ts, label(ev[2], ev[3] if len(ev) > 3 else None), 0.0])   # start, entry, children's time
             continue
-        start, mod, children = stack.pop()
+        start, entry, children = stack.pop()
         own = ts - start - children
         if stack:
             stack[-1][2] += ts - start
-        g = group_of(mod)
-        if g is None:         # charge it to the nearest fdem compile that is running
-            g = next((group_of(m) for _, m, _ in reversed(stack) if group_of(m)), None) or "(outside fdem)"
-            out.setdefault(g, [0, 0.0])[1] += own
+        if entry is None:     # charge it to the nearest fdem compile that is running
+            entry = next((e for _, e, _ in reversed(stack) if e is not None), None) or "(outside fdem)"
+            out.setdefault(entry, [0, 0.0])[1] += own
         else:
-            entry = out.setdefault(g, [0, 0.0])
-            entry[0] += 1
-            entry[1] += own
+            counts = out.setdefault(entry, [0, 0.0])
+            counts[0] += 1
+            counts[1] += own
     return out
+
+
+def exclusive_by_group(events):
+    """exclusive_by with one entry per kernel group (group_of the module)."""
+    return exclusive_by(events, lambda module, qualname: group_of(module))
+
+
+def exclusive_by_function(events):
+    """exclusive_by with one entry per fdem function ("group.qualname"), each of its specialisations together."""
+    return exclusive_by(events, lambda module, qualname: f"{group_of(module)}.{qualname}" if group_of(module) else None)
 
 
 def profile(scene_path: str, steps: int = 2) -> dict:
@@ -64,10 +75,10 @@ def profile(scene_path: str, steps: int = 2) -> dict:
 
     class Listener(event.Listener):
         def on_start(self, ev):
-            events.append((time.perf_counter(), "start", _module(ev)))
+            events.append((time.perf_counter(), "start") + _function(ev))
 
         def on_end(self, ev):
-            events.append((time.perf_counter(), "end", _module(ev)))
+            events.append((time.perf_counter(), "end") + _function(ev))
 
     listener = Listener()
     event.register("numba:compile", listener)
@@ -82,16 +93,18 @@ def profile(scene_path: str, steps: int = 2) -> dict:
     finally:
         event.unregister("numba:compile", listener)
     groups = exclusive_by_group(events)
+    functions = sorted(exclusive_by_function(events).items(), key=lambda x: -x[1][1])
     return {"scene": scene_path, "built_s": t_built, "first_step_s": t_first,
             "compile_s": sum(v[1] for v in groups.values()),
             "groups": {g: {"compiles": n, "seconds": s} for g, (n, s) in sorted(groups.items(), key=lambda x: -x[1][1])},
+            "functions": {f: {"compiles": n, "seconds": s} for f, (n, s) in functions[:TOP_FUNCTIONS]},
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}
 
 
-def _module(ev) -> str | None:
-    disp = (ev.data or {}).get("dispatcher")
-    fn = getattr(disp, "py_func", None)
-    return getattr(fn, "__module__", None)
+def _function(ev) -> tuple:
+    """(module, qualname) of the function a compile event is of (None, None when it names none)."""
+    fn = getattr((ev.data or {}).get("dispatcher"), "py_func", None)
+    return getattr(fn, "__module__", None), getattr(fn, "__qualname__", None)
 
 
 def cold(scene_path: str, threads: int | None = None, timeout: float = 900.0) -> dict:
@@ -114,6 +127,10 @@ def report_lines(rec: dict) -> list[str]:
              f"  {'kernel group':<24}{'compiles':>9}{'compile s':>11}"]
     for g, v in rec["groups"].items():
         lines.append(f"  {g:<24}{v['compiles']:>9}{v['seconds']:>11.2f}")
+    if rec.get("functions"):
+        lines.append(f"  {'slowest functions':<40}{'compiles':>9}{'compile s':>11}")
+        for f, v in rec["functions"].items():
+            lines.append(f"  {f:<40}{v['compiles']:>9}{v['seconds']:>11.2f}")
     return lines
 
 

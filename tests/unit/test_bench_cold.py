@@ -29,6 +29,18 @@ def test_exclusive_times_subtract_the_nested_compiles_and_charge_outside_ones_to
     assert sum(v[1] for v in g.values()) == pytest.approx(10.5)     # every second once
 
 
+def test_by_function_each_function_has_its_specialisations_together():
+    ev = [(0.0, "start", "fdem.kernels.contact", "pair_forces"),
+          (1.0, "start", "fdem.kernels.contact", "_normal_rows"),
+          (4.0, "end", "fdem.kernels.contact", "_normal_rows"),
+          (5.0, "end", "fdem.kernels.contact", "pair_forces"),
+          (6.0, "start", "fdem.kernels.contact", "_normal_rows"),      # a second specialisation
+          (8.0, "end", "fdem.kernels.contact", "_normal_rows")]
+    f = cold.exclusive_by_function(ev)
+    assert f == {"contact.pair_forces": [1, pytest.approx(2.0)], "contact._normal_rows": [2, pytest.approx(5.0)]}
+    assert cold.exclusive_by_group(ev) == {"contact": [3, pytest.approx(7.0)]}
+
+
 def test_a_cold_run_of_a_dry_fluid_scene_reports_its_groups():
     rec = cold.cold(os.path.join(ROOT, "examples", "example2_crack.toml"), threads=1)
     assert rec["compile_s"] > 0.5 and rec["first_step_s"] > rec["built_s"] > 0
@@ -36,3 +48,4 @@ def test_a_cold_run_of_a_dry_fluid_scene_reports_its_groups():
     assert rec["compile_s"] == pytest.approx(sum(v["seconds"] for v in rec["groups"].values()))
     assert rec["compile_s"] < rec["first_step_s"]
     assert cold.report_lines(rec)[0].startswith(rec["scene"])
+    assert 0 < len(rec["functions"]) <= cold.TOP_FUNCTIONS and all(f.split(".")[0] in rec["groups"] for f in rec["functions"])
