@@ -309,7 +309,7 @@ def _cost_figure(plt, case, have):
     dotted line (the CI bound too, where a quick run carries its own), the target runs ringed, one legend beside the
     panels rather than over the data."""
     from matplotlib.lines import Line2D
-    from matplotlib.ticker import NullFormatter
+    from matplotlib.ticker import LogFormatter, NullFormatter
     methods = sorted({r["method"] for _, rs in have for r in rs})
     style = _method_styles(methods)
     rows = []
@@ -343,8 +343,10 @@ def _cost_figure(plt, case, have):
                 ax.axhline(b, color="grey", lw=0.9, ls="-.")
                 bounds_drawn = True
             ax.grid(True, which="both", alpha=0.3)
-            ax.yaxis.set_minor_formatter(NullFormatter())     # decades only: minor labels crowd a short panel
-            ax.xaxis.set_minor_formatter(NullFormatter())
+            # decades only, where an axis spans one (minor labels crowd a short panel); within one decade the
+            # minor ticks carry the only labels, written short (0.03, not 3 x 10^-2)
+            for axis, (lo, hi) in ((ax.yaxis, ax.get_ylim()), (ax.xaxis, ax.get_xlim())):
+                axis.set_minor_formatter(NullFormatter() if hi >= 10.0 * lo else LogFormatter(labelOnlyBase=False))
         ax_cost.set_ylabel(f"|error| of {q}", fontsize=8)
         ax_cost.set_title(f"{q}: error against cost", fontsize=9)
         ax_h.set_title(f"{q}: convergence", fontsize=9)

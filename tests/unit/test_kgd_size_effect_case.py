@@ -79,3 +79,48 @@ def test_the_smallest_passing_size_reads_every_tolerance():
     runs[-1]["error"]["inlet_pressure"] = 0.051
     runs[-2]["error"]["inlet_pressure"] = -0.06
     assert "at none of them" in g.smallest_passing_size(runs)
+
+
+def test_what_propagation_md_and_readme_say_of_the_committed_runs_holds():
+    import json
+    import os
+    root = os.path.join(os.path.dirname(__file__), "..", "..")
+    res = json.load(open(os.path.join(root, "docs", "verification", "results.json")))
+    case = next(c for c in res["cases"] if c["name"] == "kgd_size_effect")
+    doc = " ".join(open(os.path.join(root, "docs", "propagation.md")).read().split())
+    readme = " ".join(open(os.path.join(root, "README.md")).read().split())
+    fdem = {round(g.size_of(r)): r for r in case["runs"] if r["method"] == "fdem"}
+    cont = {round(g.size_of(r)): r for r in case["runs"] if r["method"] == "cohesive continuum"}
+    t = fdem[40]
+    assert t["target"] and not case["passed"]
+    e = t["error"]
+    assert abs(e["half_length"]) > g.TOLERANCE["half_length"]
+    assert all(abs(e[q]) <= g.TOLERANCE[q] for q in ("energy_length", "inlet_opening", "inlet_pressure"))
+    pct = lambda v, d=1: f"{100 * v:+.{d}f}%"
+    assert (f"**FAILED at the target size 40**, on the D = 1 tip alone: `half_length` {pct(e['half_length'], 2)} "
+            f"against the 5%") in doc
+    assert (f"`energy_length` {pct(e['energy_length'])}, `inlet_opening` {pct(e['inlet_opening'])} and "
+            f"`inlet_pressure` {pct(e['inlet_pressure'])} pass") in doc
+    assert (f"(the FDEM run at 40: {t['elements']:,} elements, {t['steps']:,} steps, {t['wall_s']:,.0f} s of one "
+            "core)") in doc
+    tips = ", ".join(f"{100 * fdem[n]['error']['half_length']:.{2 if n == 40 else 1}f}" for n in g.SIZES)
+    assert f"FDEM's ({tips}% at 5, 10, 20, 40)" in doc
+    ctips = ", ".join(f"{100 * cont[n]['error']['half_length']:.1f}" for n in g.CONTINUUM_SIZES)
+    assert f"the continuum's ({ctips}% at 5 ... 80 against the inviscid K-vertex)" in doc
+    p = {n: fdem[n]["error"]["inlet_pressure"] for n in g.SIZES}
+    assert f"(p {pct(p[10])} at 10, {pct(p[5])} at 5)" in doc and f"({pct(p[20])} at 20, {pct(p[40])} at 40)" in doc
+    assert {f"{100 * cont[n]['error']['inlet_pressure']:+.1f}%" for n in (20, 40, 80)} <= {"+2.7%", "+2.8%"}
+    assert "stops falling at +2.7% from 20 to 80" in doc
+    rng = lambda q, sizes: (min(100 * fdem[n]["error"][q] for n in sizes), max(100 * fdem[n]["error"][q] for n in sizes))
+    lo, hi = rng("half_length_cohesive", (10, 20, 40))
+    assert (f"the tip {hi:.2f} to {lo:.2f}% from 10 on ({100 * fdem[5]['error']['half_length_cohesive']:.1f}% at 5)"
+            in doc)
+    lo, hi = rng("inlet_opening_cohesive", g.SIZES)
+    assert f"w(0) {lo:+.1f} to {hi:+.1f}%" in doc
+    lo, hi = rng("inlet_pressure_cohesive", g.SIZES)
+    assert f"p {lo:+.1f} to {hi:+.1f}%" in doc
+    w20, w40 = fdem[20]["wall_s"], fdem[40]["wall_s"]
+    assert (f"would cost some {w40 / w20:.1f} times the run at 40 if it grows as from 20 to 40 ({w20:,.0f} s to "
+            f"{w40:,.0f} s of stepping)") in doc
+    assert f"from about {round(40 * abs(e['half_length']) / 0.05)} l_cz" in doc
+    assert f"fails at l = 40 l_cz on the D = 1 tip alone, {-100 * e['half_length']:.2f}% behind the K-vertex" in readme

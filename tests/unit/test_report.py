@@ -154,6 +154,24 @@ def test_the_cost_figure_has_a_row_per_quantity_six_series_a_panel_the_tolerance
     plt.close(fig)
 
 
+def test_a_cost_panel_within_one_decade_keeps_labels_on_its_error_axis():
+    """A quantity whose errors and tolerance lie within one decade (0.03-0.06 against 0.05) has no major tick on its
+    log axis: its minor ticks must carry the labels, or the panel has no scale at all."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    runs = [{"method": "fdem", "h": h, "wall_s": 1.0 / h, "target": h == 0.25, "error": {"p": 0.03 + 0.03 * h}}
+            for h in (1.0, 0.5, 0.25)]
+    fig = report._cost_figure(plt, {"name": "fake", "tolerance": {"p": 0.05}}, [("p", runs)])
+    fig.canvas.draw()
+    for ax in fig.axes:
+        lo, hi = ax.get_ylim()
+        shown = [t.get_text() for minor in (False, True) for t in ax.get_yticklabels(minor=minor)
+                 if lo <= t.get_position()[1] <= hi and t.get_text()]
+        assert hi < 10 * lo and shown
+    plt.close(fig)
+
+
 def _fixed_provenance(monkeypatch, commit="c0ffee", machine="CPU A, 2 cores"):
     import fdem.provenance as prov
     monkeypatch.setattr(prov, "run_record", lambda: {"commit": commit, "dirty": False, "machine": machine,
