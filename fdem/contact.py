@@ -177,11 +177,21 @@ class Contact(Effect):
         pairs = self.pairs
         if len(pairs) == 0:
             return
+        if warmup.pending("contact"):
+            # the helper still compiles the pair kernels: compile meanwhile what this step calls after them
+            self.compile_after_pairs(sim)
         self.calls += 1
         self.friction_dissipated += self.scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn,
                                                         self.pair_pt, self.pair_mu, self.slip, self.stamp, self.calls,
                                                         sim.dt, self.node_force, boxes_now=True)
         self._power_old = ck.add_forces(sim.node_f, self.node_force, sim.node_v)
+
+    def compile_after_pairs(self, sim):
+        """Compile (or load from the cache) the kernels a step calls after the pair kernels, its own and the node
+        update, on empty views of their arrays: nothing is computed."""
+        ck.add_forces(sim.node_f[:0], self.node_force[:0], sim.node_v[:0])
+        ck.power(self.node_force[:0], sim.node_v[:0])
+        sim.compile_node_update()
 
     def build(self, sim):
         """Rebuild the Verlet pair list (sorted by key, so the scatter order does not depend on the build) and

@@ -266,6 +266,22 @@ class Simulation:
                 fl.on_cracks(self, pos[ok])
 
     # -- one step (Fig. 8) ---------------------------------------------------------------------------------
+    def _joint_force(self):
+        return self._effects["cohesion"].node_force if "cohesion" in self._effects else self._no_joint_force
+
+    def _node_update_args(self, joint_force, dt):
+        """The arguments of the node update (integrate.central_difference) in this step."""
+        fext = self.node_fext if self._fext_written else self._no_fext
+        return (self.node_x, self.node_v, self.node_f, joint_force, fext, self.model.node_mass, self.node_fixed,
+                self.node_vfix, dt, self.damping_c)
+
+    def compile_node_update(self):
+        """Compile the node update for this model's argument types (or load it from the cache) without stepping: a
+        call on empty views of its arrays. The contact effect calls it while `fdem run`'s helper process still
+        compiles the pair kernels (fdem.warmup), so that the run compiles it then instead of after the wait."""
+        args = self._node_update_args(self._joint_force(), self.dt)
+        integrate.central_difference(*(a[:0] if isinstance(a, np.ndarray) else a for a in args))
+
     def step(self):
         dt = self.dt
         clock = self.kernel_seconds is not None     # fdem bench: seconds per part of the step
@@ -296,13 +312,10 @@ class Simulation:
                 v = sch.mean(self.time, self.time + dt)     # the step's displacement is the schedule's integral
                 for d in comps:
                     self.node_vfix[nodes, d] = v[d]
-            joint_force = self._effects["cohesion"].node_force if "cohesion" in self._effects else self._no_joint_force
+            joint_force = self._joint_force()
             for nodes, d in self.plates:
                 self._plate_forces(nodes, d, joint_force)
-            fext = self.node_fext if self._fext_written else self._no_fext
-            work, damped, speed2 = integrate.central_difference(self.node_x, self.node_v, self.node_f, joint_force,
-                                                                fext, self.model.node_mass, self.node_fixed,
-                                                                self.node_vfix, dt, self.damping_c)
+            work, damped, speed2 = integrate.central_difference(*self._node_update_args(joint_force, dt))
             self.work_external += work
             if "damping" in self._effects:
                 self._effects["damping"].after_step(self, damped)

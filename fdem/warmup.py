@@ -7,7 +7,9 @@ kernels are not in Numba's cache yet: that process builds a tiny jointed block w
 effect once (which compiles the pair kernels with the same argument types as any run, and writes them to the cache)
 and exits. The run meanwhile meshes and compiles its other kernels; the contact effect waits for the process before
 its first pair kernel, then loads them from the cache. The kernels the contact effect calls before that wait (the
-broad phase, the carried slip, the triangles' boxes) the run compiles itself: the helper runs their Python source.
+broad phase, the carried slip, the triangles' boxes) the run compiles itself, and so it does those the step calls
+after the pair kernels (the contact forces' sum and power, the node update), on empty arrays while it waits
+(Contact.compile_after_pairs): the helper runs their Python source.
 
 Only `fdem run` starts the helper (not `fdem resume`, and not a script that builds a Simulation); runs started
 together share one (a lock file in the cache folder), and FDEM_NO_WARMUP=1 turns it off (the test suite does, except
@@ -85,6 +87,11 @@ def start_for(scene):
     log.info("compiling the contact kernels in a second process (an empty Numba cache; FDEM_NO_WARMUP=1 turns this off)")
 
 
+def pending(group):
+    """Whether the group's helper was started and not yet waited for."""
+    return group in _helpers
+
+
 def wait(group):
     """Wait for the group's helper, if one was started; afterwards the kernels load from the cache."""
     entry = _helpers.pop(group, None)
@@ -114,8 +121,9 @@ def compile_contact():
     from .bench import block_scene, fragment
     from .kernels import contact as ck
     from .simulation import Simulation
-    # the run compiles these itself (it calls them before it waits); here their Python source does
-    for name in ("broad_phase", "carry_slip", "triangle_boxes"):
+    # the run compiles these itself (it calls them before it waits, or while it waits: Contact.compile_after_pairs);
+    # here their Python source does
+    for name in ("broad_phase", "carry_slip", "triangle_boxes", "add_forces", "power"):
         setattr(ck, name, getattr(ck, name).py_func)
     sim = Simulation(block_scene(0.2))
     fragment(sim)

@@ -20,7 +20,7 @@ co = sim.effect("contact")
 co.solid_forces(sim)
 co.after_step(sim)
 kernels = ("pair_forces", "normal_forces", "screen_edges", "screen_boxes", "scatter_forces", "_normal_rows",
-           "_separated_rows", "add_forces", "power")
+           "_separated_rows")
 print(json.dumps({k: [sum(getattr(ck, k).stats.cache_hits.values()), sum(getattr(ck, k).stats.cache_misses.values())]
                   for k in kernels}))
 """
@@ -44,7 +44,41 @@ def test_the_helper_compiles_what_a_run_loads(tmp_path):
     # come linked into it, and count no call of their own)
     for name, (hits, misses) in stats.items():
         assert not misses, (name, hits, misses)
-    assert all(stats[k][0] for k in ("pair_forces", "add_forces", "power")), stats
+    assert stats["pair_forces"][0], stats
+
+
+AHEAD = r"""
+import json
+import numpy as np
+from fdem.bench import block_scene, fragment
+from fdem.kernels import contact as ck
+from fdem.kernels import integrate
+from fdem.simulation import Simulation
+sim = Simulation(block_scene(0.2))
+fragment(sim, seed=3)
+before = sim.node_x.copy(), sim.node_v.copy(), sim.node_f.copy()
+kernels = (ck.add_forces, ck.power, integrate.central_difference)
+fresh = [len(k.signatures) for k in kernels]
+sim.effect("contact").compile_after_pairs(sim)
+same = all(np.array_equal(a, b) for a, b in zip(before, (sim.node_x, sim.node_v, sim.node_f)))
+ahead = [sorted(map(str, k.signatures)) for k in kernels]
+sim.run(steps=2)
+print(json.dumps({"fresh": fresh, "same": same, "pairs": len(sim.effect("contact").pairs), "ahead": ahead,
+                  "after": [sorted(map(str, k.signatures)) for k in kernels]}))
+"""
+
+
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="no JIT, nothing to compile")
+def test_what_the_run_compiles_while_it_waits_is_what_its_step_calls():
+    """Contact.compile_after_pairs (the run's work while the helper compiles the pair kernels) compiles the sums of
+    the contact forces and the node update for the step's own argument types, computing nothing: the step then
+    compiles none of them again. In a process of its own, so that no earlier test has compiled them."""
+    r = subprocess.run([sys.executable, "-c", AHEAD], capture_output=True, text=True, timeout=600,
+                       env={k: v for k, v in os.environ.items() if k != "FDEM_NO_WARMUP"})
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["fresh"] == [0, 0, 0] and out["same"] and out["pairs"] > 0
+    assert all(out["ahead"]) and out["after"] == out["ahead"], out
 
 
 def test_the_helper_is_off_where_it_must_be(tmp_path, monkeypatch):
