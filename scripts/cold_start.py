@@ -1,5 +1,5 @@
 """The cold start of every shipped example (issue #26, item 1), the table of docs/performance.md, measured:
-    .venv/bin/python scripts/cold_start.py [--only cold_start] [--examples NAME ...]
+    .venv/bin/python scripts/cold_start.py [--only cold_start] [--examples NAME ...] [--repeat N]
 Each example runs as a user runs it, `fdem run EXAMPLE --steps 20 --out DIR`, in a new process with an empty Numba
 cache of its own (NUMBA_CACHE_DIR in a fresh temporary folder), one after the other on this machine's default threads.
 The clock starts when the process is started and stops at its first progress line (printed after the first step
@@ -24,6 +24,7 @@ sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 DATA = os.path.join(ROOT, "docs", "data", "cold_start.json")
 ONLY = None      # --examples
+REPEAT = 1       # --repeat
 WRAPPER = ("import resource, subprocess, sys; r = subprocess.call(sys.argv[1:]); "
            "print('PEAK_KB', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, flush=True); sys.exit(r)")
 
@@ -77,8 +78,12 @@ def cold_start():
         if ONLY and name not in ONLY:
             continue
         contact = "contact" in load_scene(os.path.join(ROOT, "examples", name)).effects
-        first, total, peak = first_progress(name)
-        row = [name, "yes" if contact else "no", f"{first:.1f}", f"{total:.1f}", f"{peak:.0f}"]
+        runs = [first_progress(name) for _ in range(REPEAT)]
+        firsts = sorted(r[0] for r in runs)
+        first = firsts[len(firsts) // 2]
+        _, total, peak = next(r for r in runs if r[0] == first)     # the median run's whole time and peak
+        row = [name, "yes" if contact else "no", f"{first:.1f}"
+               + (f" ({firsts[0]:.1f}-{firsts[-1]:.1f})" if REPEAT > 1 else ""), f"{total:.1f}", f"{peak:.0f}"]
         if contact:
             f2, t2, p2 = first_progress(name, helper=False)
             row += [f"{f2:.1f}", f"{p2:.0f}"]
@@ -86,7 +91,8 @@ def cold_start():
             row += ["-", "-"]
         print(" | ".join(row), flush=True)
         rows.append(row)
-    return {"header": ["example", "contact", "first progress s", "whole command s", "peak MB",
+    return {"header": ["example", "contact", "first progress s" + (f", median of {REPEAT} (range)" if REPEAT > 1 else ""),
+                       "whole command s", "peak MB",
                        "first progress s, no helper", "peak MB, no helper"], "rows": rows}
 
 
@@ -94,7 +100,10 @@ if __name__ == "__main__":
     import continuum_tables
     ap = argparse.ArgumentParser()
     ap.add_argument("--examples", nargs="*", default=None)
+    ap.add_argument("--repeat", type=int, default=1, help="cold runs per example with the helper: the table gives "
+                    "their median first progress (the machine's speed drifts between runs), its range beside")
     known, rest = ap.parse_known_args()
     ONLY = known.examples
+    REPEAT = max(1, known.repeat)
     sys.exit(continuum_tables.main(rest, tables={"cold_start": cold_start}, data=DATA,
-                                   command="python scripts/cold_start.py"))
+                                   command="python scripts/cold_start.py" + (f" --repeat {REPEAT}" if REPEAT > 1 else "")))

@@ -155,8 +155,9 @@ def test_what_performance_md_says_of_the_cold_start_holds():
     and 'not met' while any example's first progress is past 20 s."""
     rows = json.load(open(os.path.join(ROOT, "docs", "data", "cold_start.json")))["tables"]["cold_start"]["rows"]
     text = " ".join(open(os.path.join(ROOT, "docs", "performance.md")).read().split())
-    without = [float(r[2]) for r in rows if r[1] == "no"]
-    helper = [float(r[2]) for r in rows if r[1] == "yes"]
+    first = lambda r: float(r[2].split()[0])          # the median, before its range (--repeat)
+    without = [first(r) for r in rows if r[1] == "no"]
+    helper = [first(r) for r in rows if r[1] == "yes"]
     no_helper = [float(r[5]) for r in rows if r[1] == "yes"]
     assert f"The examples without contact start in {min(without):.1f}-{max(without):.1f} s" in text
     assert f"those with contact start in {min(helper):.1f}-{max(helper):.1f} s" in text
