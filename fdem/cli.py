@@ -292,7 +292,7 @@ def build_parser():
     v.add_argument("--out", required=True)
     v.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a local cluster)")
     v.add_argument("--workers", type=int, default=None,
-                   help="local Dask workers (default: one per core); 0 runs every task in this process")
+                   help="local Dask workers (default: one per core this process may use: taskset and cgroups count); 0 runs every task in this process")
     v.add_argument("--no-progress", action="store_true", help="no progress bar")
     v.add_argument("--resume", action="store_true",
                    help="take the tasks that OUT/journal.jsonl holds from an interrupted run of this commit, clean, "

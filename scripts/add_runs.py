@@ -114,8 +114,8 @@ def main():
         jobs = [j for j in jobs if job_key(j, False) not in keys]
         print(f"{len(taken)} of them taken from {journal_path}")
     with open(journal_path, "a") as journal:
-        # one Dask worker per core this process may use (taskset limits it), one thread each
-        new = from_journal + taken + (run_jobs(jobs, workers=len(os.sched_getaffinity(0)), journal=journal)[0] if jobs else [])
+        # one Dask worker per core this process may use (taskset limits it), one thread each (run_jobs)
+        new = from_journal + taken + (run_jobs(jobs, journal=journal)[0] if jobs else [])
     for i, c in enumerate(res["cases"]):
         if c["name"] not in names:
             continue

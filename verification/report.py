@@ -132,6 +132,14 @@ def _journal_key(line):
         return None
 
 
+def usable_cores():
+    """The cores this process may run on (taskset, a batch system's cgroup), not the machine's count."""
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except AttributeError:      # no affinity call on this platform
+        return os.cpu_count() or 1
+
+
 def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, quick=False):
     """Run the jobs (on Dask unless workers == 0); each finished row is appended to the open file `journal` (a JSON
     line {"key", "row"}) at once, so that an interrupted report keeps what it ran."""
@@ -159,7 +167,7 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
     else:
         # one Numba thread per worker, one worker per core: the sweeps are embarrassingly parallel
         os.environ["NUMBA_NUM_THREADS"] = "1"
-        n = workers or os.cpu_count() or 1
+        n = workers or usable_cores()
         cluster = LocalCluster(n_workers=min(n, len(jobs)), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=40)
         client = Client(cluster)

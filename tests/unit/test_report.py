@@ -257,3 +257,10 @@ def test_add_runs_merges_a_journals_finished_rows_last_line_winning(tmp_path):
     assert mod.finished_rows is report.finished_rows      # add_runs --from FILE.jsonl reads it so
     rows = report.finished_rows(str(path))
     assert list(rows) == [key] and rows[key][3]["error"] == {"q": 0.1}
+
+
+def test_the_default_workers_are_the_cores_this_process_may_use(monkeypatch):
+    import os
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {1}, raising=False)
+    monkeypatch.setattr(os, "cpu_count", lambda: 16)
+    assert report.usable_cores() == 1           # taskset -c 1 on a 16-core machine: one worker, not 16
