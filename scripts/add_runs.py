@@ -20,7 +20,7 @@ import os
 import sys
 
 from verification import cases
-from verification.report import JOURNAL, assemble_case, finished_rows, job_key, read_journal, run_jobs, write_report
+from verification.report import JOURNAL, TASKS, assemble_case, finished_rows, job_key, read_journal, run_jobs, write_report
 
 
 def stored_rows(case):
@@ -115,7 +115,8 @@ def main():
         print(f"{len(taken)} of them taken from {journal_path}")
     with open(journal_path, "a") as journal:
         # one Dask worker per core this process may use (taskset limits it), one thread each (run_jobs)
-        new = from_journal + taken + (run_jobs(jobs, journal=journal)[0] if jobs else [])
+        new = from_journal + taken + (run_jobs(jobs, journal=journal, tasks_dir=os.path.join(os.path.abspath(out), TASKS))[0]
+                                      if jobs else [])
     for i, c in enumerate(res["cases"]):
         if c["name"] not in names:
             continue

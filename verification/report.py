@@ -23,11 +23,14 @@ from . import stability
 
 
 # -- one task, wherever it runs --------------------------------------------------------------------------------
-def execute(kind, name, task):
-    """Run one task in this process; never raises, so that a failed task is reported, not lost."""
+def execute(kind, name, task, folder=None):
+    """Run one task in this process; never raises, so that a failed task is reported, not lost. folder: where the
+    task may keep its checkpoints (verification.cases.Resumable: a long run an interrupted report resumes); removed
+    once the task has finished."""
     from fdem.provenance import run_record
     started = run_record()      # the tree that runs the task; a change while it runs marks the record dirty too
     t0 = time.perf_counter()
+    catalogue.set_task_folder(folder)
     try:
         if kind == "case":
             rec = catalogue.load(name).run(dict(task))
@@ -36,7 +39,13 @@ def execute(kind, name, task):
         rec["failed"] = None
     except Exception as e:   # noqa: BLE001 - a failing case must become a failed row, with its reason
         rec = {"failed": f"{type(e).__name__}: {e}", "traceback": traceback.format_exc(limit=6)}
-    rec["task_wall_s"] = time.perf_counter() - t0
+    rec["task_wall_s"] = time.perf_counter() - t0 + catalogue.resumed_wall_s()
+    if catalogue.resumed_wall_s():
+        rec["resumed_after_s"] = catalogue.resumed_wall_s()     # this much of it ran before an interruption
+    catalogue.set_task_folder(None)
+    if folder is not None:
+        import shutil
+        shutil.rmtree(folder, ignore_errors=True)
     rec["host"] = platform.node()
     from fdem.provenance import git_commit
     commit, dirty = git_commit()          # run_record() is the process's first state; this is the tree now
@@ -70,6 +79,9 @@ JOURNAL = "journal.jsonl"
 def job_key(job, quick):
     """The identity of a task across invocations: the mode, the kind, the case and the whole task dict."""
     return json.dumps([bool(quick), *job], sort_keys=True, default=float)
+
+
+TASKS = "tasks"      # OUT/tasks/<digest>/: the checkpoints of the long tasks while they run
 
 
 def journal_entries(path):
@@ -140,9 +152,16 @@ def usable_cores():
         return os.cpu_count() or 1
 
 
-def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, quick=False):
+def task_folder(tasks_dir, job, quick):
+    """The folder of a task's checkpoints under tasks_dir (None: none), named by its key's digest."""
+    import hashlib
+    return os.path.join(tasks_dir, hashlib.sha1(job_key(job, quick).encode()).hexdigest()[:16]) if tasks_dir else None
+
+
+def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, quick=False, tasks_dir=None):
     """Run the jobs (on Dask unless workers == 0); each finished row is appended to the open file `journal` (a JSON
-    line {"key", "row"}) at once, so that an interrupted report keeps what it ran."""
+    line {"key", "row"}) at once, so that an interrupted report keeps what it ran; a long task keeps checkpoints in
+    its folder under tasks_dir (task_folder) while it runs, so that it resumes after an interruption."""
     from tqdm import tqdm
     bar = tqdm(total=len(jobs), unit="task", disable=not progress, file=sys.stderr)
     out = []
@@ -156,7 +175,7 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
 
     if workers == 0 and scheduler is None:
         for j in jobs:
-            done(j, execute(*j))
+            done(j, execute(*j, task_folder(tasks_dir, j, quick)))
         bar.close()
         return out, {"engine": "in-process", "workers": 1}
     from dask.distributed import Client, LocalCluster, as_completed
@@ -175,7 +194,8 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
     try:
         # longest first, so that the slow tasks do not end up last on one worker
         order = sorted(range(len(jobs)), key=lambda i: -float(jobs[i][2].get("cost", 1.0)))
-        futures = {client.submit(execute, *jobs[i], pure=False, key=f"{jobs[i][1]}-{i}"): jobs[i] for i in order}
+        futures = {client.submit(execute, *jobs[i], task_folder(tasks_dir, jobs[i], quick), pure=False,
+                                 key=f"{jobs[i][1]}-{i}"): jobs[i] for i in order}
         for f in as_completed(list(futures)):
             done(futures[f], f.result())
     finally:
@@ -565,9 +585,16 @@ def main(args):
             f.writelines(keep)
     elif os.path.exists(journal_path):     # an earlier invocation's, kept one level back
         os.replace(journal_path, journal_path[:-len(".jsonl")] + ".prev.jsonl")
+    # the long tasks' checkpoints (verification.cases.Resumable): an interrupted task of this commit resumes from
+    # its own under --resume; without it a new report starts every task afresh
+    tasks_dir = os.path.abspath(os.path.join(args.out, TASKS))
+    if not getattr(args, "resume", False) and os.path.isdir(tasks_dir):
+        import shutil
+        shutil.rmtree(tasks_dir, ignore_errors=True)
     with open(journal_path, "a") as journal:
         rows, engine = (run_jobs(jobs, scheduler=args.scheduler, workers=getattr(args, "workers", None),
-                                  progress=not getattr(args, "no_progress", False), journal=journal, quick=args.quick)
+                                  progress=not getattr(args, "no_progress", False), journal=journal, quick=args.quick,
+                                  tasks_dir=tasks_dir)
                         if jobs else ([], {"engine": "none (every task resumed)"}))
     if resumed:
         engine = dict(engine, resumed=len(resumed),

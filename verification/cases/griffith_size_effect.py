@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from . import fdem_record
+from . import Resumable, fdem_record
 from .griffith_volume import A0, GI, E, NU, Q0, SCENE, _median3, griffith_errors, volume_series
 from .kgd_toughness import cohesive_reference, scene
 
@@ -144,10 +144,11 @@ def run(task):
         return {"error": err, "wall_s": r["wall_s"], "steps": len(p), "elements": r["dofs"],
                 "values": {"ft_MPa": strength(n) / 1e6, "l_cz_m": zone_length(n), "n_segments": r["n_segments"]}}
     from fdem.simulation import Simulation
-    sim = Simulation(size_scene(task))
+    rs = Resumable(lambda: Simulation(size_scene(task)))      # the run at 40 takes over two hours
+    sim = rs.sim
     fl = sim.effect("fluid_flow")
-
-    series, wall = volume_series(sim, A0, damaged_zone_recorder("a_damaged", STRIP_HALF_LENGTH, f"a0 = {n} l_cz"))
+    series, wall = volume_series(sim, A0, damaged_zone_recorder("a_damaged", STRIP_HALF_LENGTH, f"a0 = {n} l_cz"),
+                                 resumable=rs)
     err = griffith_errors(series, Ep)
     err["a_damaged"] = series["a_damaged"][-1] / _griffith_a(series["V"][-1]) - 1.0
     Vr, pr, ar, _, _ = continuum(n)

@@ -145,16 +145,21 @@ def griffith_errors(series, Ep, a0=A0):
             "energy": series["dissipated"][-1] / (GI * 2.0 * (a_end - a0)) - 1.0}
 
 
-def volume_series(sim, a0, on_sample=None, samples=120):
+def volume_series(sim, a0, on_sample=None, samples=120, resumable=None):
     """Step sim to its end in `samples` even blocks, recording {V, p, a (D = 1), a_energy, dissipated} after each;
-    on_sample(sim, series), if given, adds to the series (and may raise to stop the run). Returns (series, wall s)."""
+    on_sample(sim, series), if given, adds to the series (and may raise to stop the run); a Resumable's run (sim is
+    its .sim) is checkpointed with its series and goes on from them. Returns (series, wall s of this process)."""
     fl = sim.effect("fluid_flow")
     n = sim.n_steps
     series = {"V": [], "p": [], "a": [], "a_energy": [], "dissipated": []}
-    done = 0
+    if resumable is not None and resumable.state:
+        series = resumable.state["series"]
+    done = sim.step_count
     t0 = time.perf_counter()
     for k in range(1, samples + 1):
         target = int(round(n * k / samples))
+        if target <= done:
+            continue
         sim.run(steps=target - done)
         done = target
         row = sim.monitors()
@@ -165,6 +170,8 @@ def volume_series(sim, a0, on_sample=None, samples=120):
         series["dissipated"].append(row["fracture_dissipated"])
         if on_sample is not None:
             on_sample(sim, series)
+        if resumable is not None:
+            resumable.save_if_due({"series": series})
     return series, time.perf_counter() - t0
 
 

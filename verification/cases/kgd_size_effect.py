@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from . import Resumable
 from .griffith_size_effect import damaged_zone_recorder, run_cost, size_panel, wrapped
 from .kgd_toughness import (A0, GI, MU, Q0, T_END, E, NU, cohesive_reference, end_errors, k_vertex, kgd_record,
                             sample, scene)
@@ -147,9 +148,10 @@ def run(task):
         return {"error": err, "wall_s": r["wall_s"], "steps": len(p), "elements": r["dofs"], "series": series,
                 "values": {"ft_MPa": strength(n) / 1e6, "l_cz_m": zone_length(n), "n_segments": r["n_segments"]}}
     from fdem.simulation import Simulation
-    sim = Simulation(size_scene(task))
-
-    series = sample(sim, A0, GI, on_sample=damaged_zone_recorder("damaged_length", PATH_HALF_LENGTH, f"l_K = {n} l_cz"))
+    rs = Resumable(lambda: Simulation(size_scene(task)))      # the run at 40 takes over an hour
+    sim = rs.sim
+    series = sample(sim, A0, GI, on_sample=damaged_zone_recorder("damaged_length", PATH_HALF_LENGTH, f"l_K = {n} l_cz"),
+                    resumable=rs)
     err = end_errors(series, reference)
     t = series["t"]
     err["damaged_length"] = series["damaged_length"][-1] / reference("half_length", t[-1]) - 1.0

@@ -124,9 +124,10 @@ def scale_domain(sc, scale, path_scale):
     return sc
 
 
-def step_sampling(sim, record, samples=60):
-    """Step sim to its end, calling record(sim.monitors()) at `samples` times, denser early (log axes)."""
-    n, done = sim.n_steps, 0
+def step_sampling(sim, record, samples=60, resumable=None, series=None):
+    """Step sim to its end, calling record(sim.monitors()) at `samples` times, denser early (log axes); with a
+    Resumable (verification.cases), `series` is checkpointed with the run, and a resumed run goes on from its step."""
+    n, done = sim.n_steps, sim.step_count
     for k in range(1, samples + 1):
         target = int(round(n * (k / samples) ** 1.5))
         if target <= done:
@@ -134,12 +135,17 @@ def step_sampling(sim, record, samples=60):
         sim.run(steps=target - done)
         done = target
         record(sim.monitors())
+        if resumable is not None:
+            resumable.save_if_due({"series": series})
 
 
-def sample(sim, a0, GI_, samples=60, on_sample=None):
+def sample(sim, a0, GI_, samples=60, on_sample=None, resumable=None):
     """Step sim to its end, recording the fracture measures at `samples` times, denser early (log axes);
-    on_sample(sim, series), if given, adds to the series after each sample (and may raise to stop the run)."""
+    on_sample(sim, series), if given, adds to the series after each sample (and may raise to stop the run); a
+    Resumable's run (sim is its .sim) goes on from its saved series."""
     series = {"t": [], "half_length": [], "energy_length": [], "inlet_opening": [], "inlet_pressure": []}
+    if resumable is not None and resumable.state:
+        series = resumable.state["series"]
 
     def record(row):
         series["t"].append(row["time"])
@@ -150,7 +156,7 @@ def sample(sim, a0, GI_, samples=60, on_sample=None):
         if on_sample is not None:
             on_sample(sim, series)
 
-    step_sampling(sim, record, samples)
+    step_sampling(sim, record, samples, resumable, series)
     return series
 
 
