@@ -103,11 +103,14 @@ def test_what_propagation_md_and_readme_say_of_the_committed_runs_holds():
             f"`inlet_pressure` {pct(e['inlet_pressure'])} pass") in doc
     assert (f"(the FDEM run at 40: {t['elements']:,} elements, {t['steps']:,} steps, {t['wall_s']:,.0f} s of one "
             "core)") in doc
-    tips = ", ".join(f"{100 * fdem[n]['error']['half_length']:.{2 if n == 40 else 1}f}" for n in g.SIZES)
-    assert f"FDEM's ({tips}% at 5, 10, 20, 40)" in doc
+    run = [n for n in g.SIZES if n in fdem]       # 80 waits for the one-commit report
+    tips = ", ".join(f"{100 * fdem[n]['error']['half_length']:.{2 if n == 40 else 1}f}" for n in run)
+    assert f"FDEM's ({tips}% at {', '.join(map(str, run))})" in doc
+    if 80 not in fdem:
+        assert "Its run is not in this report yet, so no size of it passes" in doc
     ctips = ", ".join(f"{100 * cont[n]['error']['half_length']:.1f}" for n in g.CONTINUUM_SIZES)
     assert f"the continuum's ({ctips}% at 5 ... 80 against the inviscid K-vertex)" in doc
-    p = {n: fdem[n]["error"]["inlet_pressure"] for n in g.SIZES}
+    p = {n: fdem[n]["error"]["inlet_pressure"] for n in run}
     assert f"(p {pct(p[10])} at 10, {pct(p[5])} at 5)" in doc and f"({pct(p[20])} at 20, {pct(p[40])} at 40)" in doc
     assert {f"{100 * cont[n]['error']['inlet_pressure']:+.1f}%" for n in (20, 40, 80)} <= {"+2.7%", "+2.8%"}
     assert "stops falling at +2.7% from 20 to 80" in doc
@@ -115,9 +118,9 @@ def test_what_propagation_md_and_readme_say_of_the_committed_runs_holds():
     lo, hi = rng("half_length_cohesive", (10, 20, 40))
     assert (f"the tip {hi:.2f} to {lo:.2f}% from 10 on ({100 * fdem[5]['error']['half_length_cohesive']:.1f}% at 5)"
             in doc)
-    lo, hi = rng("inlet_opening_cohesive", g.SIZES)
+    lo, hi = rng("inlet_opening_cohesive", run)
     assert f"w(0) {lo:+.1f} to {hi:+.1f}%" in doc
-    lo, hi = rng("inlet_pressure_cohesive", g.SIZES)
+    lo, hi = rng("inlet_pressure_cohesive", run)
     assert f"p {lo:+.1f} to {hi:+.1f}%" in doc
     w20, w40 = fdem[20]["wall_s"], fdem[40]["wall_s"]
     assert (f"would cost some {w40 / w20:.1f} times the run at 40 if it grows as from 20 to 40 ({w20:,.0f} s to "

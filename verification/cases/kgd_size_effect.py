@@ -1,6 +1,7 @@
 """The size effect of KGD in the toughness-dominated regime (issue #23, items 2 to 4): kgd_toughness's scene at its
-own viscosity, 2.8e-6 Pa s (dimensionless toughness K = 3.99), at l / l_cz = 5, 10, 20 and 40 at the end, FDEM
-judged against LEFM: the K-vertex with its first-order viscous correction
+own viscosity, 2.8e-6 Pa s (dimensionless toughness K = 3.99), at l / l_cz = 5, 10, 20, 40 and 80 at the end,
+FDEM judged at 40 (80 a further size, reported, where the D = 1 tip's 1/n lag should come within the tolerance)
+against LEFM: the K-vertex with its first-order viscous correction
 (verification/analytical/kgd_large_toughness.py), the inviscid K-vertex and the same cohesive law in a continuum at
 each size (and at 80) beside it.
 
@@ -28,9 +29,9 @@ from .kgd_toughness import (A0, GI, MU, Q0, T_END, E, NU, cohesive_reference, en
 
 NAME = "kgd_size_effect"
 TITLE = "KGD, toughness-dominated, at l / l_cz = 5 to 40: the LEFM error of l, w(0) and p against the size, and its cost"
-SIZES = (5, 10, 20, 40)
+SIZES = (5, 10, 20, 40, 80)
 CONTINUUM_SIZES = (5, 10, 20, 40, 80)
-TARGET_SIZE = 40
+TARGET_SIZE = 40          # judged here (fixed before the runs); 80 is the further size the sweep goes to, not judged
 PATH_HALF_LENGTH = 1.5    # m: the scene's strips; a run whose damaged zone comes within 5 cm of their end fails
 PLATE = 16.0
 QUICK = False
@@ -94,13 +95,14 @@ def reference(q, t):
 
 ABOUT = ("kgd_toughness's scene (a0 = 0.3 m, E = 10 GPa, nu = 0.25, GI = 93.75 J/m^2, water of 2.8e-6 Pa s at "
          "Q0 = 1e-2 m^2/s, the fixed 16 m plate, implicit fluid step, fluid entering softening joints) at its own "
-         "viscosity: dimensionless toughness K = 3.99. At l_K / l_cz = 5, 10, 20 and 40 through the strength (ft = "
+         "viscosity: dimensionless toughness K = 3.99. At l_K / l_cz = 5, 10, 20, 40 and 80 through the strength (ft = "
          + ", ".join(f"{strength(n) / 1e6:.2f}" for n in SIZES) + " MPa), l_K = 1.00 m the K-vertex half-length at "
          "the end time 0.033 s, every size at h <= l_cz / 5 on the path (the largest h that puts a mesh vertex at "
          "the injection point: 0.94-0.99 l_cz / 5), so that the observed order in h is close to the rate at which "
          "each error falls with l_cz / l. Judged against LEFM: the K-vertex with its first-order viscous "
          "correction (verification/analytical/kgd_large_toughness.py: l -1.1%, w(0) +1.5%, p +3.8% against the "
-         "inviscid K-vertex at K = 3.99), at the largest size, 40: `half_length` (the D = 1 tip), `energy_length` "
+         "inviscid K-vertex at K = 3.99), at the target size 40 (80, a further size the sweep goes to, is reported, "
+         "not judged): `half_length` (the D = 1 tip), `energy_length` "
          "(a0 + dissipated / (2 GI)), `inlet_opening`, `inlet_pressure`; `damaged_length`, the D > 0 tip, is "
          "reported, and so are the errors against the inviscid K-vertex (`*_kvertex`) and against the continuum of "
          "the same size (`*_cohesive`). The `cohesive continuum` rows solve the same law, inviscid, at each size and "
