@@ -144,10 +144,16 @@ def test_what_performance_md_says_of_the_bench_holds():
     assert f"fdem / reference is **{min(ratios):.2f}-{max(ratios):.2f}** on one thread" in text
     coupled = json.load(open(doc_tables.COUPLED))
     med = {(b["scene"], b["threads"]): b["ns_per_element_step_median"] for b in coupled}
-    within = {(b["scene"], b["threads"]): med[(b["scene"], b["threads"])] / med[(f"{b['base_scene']}_dry", b["threads"])]
-              <= 1.5 for b in coupled if b["variant"] != "dry"}
-    assert "**every explicit scene meets it**" in text and "**the implicit ones do not**, except the 50k network" in text
-    assert all(v == (k[0].endswith("_explicit") or k == ("network_50k_implicit", 1)) for k, v in within.items())
+    ratio = {(b["scene"], b["threads"]): med[(b["scene"], b["threads"])] / med[(f"{b['base_scene']}_dry", b["threads"])]
+             for b in coupled if b["variant"] != "dry"}
+    within = {k: r <= 1.5 for k, r in ratio.items()}
+    # the exceptions are named: explicit scenes that miss, implicit scenes that meet
+    name = lambda k: f"{k[0]} on {k[1]} thread{'s' if k[1] > 1 else ''} ({ratio[k]:.2f}x)"
+    missed = [name(k) for k in ratio if k[0].endswith("_explicit") and not within[k]]
+    met = [name(k) for k in ratio if k[0].endswith("_implicit") and within[k]]
+    explicit = "**the explicit scenes meet it" + (f", but for {', '.join(missed)}**" if missed else "**")
+    implicit = "**the implicit ones do not" + (f", but for {', '.join(met)}**" if met else "**")
+    assert explicit in text and implicit in text, (explicit, implicit)
 
 
 def test_what_performance_md_says_of_the_cold_start_holds():
