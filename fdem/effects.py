@@ -466,11 +466,44 @@ class FluidFlow(Effect):
         """Index arrays of the in-network cracks and nodes, which the sub-cycle kernel loops over."""
         self.net_cracks = np.flatnonzero(self.crack_in_network)
         self.net_nodes = np.flatnonzero(self.in_network)
-        self.local = -np.ones(len(self.p), dtype=np.int64)   # row of each unknown node in the implicit system
+        if self.implicit:
+            self.index_implicit_system()
         # the compact graph of the network that the explicit sub-steps run on (kernels.fluid.network_csr)
         self.net_graph = fluid.network_csr(self.net_nodes, self.net_cracks, self.crack_f0, self.crack_f1, self.ptr,
                                            self.fcrack, self.fsign, self.crack_in_network,
                                            np.empty(len(self.p), np.int64), np.empty(len(self.crack_f0), np.int64))
+
+    def index_implicit_system(self):
+        """The backward-Euler system's fixed pattern on the network (a row per network node, in net_nodes' order, and
+        the two entries of each crack between network nodes) and its symbolic LDL^T factorisation (fdem.sparse),
+        made when the network grows; each pass of a step then refactorises its values in one kernel."""
+        import scipy.sparse as sp
+
+        from .sparse import Factor
+        n = len(self.net_nodes)
+        self.local = -np.ones(len(self.p), dtype=np.int64)   # fluid node -> row, -1 off the network
+        self.local[self.net_nodes] = np.arange(n)
+        li, lj = self.local[self.crack_f0[self.net_cracks]], self.local[self.crack_f1[self.net_cracks]]
+        pair = (li >= 0) & (lj >= 0) & (li != lj)
+        rows = np.concatenate([np.arange(n), li[pair], lj[pair]])
+        cols = np.concatenate([np.arange(n), lj[pair], li[pair]])
+        A = sp.csc_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+        A.sum_duplicates()
+        A.sort_indices()
+        ptr, idx = A.indptr.astype(np.int64), A.indices.astype(np.int64)
+        # an entry's position from its (row, column): CSC is sorted by column, then row
+        key = np.repeat(np.arange(n, dtype=np.int64), np.diff(ptr)) * n + idx
+        diag_pos = np.searchsorted(key, np.arange(n, dtype=np.int64) * (n + 1))
+        crack_pos = -np.ones((len(self.net_cracks), 2), np.int64)
+        crack_pos[pair, 0] = np.searchsorted(key, lj[pair] * n + li[pair])
+        crack_pos[pair, 1] = np.searchsorted(key, li[pair] * n + lj[pair])
+        self.implicit_factor = Factor(ptr, idx)
+        f = self.implicit_factor
+        self.implicit_system = (ptr, idx, np.empty(len(idx)), diag_pos, crack_pos, np.empty(n), np.empty(n))
+        self.implicit_work = (f.perm, f.iperm, f.parent, f.L_ptr, f.L_idx, f.L_val, f.D, f.work, f.pattern, f.flag,
+                              f.count)
+        self.node_sat = np.zeros(n, dtype=np.bool_)
+        self.fluid_sat = np.zeros(len(self.p), dtype=np.bool_)
 
     def after_restore(self, sim):
         """After a checkpoint's arrays are restored: the network's index arrays and compact graph, from its flags."""
@@ -569,56 +602,30 @@ class FluidFlow(Effect):
         """One backward-Euler step of the network (kernels.fluid, implicit section): an active-set loop finds the
         nodes that end the step saturated, a sparse direct solve gives their pressures, and the explicit node
         update then applies the flows, so mass is conserved as in the explicit scheme."""
-        import scipy.sparse as sp
-        from scipy.sparse.linalg import spsolve
         self.apply_boundaries(sim, sim.time, dt)
         if not fresh:
             self.refresh(sim)
         if len(self.crack_w) != len(self.crack_q):
             self.crack_w = np.zeros(len(self.crack_q))
-        nodes, cracks = self.net_nodes, self.net_cracks
-        free = self.bc_kind[nodes] == 0
-        held = nodes[self.bc_kind[nodes] == 1]
-        self.p[held] = self.bc_p[held]
-        self.p[nodes[self.bc_kind[nodes] == 2]] = 0.0
-        sat = np.zeros(len(self.p), dtype=np.bool_)
-        sat[nodes[free & (self.e[nodes] >= 0.0) & (self.V[nodes] > 0.0)]] = True
-        sat_or_held = sat.copy()
-        for it in range(1, 101):
-            sat_or_held[:] = sat
-            sat_or_held[held] = True
-            fluid.implicit_weights(cracks, self.crack_f0, self.crack_f1, self.crack_aperture, self.crack_length, self.p,
-                                   self.s, sat_or_held, self.y, self.rho_g, self.mu, self.crack_w)
-            unknown_nodes = np.flatnonzero(sat)
-            self.p[nodes[free & ~sat[nodes]]] = 0.0
-            nu = len(unknown_nodes)
-            if nu:
-                self.local[unknown_nodes] = np.arange(nu)
-                cap = nu + 4 * len(cracks)
-                rows, cols = np.empty(cap, np.int64), np.empty(cap, np.int64)
-                vals, rhs = np.empty(cap), np.zeros(nu)
-                nnz = fluid.implicit_system(dt, cracks, nodes, self.local, self.crack_f0, self.crack_f1, self.crack_w, self.y,
-                                            self.rho_g, sat, self.p, self.V, self.Vprev, self.e, self.inject, self.Kw_node,
-                                            rows, cols, vals, rhs)
-                A = sp.csc_matrix((vals[:nnz], (rows[:nnz], cols[:nnz])), shape=(nu, nu))
-                self.p[unknown_nodes] = spsolve(A, rhs) if nu > 1 else rhs / A[0, 0]
-                self.local[unknown_nodes] = -1
-            fluid.implicit_flows(cracks, nodes, self.crack_f0, self.crack_f1, self.crack_w, self.y, self.rho_g, self.p,
-                                 self.crack_q, self.Q)
-            e_new = self.e[nodes] + (self.Q[nodes] + self.inject[nodes]) * dt - (self.V[nodes] - self.Vprev[nodes])
-            leave = free & sat[nodes] & (self.p[nodes] < 0.0)
-            join = free & ~sat[nodes] & (e_new > 0.0) & (self.V[nodes] > 0.0)
-            if not leave.any() and not join.any():
-                break
-            sat[nodes[leave]] = False
-            sat[nodes[join]] = True
-        else:
+        it = fluid.implicit_active_set(
+            dt, 100, self.net_cracks, self.net_nodes, self.local, self.crack_f0, self.crack_f1, self.crack_aperture,
+            self.crack_length, self.mu, self.y, self.rho_g, self.V, self.Vprev, self.e, self.inject, self.Kw_node,
+            self.bc_kind, self.bc_p, self.s, self.p, self.crack_w, self.crack_q, self.Q, self.node_sat, self.fluid_sat,
+            self.implicit_system, self.implicit_work)
+        if it == 0:
             raise NumericalError(
                 f"step {sim.step_count}: the implicit fluid step's active set (saturated nodes) did not settle in 100 "
                 f"passes; likely cause: a time step {dt:.3e} s so long that the wet region jumps back and forth",
                 step=sim.step_count, entity="fluid network", cause="implicit active set not converged")
+        if it < 0:
+            node = int(self.net_nodes[-it - 1])
+            raise NumericalError(
+                f"step {sim.step_count}: the implicit fluid system is not positive definite at fluid node {node} "
+                f"(vertex {int(self.vertex[node])}); likely cause: a saturated node of zero pore volume or a negative "
+                f"crack conductance (aperture {self.crack_aperture[self.net_cracks].min():.3e} m at the least)",
+                step=sim.step_count, entity=f"fluid node {node}", cause="implicit system not positive definite")
         self.active_set_iterations = max(self.active_set_iterations, it)
-        added, removed = fluid.update_nodes(nodes, dt, self.V, self.Vprev, self.Q, self.inject, self.bc_kind,
+        added, removed = fluid.update_nodes(self.net_nodes, dt, self.V, self.Vprev, self.Q, self.inject, self.bc_kind,
                                             self.bc_p, self.Kw_node, self.e, self.p, self.s)
         self.boundary_in += added
         self.boundary_out += removed

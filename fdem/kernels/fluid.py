@@ -12,6 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
+from . import sparse_ldl
 from .joints import joint_mean_opening
 
 
@@ -364,20 +365,22 @@ def implicit_weights(net_cracks, crack_f0, crack_f1, crack_aperture, crack_lengt
 
 
 @njit(cache=True)
-def implicit_system(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_w, fluid_y, rho_g, unknown, fluid_p,
-                    fluid_V, fluid_Vprev, fluid_e, fluid_inject, fluid_Kw, rows, cols, vals, rhs):
-    """COO entries (returned count) and right-hand side of the system above over the unknown nodes, numbered
-    by local (fluid node -> row, -1 off the network); known pressures (held or p = 0) go to the right side."""
-    nnz = 0
+def implicit_assemble(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_w, fluid_y, rho_g, node_sat,
+                      fluid_p, fluid_V, fluid_Vprev, fluid_e, fluid_inject, fluid_Kw, diag_pos, crack_pos, val, rhs):
+    """Values val (nnz,) of the system above on the network's fixed pattern (one row per network node, in net_nodes'
+    order; local: fluid node -> row, -1 off the network) and its right side rhs (n,). A row whose node is not in the
+    saturated set node_sat (n,) reads 1 x = its known pressure, and its couplings go to the right side of the
+    unknown rows, so the matrix stays symmetric; crack_pos (k, 2) are the positions of (row of end 0, row of end 1)
+    and the transposed entry of each network crack, -1 where an end is off the network."""
+    val[:] = 0.0
     for k in range(net_nodes.shape[0]):
         n = net_nodes[k]
-        if unknown[n]:
-            r = local[n]
-            rows[nnz] = r
-            cols[nnz] = r
-            vals[nnz] = fluid_V[n] / fluid_Kw[n]
-            nnz += 1
-            rhs[r] = fluid_e[n] - (fluid_V[n] - fluid_Vprev[n]) + dt * fluid_inject[n]
+        if node_sat[k]:
+            val[diag_pos[k]] = fluid_V[n] / fluid_Kw[n]
+            rhs[k] = fluid_e[n] - (fluid_V[n] - fluid_Vprev[n]) + dt * fluid_inject[n]
+        else:
+            val[diag_pos[k]] = 1.0
+            rhs[k] = fluid_p[n]
     for k in range(net_cracks.shape[0]):
         c = net_cracks[k]
         i, j = crack_f0[c], crack_f1[c]
@@ -385,23 +388,82 @@ def implicit_system(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_
         if w == 0.0:
             continue
         grav = w * rho_g * (fluid_y[i] - fluid_y[j])   # gravity flow i -> j times dt
-        for a, b, sgn in ((i, j, 1.0), (j, i, -1.0)):
-            if not unknown[a]:
-                continue
-            ra = local[a]
-            rows[nnz] = ra
-            cols[nnz] = ra
-            vals[nnz] = w
-            nnz += 1
-            rhs[ra] -= sgn * grav
-            if unknown[b]:
-                rows[nnz] = ra
-                cols[nnz] = local[b]
-                vals[nnz] = -w
-                nnz += 1
+        li, lj = local[i], local[j]
+        ui = li >= 0 and node_sat[li]
+        uj = lj >= 0 and node_sat[lj]
+        if ui:
+            val[diag_pos[li]] += w
+            rhs[li] -= grav
+            if uj:
+                val[crack_pos[k, 0]] -= w
             else:
-                rhs[ra] += w * fluid_p[b]
-    return nnz
+                rhs[li] += w * fluid_p[j]
+        if uj:
+            val[diag_pos[lj]] += w
+            rhs[lj] += grav
+            if ui:
+                val[crack_pos[k, 1]] -= w
+            else:
+                rhs[lj] += w * fluid_p[i]
+
+
+@njit(cache=True)
+def implicit_active_set(dt, max_passes, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_aperture, crack_length,
+                        viscosity, fluid_y, rho_g, fluid_V, fluid_Vprev, fluid_e, fluid_inject, fluid_Kw, fluid_bc_kind,
+                        fluid_bc_p, fluid_s, fluid_p, crack_w, crack_q, fluid_Q, node_sat, fluid_sat,
+                        system, factor):
+    """The active-set loop of one backward-Euler step: pressures fluid_p, weights crack_w, flows crack_q and node
+    inflows fluid_Q at the end of the step, the excesses not yet updated. system = (ptr, idx, val, diag_pos,
+    crack_pos, rhs, x) on the network's pattern, factor = (perm, iperm, parent, L_ptr, L_idx, L_val, D, y, pattern,
+    flag, count) of its symbolic LDL^T (fdem.sparse.Factor); node_sat (n,) workspace (n network nodes), fluid_sat
+    (fluid nodes,) workspace, False off the network. Returns the passes taken, 0 if the set did not settle in
+    max_passes, or -(row + 1) of a pivot that is not positive."""
+    ptr, idx, val, diag_pos, crack_pos, rhs, x = system
+    perm, iperm, parent, L_ptr, L_idx, L_val, D, y, pattern, flag, count = factor
+    n = net_nodes.shape[0]
+    for k in range(n):
+        m = net_nodes[k]
+        kind = fluid_bc_kind[m]
+        if kind == 1:
+            fluid_p[m] = fluid_bc_p[m]
+        elif kind == 2:
+            fluid_p[m] = 0.0
+        node_sat[k] = kind == 0 and fluid_e[m] >= 0.0 and fluid_V[m] > 0.0
+    for it in range(1, max_passes + 1):
+        for k in range(n):
+            m = net_nodes[k]
+            fluid_sat[m] = node_sat[k] or fluid_bc_kind[m] == 1   # the weights' upstream test: held counts as s = 1
+            if fluid_bc_kind[m] == 0 and not node_sat[k]:
+                fluid_p[m] = 0.0
+        implicit_weights(net_cracks, crack_f0, crack_f1, crack_aperture, crack_length, fluid_p, fluid_s, fluid_sat,
+                         fluid_y, rho_g, viscosity, crack_w)
+        implicit_assemble(dt, net_cracks, net_nodes, local, crack_f0, crack_f1, crack_w, fluid_y, rho_g, node_sat,
+                          fluid_p, fluid_V, fluid_Vprev, fluid_e, fluid_inject, fluid_Kw, diag_pos, crack_pos, val, rhs)
+        bad = sparse_ldl.numeric(n, ptr, idx, val, perm, iperm, parent, L_ptr, L_idx, L_val, D, y, pattern, flag, count)
+        if bad < n:
+            return -(perm[bad] + 1)
+        sparse_ldl.solve(n, perm, L_ptr, L_idx, L_val, D, rhs, x, y)
+        for k in range(n):
+            if node_sat[k]:
+                fluid_p[net_nodes[k]] = x[k]
+        implicit_flows(net_cracks, net_nodes, crack_f0, crack_f1, crack_w, fluid_y, rho_g, fluid_p, crack_q, fluid_Q)
+        changed = False
+        for k in range(n):
+            m = net_nodes[k]
+            if fluid_bc_kind[m] != 0:
+                continue
+            if node_sat[k]:
+                if fluid_p[m] < 0.0:
+                    node_sat[k] = False
+                    changed = True
+            else:
+                e_new = fluid_e[m] + (fluid_Q[m] + fluid_inject[m]) * dt - (fluid_V[m] - fluid_Vprev[m])
+                if e_new > 0.0 and fluid_V[m] > 0.0:
+                    node_sat[k] = True
+                    changed = True
+        if not changed:
+            return it
+    return 0
 
 
 @njit(cache=True)
