@@ -15,7 +15,8 @@ import time
 import numpy as np
 
 from . import fdem_record
-from .kgd_toughness import constants, E, NU, GI, FT, cohesive_reference, lag_constants, scale_domain, scene, tip_lag
+from .kgd_toughness import (constants, E, NU, GI, FT, cohesive_reference, lag_constants, scale_domain, scene,
+                            step_sampling, tip_lag)
 
 NAME = "griffith_volume"
 TITLE = "Griffith crack by volume: p(V), a(V) and GI x 2 da"
@@ -150,19 +151,11 @@ def volume_series(sim, a0, on_sample=None, samples=120, resumable=None):
     on_sample(sim, series), if given, adds to the series (and may raise to stop the run); a Resumable's run (sim is
     its .sim) is checkpointed with its series and goes on from them. Returns (series, wall s of this process)."""
     fl = sim.effect("fluid_flow")
-    n = sim.n_steps
     series = {"V": [], "p": [], "a": [], "a_energy": [], "dissipated": []}
     if resumable is not None and resumable.state:
         series = resumable.state["series"]
-    done = sim.step_count
-    t0 = time.perf_counter()
-    for k in range(1, samples + 1):
-        target = int(round(n * k / samples))
-        if target <= done:
-            continue
-        sim.run(steps=target - done)
-        done = target
-        row = sim.monitors()
+
+    def record(row):
         series["V"].append(fl.injected)
         series["p"].append(row["inlet_pressure"])
         series["a"].append(row["fracture_half_length"])
@@ -170,8 +163,9 @@ def volume_series(sim, a0, on_sample=None, samples=120, resumable=None):
         series["dissipated"].append(row["fracture_dissipated"])
         if on_sample is not None:
             on_sample(sim, series)
-        if resumable is not None:
-            resumable.save_if_due({"series": series})
+
+    t0 = time.perf_counter()
+    step_sampling(sim, record, samples, resumable, series, power=1.0)
     return series, time.perf_counter() - t0
 
 

@@ -124,12 +124,20 @@ def scale_domain(sc, scale, path_scale):
     return sc
 
 
-def step_sampling(sim, record, samples=60, resumable=None, series=None):
-    """Step sim to its end, calling record(sim.monitors()) at `samples` times, denser early (log axes); with a
-    Resumable (verification.cases), `series` is checkpointed with the run, and a resumed run goes on from its step."""
-    n, done = sim.n_steps, sim.step_count
-    for k in range(1, samples + 1):
-        target = int(round(n * (k / samples) ** 1.5))
+def sample_steps(n_steps, samples, power=1.5):
+    """The step counts (samples,) at which a run of n_steps is sampled: n (k / samples)^power, k = 1 ... samples,
+    denser early for power > 1 (log axes), even for power = 1."""
+    if power == 1.0:    # n k / samples exactly, as the even blocks of griffith_volume always were
+        return [int(round(n_steps * k / samples)) for k in range(1, samples + 1)]
+    return [int(round(n_steps * (k / samples) ** power)) for k in range(1, samples + 1)]
+
+
+def step_sampling(sim, record, samples=60, resumable=None, series=None, power=1.5):
+    """Step sim to its end, calling record(sim.monitors()) at the steps of sample_steps(sim.n_steps, samples, power);
+    with a Resumable (verification.cases), `series` is checkpointed with the run after each sample, and a resumed
+    run goes on from its step (the samples at or before it are in the series it saved)."""
+    done = sim.step_count
+    for target in sample_steps(sim.n_steps, samples, power):
         if target <= done:
             continue
         sim.run(steps=target - done)
