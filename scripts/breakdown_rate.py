@@ -1,0 +1,60 @@
+"""Does FDEM's borehole breakdown depend on the pressurisation rate? The scene of the report's case borehole_breakdown
+(verification/cases/borehole_breakdown.py) at one mesh, its permeability divided by SCALE, the wall's pressure ramped
+to 14 MPa in each RAMP s (penetrating: the pore pressure held at the wall too), beside one non-penetrating run at 5 ms;
+each run's onset (the wall pressure when the first joint starts to soften) against Detournay & Cheng's flaw criterion
+with the flaw as long as the wall's first element (verification/analytical/breakdown.py, rate_breakdown_pressure):
+    .venv/bin/python scripts/breakdown_rate.py N SCALE RAMP [RAMP ...]      (h = a / N; one thread)
+Prints, per ramp, the onset, its ratio to the non-penetrating onset, the reference and its ratio to the dry flaw's
+level, and the reach sqrt(c t_b) / h of the pore pressure at breakdown.
+"""
+import os
+import sys
+import time
+
+import numba
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def onset(bb, h, ramp, penetrating):
+    import fdem
+    bb.RAMP = ramp
+    t = time.perf_counter()
+    sim = fdem.Simulation(bb.scene(h, penetrating))
+    found = bb.onset(sim)
+    if found is None:
+        sys.exit(f"breakdown_rate.py: no joint softened by {bb.P_END / 1e6:g} MPa in the {ramp:g} s ramp")
+    return found, time.perf_counter() - t
+
+
+def main(argv):
+    if len(argv) < 3:
+        sys.exit(__doc__)
+    numba.set_num_threads(1)
+    from verification.analytical import breakdown as bd
+    from verification.analytical import poroelastic as pe
+    from verification.cases import borehole_breakdown as bb
+    n, scale, ramps = int(argv[0]), float(argv[1]), [float(x) for x in argv[2:]]
+    h = bb.A / n
+    bb.K = bb.K / scale
+    c = pe.terzaghi_parameters(bb.E, bb.NU, bb.ALPHA, bb.M, bb.K / 1e-3, 1.0, 1.0)["c_v"]   # scene viscosity 1e-3
+    fast, slow = bd.averaged_limits(bb.A, h, -bb.SIG, bb.FT, bb.ALPHA, bb.NU)
+    print(f"h = a/{n}, c = {c:.4g} m^2/s, h^2/c = {h * h / c:.3g} s; the flaw's dry and wet levels {fast / 1e6:.3f} "
+          f"and {slow / 1e6:.3f} MPa; Hubbert & Willis {bd.hubbert_willis(-bb.SIG, -bb.SIG, bb.FT) / 1e6:.3f}, "
+          f"Haimson & Fairhurst {bd.haimson_fairhurst(-bb.SIG, -bb.SIG, bb.FT, bb.ALPHA, bb.NU) / 1e6:.3f} MPa",
+          flush=True)
+    (p_dry, r_dry), wall = onset(bb, h, 5e-3, False)
+    print(f"non-penetrating, 5 ms ramp: onset {p_dry / 1e6:.3f} MPa, joint at r = {r_dry / bb.A:.3f} a ({wall:.0f} s)",
+          flush=True)
+    for ramp in ramps:
+        (p, r), wall = onset(bb, h, ramp, True)
+        rate = bb.P_END / ramp
+        ref = bd.rate_breakdown_pressure(rate, bb.A, c, h, -bb.SIG, bb.FT, bb.ALPHA, bb.NU)
+        reach = (c * ref / rate) ** 0.5 / h
+        print(f"penetrating, {ramp * 1e3:g} ms ramp: onset {p / 1e6:.3f} MPa, joint at r = {r / bb.A:.3f} a "
+              f"({wall:.0f} s), / non-penetrating {p / p_dry:.4f}; reference {ref / 1e6:.3f} MPa, / dry flaw "
+              f"{ref / fast:.4f}, reach {reach:.2f}", flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
