@@ -4,7 +4,7 @@ to 14 MPa in each RAMP s (penetrating: the pore pressure held at the wall too), 
 each run's onset (the wall pressure when the first joint starts to soften) against Detournay & Cheng's flaw criterion
 with the flaw as long as the wall's first element (verification/analytical/breakdown.py, rate_breakdown_pressure):
     .venv/bin/python scripts/breakdown_rate.py N SCALE RAMP [RAMP ...]      (h = a / N; one thread)
-Prints, per ramp, the onset, its ratio to the non-penetrating onset, the reference and its ratio to the dry flaw's
+Prints, per run, the damage at the end points of the first joint to soften; per ramp, the onset, its ratio to the non-penetrating onset, the reference and its ratio to the dry flaw's
 level, and the reach sqrt(c t_b) / h of the pore pressure at breakdown.
 """
 import os
@@ -24,6 +24,13 @@ def onset(bb, h, ramp, penetrating):
     found = bb.onset(sim)
     if found is None:
         sys.exit(f"breakdown_rate.py: no joint softened by {bb.P_END / 1e6:g} MPa in the {ramp:g} s ramp")
+    # where along the first softened joint: the damage at its two end points (n0, n1) and their radii
+    import numpy as np
+    damage = sim.effect("cohesion").damage
+    j = int(np.argmax(damage.max(axis=1)))
+    radii = np.hypot(*sim.model.node_x0[sim.model.joint_nodes[j, :2]].T) / bb.A
+    print(f"  first softened joint {j}: damage {damage[j, 0]:.2g} at r = {radii[0]:.3f} a, {damage[j, 1]:.2g} at "
+          f"r = {radii[1]:.3f} a", flush=True)
     return found, time.perf_counter() - t
 
 
