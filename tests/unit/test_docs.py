@@ -154,6 +154,13 @@ def test_what_performance_md_says_of_the_bench_holds():
     explicit = "**the explicit scenes meet it" + (f", but for {', '.join(missed)}**" if missed else "**")
     implicit = "**the implicit ones do not" + (f", but for {', '.join(met)}**" if met else "**")
     assert explicit in text and implicit in text, (explicit, implicit)
+    # the fluid's share, ns per element-step in each scene's fastest run
+    share = lambda variant: [b["kernels"]["fluid"] for b in coupled if b["variant"] == variant]
+    ex, im = share("explicit"), share("implicit")
+    assert f"The explicit fluid costs {min(ex):.0f}-{max(ex):.0f} ns per element-step" in text
+    assert f"costs {min(im):.0f}-{max(im):.0f} ns per element-step, the `fluid` column" in text
+    one = [r for k, r in ratio.items() if k[1] == 1]
+    assert f"On one thread every coupled scene is within {min(one):.2f}-{max(one):.2f}x" in text
 
 
 def test_what_performance_md_says_of_the_cold_start_holds():
