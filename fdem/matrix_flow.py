@@ -18,7 +18,7 @@ import numpy as np
 
 from . import schedule
 from .errors import SceneError
-from .kernels import poro
+from .kernels import poro, sparse_ldl
 
 
 class MatrixFlow:
@@ -197,8 +197,8 @@ class MatrixFlow:
         poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, m.tri_area0, self.tri_alpha, self.vertex_dA)
         if self.joint_in_matrix.any():
             poro.joint_gap_volumes(sim.node_x, m.joint_nodes, self.joint_pored, self.joint_gap)
-            d = (self.joint_gap - self.joint_gap0)[self.joint_in_matrix]
-            np.add.at(self.vertex_dA, self.joint_vertex[self.joint_in_matrix].ravel(), d.ravel())
+            poro.joint_gap_change(np.flatnonzero(self.joint_in_matrix), self.joint_vertex, self.joint_gap,
+                                  self.joint_gap0, self.vertex_dA)
 
     def joints_broken(self, sim, js):
         """Joints js broke: their gap stays in the content as it was (frozen), and the pore pressure stops pushing
@@ -231,6 +231,31 @@ class MatrixFlow:
                                    self.p0,
                                    sim.node_f)
 
+    def _factorise(self, sim, dt):
+        """The LDL^T factors (fdem.sparse.Factor, fdem.kernels.sparse_ldl) of backward Euler's matrix on the free
+        vertices, S + dt (K + T): symmetric positive definite (the storage is positive on every free vertex), so no
+        pivoting; one factorisation serves every step until dt or the exchange set changes."""
+        from scipy.sparse import diags
+
+        from .sparse import Factor
+        f = self.free
+        diag = self.storage + dt * self.vertex_T if self.exchange else self.storage
+        A = (diags(diag) + dt * self.K)[f][:, f].tocsc()
+        A.sum_duplicates()
+        A.sort_indices()
+        lu = Factor(A.indptr.astype(np.int64), A.indices.astype(np.int64))
+        bad = sparse_ldl.numeric(lu.n, lu.ptr, lu.idx, A.data, lu.perm, lu.iperm, lu.parent, lu.L_ptr, lu.L_idx,
+                                 lu.L_val, lu.D, lu.work, lu.pattern, lu.flag, lu.count)
+        if bad < lu.n:
+            from .errors import NumericalError
+            v = int(f[lu.perm[bad]])
+            raise NumericalError(
+                f"step {sim.step_count}: the permeable matrix's backward-Euler matrix is not positive definite at "
+                f"vertex {v} (storage {self.storage[v]:.3e} m^2/Pa); likely cause: a free vertex with no storage "
+                f"(biot_modulus or a triangle's area)", step=sim.step_count, entity=f"vertex {v}",
+                cause="matrix flow system not positive definite")
+        return lu
+
     def after_node_update(self, sim, dt):
         """Backward Euler for p at the end of the step just integrated (positions x^(n+1), time t + dt)."""
         m = sim.model
@@ -243,11 +268,7 @@ class MatrixFlow:
         refactor = self.exchange and self._exchange_state(sim)
         if len(f):
             if self._lu is None or self._lu_dt != dt or refactor:
-                from scipy.sparse import diags
-                from scipy.sparse.linalg import splu
-                diag = self.storage + dt * self.vertex_T if self.exchange else self.storage
-                A = (diags(diag) + dt * self.K)[f][:, f]
-                self._lu, self._lu_dt = splu(A.tocsc()), dt
+                self._lu, self._lu_dt = self._factorise(sim, dt), dt
                 self._K_fh = self.K[f][:, h]
             # for q = p - p0 (K has the constants in its kernel, so K p = K q)
             rhs = self.storage[f] * q_old[f] - dC[f]
@@ -255,7 +276,10 @@ class MatrixFlow:
                 rhs -= dt * (self._K_fh @ self.pore_q[h])
             if self.exchange:
                 rhs += dt * self.vertex_T[f] * (self.vertex_p_net[f] - self.p0)
-            self.pore_q[f] = self._lu.solve(rhs)
+            lu = self._lu
+            x = np.empty(lu.n)
+            sparse_ldl.solve(lu.n, lu.perm, lu.L_ptr, lu.L_idx, lu.L_val, lu.D, rhs, x, lu.work)
+            self.pore_q[f] = x
         if self.exchange:
             # backward Euler's exchange over the step, owed by the network's nodes until they pay (fluid_losses)
             live = np.flatnonzero(self.vertex_T > 0)

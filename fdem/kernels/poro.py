@@ -71,6 +71,16 @@ def joint_gap_volumes(node_x, joint_nodes, joints, gap):
         gap[j, 1] = _quad(ax, ay, bx, by, node_x[m1, 0], node_x[m1, 1], node_x[n1, 0], node_x[n1, 1])
 
 
+@njit(cache=True)
+def joint_gap_change(joints, joint_vertex, gap, gap0, vertex_dA):
+    """Add to vertex_dA (nv,) m^2 per m each end's gap change gap - gap0 ((nj, 2) m^2 per m) of the joints (k,), at
+    that end's vertex joint_vertex (nj, 2): the fluid content the joints' opening makes room for."""
+    for i in range(joints.shape[0]):
+        j = joints[i]
+        vertex_dA[joint_vertex[j, 0]] += gap[j, 0] - gap0[j, 0]
+        vertex_dA[joint_vertex[j, 1]] += gap[j, 1] - gap0[j, 1]
+
+
 @njit(inline="always")
 def _push_end(node_f, p, n_own, n_other, m_own, m_other, gnx, gny, gmx, gmy, gax, gay, gbx, gby):
     """p times the gradient of one end's gap: (gnx, gny) and (gmx, gmy) at the end's own nodes, (gax, gay) and
