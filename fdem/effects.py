@@ -299,6 +299,12 @@ class Loads(Effect):
             integrate.face_pressure_forces(sim.node_x, self.face_nodes, self.face_pressure, self.face_pressure, sim.node_fext)
 
 
+# fluid.scheme = 'auto' (decision, docs/physics.md): one implicit step costs about as much as 17-28 explicit
+# sub-steps on the bench's network blocks (375-1,551 network nodes, one thread), so a solid step that would need more
+# than this many sub-steps takes one backward-Euler solve instead
+AUTO_SUBSTEPS = 20
+
+
 class FluidFlow(Effect):
     """Cubic-law flow in crack elements of the hydraulic fracture network (Eqs. 2-10) and the network update."""
     name = "fluid_flow"
@@ -309,6 +315,12 @@ class FluidFlow(Effect):
         self.a0, self.ares, self.amax = fl["a0"], fl["ares"], fl["amax"]
         self.fixed_aperture = fl["aperture"] == "fixed"
         self.implicit = fl["scheme"] == "implicit"
+        # 'auto': explicit sub-cycles, or one implicit solve in a solid step that would need more than AUTO_SUBSTEPS
+        self.auto = fl["scheme"] == "auto"
+        if self.auto and not sim.solid:
+            raise SceneError(sim.scene.path, "fluid.scheme", "auto", "'explicit' or 'implicit' in a scene without the "
+                             "solid (elasticity): 'auto' chooses per solid step")
+        self.implicit_steps = 0     # the solid steps 'auto' took with one implicit solve
         self.crack_w = np.zeros(0)
         self.active_set_iterations = 0     # the most active-set passes one implicit step needed
         # candidate crack elements: edges that are or may become cracks
@@ -466,7 +478,7 @@ class FluidFlow(Effect):
         """Index arrays of the in-network cracks and nodes, which the sub-cycle kernel loops over."""
         self.net_cracks = np.flatnonzero(self.crack_in_network)
         self.net_nodes = np.flatnonzero(self.in_network)
-        if self.implicit:
+        if self.implicit or self.auto:
             self.index_implicit_system()
         # the compact graph of the network that the explicit sub-steps run on (kernels.fluid.network_csr)
         self.net_graph = fluid.network_csr(self.net_nodes, self.net_cracks, self.crack_f0, self.crack_f1, self.ptr,
@@ -581,6 +593,10 @@ class FluidFlow(Effect):
                 dtf = fluid.stable_step(self.V, self.ksum, free, self.Kw_node)
                 if np.isfinite(dtf):
                     nsub = max(1, int(math.ceil(dt / (sim.scene["time"]["safety"] * dtf))))
+        if self.auto and nsub > AUTO_SUBSTEPS:
+            self.implicit_steps += 1
+            self.subcycles_last = 1
+            return self.implicit_advance(sim, dt, fresh)
         self.subcycles_used = max(self.subcycles_used, nsub)
         self.subcycles_last = nsub
         h = dt / nsub

@@ -274,9 +274,11 @@ def run_summary(sim, status, reason):
         stored, err = fl.mass_balance()
         stepping = {"explicit": "fluid sub-cycled inside each solid step" if sim.solid else "fluid alone, at its own stable step",
                     "implicit": "one backward-Euler network solve per solid step" if sim.solid else "backward Euler at the scene's dt",
+                    "auto": "fluid sub-cycled inside each solid step, or one backward-Euler solve where more sub-steps "
+                            "than fdem.effects.AUTO_SUBSTEPS were needed",
                     "steady": "steady network solve"}[sim.fluid_scheme]
         s["fluid"] = {"scheme": sim.fluid_scheme, "subcycles_max": fl.subcycles_used, "time_stepping": stepping,
-                      "active_set_passes_max": fl.active_set_iterations,
+                      "active_set_passes_max": fl.active_set_iterations, "implicit_steps": fl.implicit_steps,
                       "coupling_limited_nodes_max": fl.limited_nodes, "coupling_Kw_min_ratio": fl.Kw_min_ratio,
                       "mass_balance_error": err, "stored": stored, "injected": fl.injected,
                       "boundary_inflow": fl.boundary_in, "boundary_outflow": fl.boundary_out}

@@ -107,9 +107,11 @@ SECTIONS = {
                      "'fixed' keeps a = a0 (Examples 1 and 2); 'mechanical' uses a = a0 + u_n bounded to [ares, amax]"),
         "flow_paths": ("str", "cracks", (lambda v: v in ("cracks", "all_edges"), "'cracks' or 'all_edges'"), "-",
                        "'all_edges' makes every internal mesh edge a crack element (a jointed medium, Example 1)"),
-        "scheme": ("str", "explicit", (lambda v: v in ("explicit", "implicit", "steady"), "'explicit', 'implicit' or 'steady'"), "-",
+        "scheme": ("str", "explicit", (lambda v: v in ("explicit", "implicit", "auto", "steady"), "'explicit', 'implicit', 'auto' or 'steady'"), "-",
                    "'explicit': the paper's scheme (Eqs. 7, 9), sub-cycled inside a solid step; 'implicit': one backward-Euler "
-                   "network solve per step, no fluid step limit (docs/physics.md); 'steady': a direct steady network solve (rigid scenes)"),
+                   "network solve per step, no fluid step limit (docs/physics.md); 'auto': explicit, or, in a solid step that "
+                   "would need more than 20 fluid sub-steps, one implicit solve (deforming scenes); 'steady': a direct steady "
+                   "network solve (rigid scenes)"),
         "initial_saturation": ("float", 0.0, (lambda v: 0 <= v <= 1, "a number in [0, 1]"), "-",
                                "saturation of the network's crack elements at the start (1: filled at p = 0, as Example 2 assumes)"),
         "initial_pressure": ("float", 0.0, (_nonneg, "a number >= 0"), "Pa",
@@ -563,6 +565,13 @@ def _check_semantics(file, raw, data):
                              f"0 unless fluid.initial_saturation = 1 (it is {fl['initial_saturation']}): only a full node holds a pressure")
         if fl["scheme"] == "steady" and not data["model"]["rigid"]:
             raise SceneError(file, "fluid.scheme", "steady", "'explicit' unless model.rigid = true (the steady solve has no solid)")
+        if fl["scheme"] == "auto" and data["model"]["rigid"]:
+            raise SceneError(file, "fluid.scheme", "auto", "'explicit' or 'implicit' with model.rigid = true ('auto' "
+                             "chooses per solid step between sub-cycles and one implicit solve; a rigid scene has no "
+                             "solid step)")
+        if fl["scheme"] == "auto" and fl["subcycles"]:
+            raise SceneError(file, "fluid.subcycles", fl["subcycles"], "0 with fluid.scheme = 'auto' (it chooses the "
+                             "sub-steps, or an implicit solve, itself)")
     if t["steps"] is None and t["end_time"] is None:
         raise SceneError(file, "time.steps", None, "time.steps or time.end_time")
     if t["steps"] is not None and t["end_time"] is not None:
