@@ -299,9 +299,9 @@ class Loads(Effect):
             integrate.face_pressure_forces(sim.node_x, self.face_nodes, self.face_pressure, self.face_pressure, sim.node_fext)
 
 
-# fluid.scheme = 'auto' (decision, docs/physics.md): one implicit step costs about as much as 17-28 explicit
-# sub-steps on the bench's network blocks (375-1,551 network nodes, one thread), so a solid step that would need more
-# than this many sub-steps takes one backward-Euler solve instead
+# fluid.scheme = 'auto' (decision, docs/physics.md): one implicit step costs about as much as 5-28 explicit sub-steps
+# on the bench's network blocks (375-1,551 network nodes, one thread: scripts/implicit_substeps.py), so a solid step
+# that would need more than this many sub-steps takes one backward-Euler solve instead
 AUTO_SUBSTEPS = 20
 
 
