@@ -510,10 +510,7 @@ class FluidFlow(Effect):
         crack_pos[pair, 0] = np.searchsorted(key, lj[pair] * n + li[pair])
         crack_pos[pair, 1] = np.searchsorted(key, li[pair] * n + lj[pair])
         self.implicit_factor = Factor(ptr, idx)
-        f = self.implicit_factor
         self.implicit_system = (ptr, idx, np.empty(len(idx)), diag_pos, crack_pos, np.empty(n), np.empty(n))
-        self.implicit_work = (f.perm, f.iperm, f.parent, f.L_ptr, f.L_idx, f.L_val, f.D, f.work, f.pattern, f.flag,
-                              f.count)
         self.node_sat = np.zeros(n, dtype=np.bool_)
         self.fluid_sat = np.zeros(len(self.p), dtype=np.bool_)
 
@@ -627,7 +624,7 @@ class FluidFlow(Effect):
             dt, 100, self.net_cracks, self.net_nodes, self.local, self.crack_f0, self.crack_f1, self.crack_aperture,
             self.crack_length, self.mu, self.y, self.rho_g, self.V, self.Vprev, self.e, self.inject, self.Kw_node,
             self.bc_kind, self.bc_p, self.s, self.p, self.crack_w, self.crack_q, self.Q, self.node_sat, self.fluid_sat,
-            self.implicit_system, self.implicit_work)
+            self.implicit_system, self.implicit_factor.arrays)
         if it == 0:
             raise NumericalError(
                 f"step {sim.step_count}: the implicit fluid step's active set (saturated nodes) did not settle in 100 "

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import schedule
 from .errors import SceneError
-from .kernels import poro, sparse_ldl
+from .kernels import poro
 
 
 class MatrixFlow:
@@ -76,6 +76,7 @@ class MatrixFlow:
         # content (frozen) and leaves the push to the fracture network's fluid
         self.joint_in_matrix = pore_joints(sim) if sim.has("cohesion") else np.zeros(m.n_joints, dtype=np.bool_)
         self.joint_pored = np.flatnonzero(self.joint_in_matrix)                       # (k,) joints pushed now
+        self._joints_in_matrix = self.joint_pored.copy()     # (k,) whose gap is in the content, broken or not
         self.joint_vertex = m.node_vertex[m.joint_nodes[:, :2]] if m.n_joints else np.zeros((0, 2), np.int64)
         self.joint_gap0 = np.zeros((m.n_joints, 2))                                   # m^2 at the start
         if len(self.joint_pored):
@@ -195,10 +196,10 @@ class MatrixFlow:
         """vertex_dA: the triangles' alpha (A - A0) / 3 and the joints' gap change at each end's vertex."""
         m = sim.model
         poro.vertex_volume_change(sim.node_x, m.tri_nodes, self.tri_vertices, m.tri_area0, self.tri_alpha, self.vertex_dA)
-        if self.joint_in_matrix.any():
+        if len(self._joints_in_matrix):
             poro.joint_gap_volumes(sim.node_x, m.joint_nodes, self.joint_pored, self.joint_gap)
-            poro.joint_gap_change(np.flatnonzero(self.joint_in_matrix), self.joint_vertex, self.joint_gap,
-                                  self.joint_gap0, self.vertex_dA)
+            poro.joint_gap_change(self._joints_in_matrix, self.joint_vertex, self.joint_gap, self.joint_gap0,
+                                  self.vertex_dA)
 
     def joints_broken(self, sim, js):
         """Joints js broke: their gap stays in the content as it was (frozen), and the pore pressure stops pushing
@@ -244,8 +245,7 @@ class MatrixFlow:
         A.sum_duplicates()
         A.sort_indices()
         lu = Factor(A.indptr.astype(np.int64), A.indices.astype(np.int64))
-        bad = sparse_ldl.numeric(lu.n, lu.ptr, lu.idx, A.data, lu.perm, lu.iperm, lu.parent, lu.L_ptr, lu.L_idx,
-                                 lu.L_val, lu.D, lu.work, lu.pattern, lu.flag, lu.count)
+        bad = lu.numeric(A.data)
         if bad < lu.n:
             from .errors import NumericalError
             v = int(f[lu.perm[bad]])
@@ -276,9 +276,8 @@ class MatrixFlow:
                 rhs -= dt * (self._K_fh @ self.pore_q[h])
             if self.exchange:
                 rhs += dt * self.vertex_T[f] * (self.vertex_p_net[f] - self.p0)
-            lu = self._lu
-            x = np.empty(lu.n)
-            sparse_ldl.solve(lu.n, lu.perm, lu.L_ptr, lu.L_idx, lu.L_val, lu.D, rhs, x, lu.work)
+            x = np.empty(len(f))
+            self._lu.solve(rhs, x)
             self.pore_q[f] = x
         if self.exchange:
             # backward Euler's exchange over the step, owed by the network's nodes until they pay (fluid_losses)

@@ -40,3 +40,16 @@ class Factor:
         self.pattern = np.empty(n, np.int64)
         self.flag = np.empty(n, np.int64)
         self.count = count
+        # what the kernels that factorise and solve inside a loop take (kernels.fluid.implicit_active_set)
+        self.arrays = (self.perm, self.iperm, self.parent, self.L_ptr, self.L_idx, self.L_val, self.D, self.work,
+                       self.pattern, self.flag, self.count)
+
+    def numeric(self, val):
+        """Factorise the values val (nnz,) on this pattern; returns n, or the (permuted) row of a pivot that is not
+        positive (sparse_ldl.numeric)."""
+        return sparse_ldl.numeric(self.n, self.ptr, self.idx, val, self.perm, self.iperm, self.parent, self.L_ptr,
+                                  self.L_idx, self.L_val, self.D, self.work, self.pattern, self.flag, self.count)
+
+    def solve(self, b, x):
+        """x (n,) from b (n,) with the factors of the latest `numeric`."""
+        sparse_ldl.solve(self.n, self.perm, self.L_ptr, self.L_idx, self.L_val, self.D, b, x, self.work)

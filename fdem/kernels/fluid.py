@@ -415,7 +415,7 @@ def implicit_active_set(dt, max_passes, net_cracks, net_nodes, local, crack_f0, 
     """The active-set loop of one backward-Euler step: pressures fluid_p, weights crack_w, flows crack_q and node
     inflows fluid_Q at the end of the step, the excesses not yet updated. system = (ptr, idx, val, diag_pos,
     crack_pos, rhs, x) on the network's pattern, factor = (perm, iperm, parent, L_ptr, L_idx, L_val, D, y, pattern,
-    flag, count) of its symbolic LDL^T (fdem.sparse.Factor); node_sat (n,) workspace (n network nodes), fluid_sat
+    flag, count) of its symbolic LDL^T (fdem.sparse.Factor.arrays); node_sat (n,) workspace (n network nodes), fluid_sat
     (fluid nodes,) workspace, False off the network. Returns the passes taken, 0 if the set did not settle in
     max_passes, or -(row + 1) of a pivot that is not positive."""
     ptr, idx, val, diag_pos, crack_pos, rhs, x = system

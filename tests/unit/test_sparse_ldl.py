@@ -31,11 +31,10 @@ def network_matrix(rng, n_lines, n_per_line, extra=0):
 def factor_and_solve(A, b):
     n = A.shape[0]
     f = Factor(A.indptr.astype(np.int64), A.indices.astype(np.int64))
-    bad = sparse_ldl.numeric(n, f.ptr, f.idx, A.data, f.perm, f.iperm, f.parent, f.L_ptr, f.L_idx, f.L_val, f.D, f.work,
-                             f.pattern, f.flag, f.count)
+    bad = f.numeric(A.data)
     x = np.empty(n)
     if bad == n:
-        sparse_ldl.solve(n, f.perm, f.L_ptr, f.L_idx, f.L_val, f.D, b, x, f.work)
+        f.solve(b, x)
     return bad, x, f
 
 
