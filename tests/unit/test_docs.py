@@ -147,12 +147,13 @@ def test_what_performance_md_says_of_the_bench_holds():
     ratio = {(b["scene"], b["threads"]): med[(b["scene"], b["threads"])] / med[(f"{b['base_scene']}_dry", b["threads"])]
              for b in coupled if b["variant"] != "dry"}
     within = {k: r <= 1.5 for k, r in ratio.items()}
-    # the exceptions are named: explicit scenes that miss, implicit scenes that meet
+    # the exceptions are named: the scenes of each scheme that miss
     name = lambda k: f"{k[0]} on {k[1]} thread{'s' if k[1] > 1 else ''} ({ratio[k]:.2f}x)"
-    missed = [name(k) for k in ratio if k[0].endswith("_explicit") and not within[k]]
-    met = [name(k) for k in ratio if k[0].endswith("_implicit") and within[k]]
-    explicit = "**the explicit scenes meet it" + (f", but for {', '.join(missed)}**" if missed else "**")
-    implicit = "**the implicit ones do not" + (f", but for {', '.join(met)}**" if met else "**")
+
+    def verdict(variant):
+        missed = [name(k) for k in ratio if k[0].endswith(f"_{variant}") and not within[k]]
+        return f"**the {variant} scenes meet it" + (f", but for {', '.join(missed)}**" if missed else "**")
+    explicit, implicit = verdict("explicit"), verdict("implicit")
     assert explicit in text and implicit in text, (explicit, implicit)
     # the fluid's share, ns per element-step in each scene's fastest run
     share = lambda variant: [b["kernels"]["fluid"] for b in coupled if b["variant"] == variant]
