@@ -1,5 +1,5 @@
-"""python -m continuum_ref CASE --out DIR [--h H]: run one reference solver and write result.json and the fields
-(XDMF). Runs the same under `mpirun -n N`: rank 0 writes result.json, the XDMF is written in parallel
+"""python -m continuum_ref CASE --out DIR [--h H] [--scheme bdf2|euler]: run one reference solver and write
+result.json and the fields (XDMF); --scheme is the time scheme of the poroelastic cases (terzaghi, mandel). Runs the same under `mpirun -n N`: rank 0 writes result.json, the XDMF is written in parallel
 (cohesive-crack: one rank, no fields; --h is its segment length)."""
 from __future__ import annotations
 
@@ -21,11 +21,17 @@ def main(argv=None):
     p.add_argument("case", choices=CASES)
     p.add_argument("--out", required=True)
     p.add_argument("--h", type=float, default=None, help="mesh size (m)")
+    p.add_argument("--scheme", choices=("bdf2", "euler"), default=None,
+                   help="time scheme of terzaghi and mandel (default bdf2; euler: backward Euler)")
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     try:
         if a.h is not None and not a.h > 0:
             raise ContinuumError(f"--h = {a.h!r}: expected a positive mesh size (m)")
+        if a.scheme is not None and a.case not in ("terzaghi", "mandel"):
+            raise ContinuumError(f"--scheme = {a.scheme}: {a.case} has no time scheme to choose (terzaghi and mandel "
+                                 "have)")
+        scheme = a.scheme or "bdf2"
         if a.case == "cohesive-crack":
             # the Griffith crack of the propagation cases (a0 = 0.44 m, 16 m fixed plate), its zone dry and pressurised
             from .cohesive import cohesive_crack
@@ -67,18 +73,20 @@ def main(argv=None):
             # a 1 m column, E = 1 GPa, nu = 0.3, alpha = 0.9, M = 5 GPa, kappa = 1e-10 m^2/(Pa s), 1 MPa load
             from .poroelasticity import terzaghi
             ny = 32 if a.h is None else max(2, int(round(1.0 / a.h)))
-            r = terzaghi(ny=ny, steps_per_decade=40)
+            r = terzaghi(ny=ny, steps_per_decade=40, scheme=scheme)
             out = {"depth": r["depth"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]],
-                   **{k: r[k] for k in ("settlement", "p_initial", "settlement_initial", "c_v", "dofs", "steps", "wall_s")}}
+                   **{k: r[k] for k in ("settlement", "p_initial", "settlement_initial", "c_v", "dofs", "steps", "wall_s")},
+                   "scheme": scheme}
             out["p_initial"] = np.asarray(out["p_initial"]).tolist()
         elif a.case == "mandel":
             # a 2 m x 2 m specimen (quarter 1 m x 1 m), the Terzaghi case's rock, 2 MN per m on the plate (1 on the quarter)
             from .poroelasticity import mandel
             n = 32 if a.h is None else max(2, int(round(1.0 / a.h)))
-            r = mandel(nx=n, ny=n, steps_per_decade=40)
+            r = mandel(nx=n, ny=n, steps_per_decade=40, scheme=scheme)
             out = {"x": r["x"].tolist(), "T": r["T"], "t": r["t"], "p": [q.tolist() for q in r["p"]],
                    "p_initial": np.asarray(r["p_initial"]).tolist(),
-                   **{k: r[k] for k in ("p_centre", "plate_u", "plate_u_initial", "c", "dofs", "steps", "wall_s")}}
+                   **{k: r[k] for k in ("p_centre", "plate_u", "plate_u_initial", "c", "dofs", "steps", "wall_s")},
+                   "scheme": scheme}
         else:
             from .seepage import crack_diffusion
             n = 80 if a.h is None else max(2, int(round(1.0 / a.h)))

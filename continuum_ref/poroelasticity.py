@@ -1,6 +1,6 @@
 """Quasi-static linear poroelasticity (Biot 1941) in plane strain, by mixed finite elements: displacement P2 and pore
-pressure P1 (Taylor-Hood, inf-sup stable, so no pressure oscillation at the undrained start), backward Euler in
-time, one LU solve per step.
+pressure P1 (Taylor-Hood, inf-sup stable, so no pressure oscillation at the undrained start), the variable-step
+BDF2 in time (second order; `scheme="euler"`: backward Euler, first order), one LU solve per step.
 
     div(sigma'(u) - alpha p I) = 0,            sigma' = lambda tr(eps) I + 2 mu eps (drained, tension positive)
     (1/M) dp/dt + alpha d(div u)/dt - div(kappa grad p) = 0,      kappa = k / mu_f
@@ -63,12 +63,22 @@ def _forms(W, E, nu, alpha, M, kappa, dt, traction, ds_load, w_old):
     return a, L
 
 
-def _marks(times_T, T_first, steps_per_decade, name):
-    """0, then steps growing geometrically from T_first, each output time of times_T hit exactly."""
+def _marks(times_T, T_first, steps_per_decade, name, scheme):
+    """0, T_first, then steps growing geometrically, each output time of times_T hit exactly. Backward Euler: the
+    geometric steps from T_first, a step closer to an output time than a tenth of a step giving way to it. BDF2: each
+    stretch between output times cut into equal ratios, no larger than the nominal one, so that no step outgrows the
+    one before by much more than the nominal ratio (BDF2's zero-stability, _bdf2)."""
     targets = sorted(float(T) for T in times_T)
     if not targets or targets[0] <= 0:
         raise ContinuumError(f"{name}: times_T = {times_T!r}: expected positive dimensionless times")
     ratio = 10.0 ** (1.0 / steps_per_decade)
+    if scheme == "bdf2":
+        marks, start = [0.0, T_first], T_first
+        for T in (T for T in targets if T > T_first):
+            n = max(1, int(math.ceil(math.log(T / start) / math.log(ratio) - 0.1)))
+            marks += [start * (T / start) ** (k / n) for k in range(1, n)] + [T]
+            start = T
+        return targets, np.array(marks)
     geometric = T_first * ratio ** np.arange(int(np.ceil(np.log(targets[-1] / T_first) / np.log(ratio))) + 1)
     # the geometric steps, less those within a tenth of a step of an output time, which takes their place
     near = np.min(np.abs(np.log(geometric[:, None] / np.array(targets)[None, :])), axis=1) < 0.1 * np.log(ratio)
@@ -76,16 +86,59 @@ def _marks(times_T, T_first, steps_per_decade, name):
                                                                    targets]))])
 
 
-def _march(a, L, bcs, dt_c, w_old, marks, targets, t_scale, name, record):
-    """Backward Euler through the dimensionless marks (T), dt_c set to each step's length in s, record(T, t, w) at
-    every target time; returns (the last solution, the number of steps)."""
-    steps, w = 0, None
+SCHEMES = ("bdf2", "euler")
+
+
+def _bdf2(dt, dt_prev):
+    """One step of the variable-step BDF2 (Hairer & Wanner, Solving ODEs II, Sect. III.5) written as a backward-Euler
+    step: (dt_eff, c1, c2) with y_new - (c1 y_n - c2 y_{n-1}) = dt_eff f(y_new); dt_prev None (the first step, no
+    earlier state): backward Euler, (dt, 1, 0)."""
+    if dt_prev is None:
+        return dt, 1.0, 0.0
+    w = dt / dt_prev
+    if not w < 1.0 + math.sqrt(2.0):      # zero-stability of the variable-step BDF2 (Grigorieff 1983)
+        raise ContinuumError(f"poroelasticity: a step {w:.3g} times the one before: expected less than 1 + sqrt(2) "
+                             "for BDF2 (fewer output times close together, or scheme = 'euler')")
+    return dt * (1.0 + w) / (1.0 + 2.0 * w), (1.0 + w) ** 2 / (1.0 + 2.0 * w), w * w / (1.0 + 2.0 * w)
+
+
+def _steps(marks, t_scale, scheme, name):
+    """Each step through the dimensionless marks (T): (T_next, dt_eff (s), c1, c2), the history the step's storage
+    term reads being c1 w_n - c2 w_{n-1} (_bdf2; backward Euler: 1, 0)."""
+    if scheme not in SCHEMES:
+        raise ContinuumError(f"{name}: scheme = {scheme!r}: expected one of {', '.join(SCHEMES)}")
+    dt_prev = None
     for T_prev, T_next in zip(marks[:-1], marks[1:]):
-        dt_c.value = (T_next - T_prev) * t_scale
+        dt = (T_next - T_prev) * t_scale
+        yield (T_next, *(_bdf2(dt, dt_prev) if scheme == "bdf2" else (dt, 1.0, 0.0)))
+        dt_prev = dt
+
+
+class _History:
+    """The two last solutions' arrays, and the step's history c1 w_n - c2 w_{n-1} written into w_old."""
+
+    def __init__(self, w_old):
+        self.w_old, self.now, self.before = w_old, w_old.x.array.copy(), None
+
+    def set(self, c1, c2):
+        self.w_old.x.array[:] = self.now if c2 == 0.0 else c1 * self.now - c2 * self.before
+
+    def push(self, w):
+        self.before, self.now = self.now, w.x.array.copy()
+
+
+def _march(a, L, bcs, dt_c, w_old, marks, targets, t_scale, name, record, scheme):
+    """The time steps (_steps) through the dimensionless marks (T), dt_c set to each step's effective length in s,
+    w_old (holding the start) to its history, record(T, t, w) at every target time; returns (the last solution, the
+    number of steps)."""
+    steps, w, hist = 0, None, _History(w_old)
+    for T_next, dt, c1, c2 in _steps(marks, t_scale, scheme, name):
+        dt_c.value = dt
+        hist.set(c1, c2)
         w, reason = dx.solve_linear(a, L, bcs, factor="mumps")
         if reason < 0:
             raise SolverError(f"{name}: the step to T = {T_next:.4g} did not converge (PETSc reason {reason})")
-        w_old.x.array[:] = w.x.array
+        hist.push(w)
         steps += 1
         if T_next in targets:
             record(float(T_next), float(T_next * t_scale), w)
@@ -93,12 +146,13 @@ def _march(a, L, bcs, dt_c, w_old, marks, targets, t_scale, name, record):
 
 
 def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, load=1e6, ny=32, nx=2,
-             times_T=(0.01, 0.05, 0.1, 0.2, 0.5, 1.0), steps_per_decade=20, T_first=1e-4):
+             times_T=(0.01, 0.05, 0.1, 0.2, 0.5, 1.0), steps_per_decade=20, T_first=1e-4, scheme="bdf2"):
     """Terzaghi's consolidation: a laterally confined column (rollers on the sides, fixed base, both impermeable),
     a compressive load on its drained top (p = 0) from t = 0. The undrained response to the load is solved first
-    (dt = 0, no drainage condition: the pressure is then uniform, as the closed form's initial state), then backward
-    Euler at steps growing geometrically from T_first (steps_per_decade per decade of dimensionless time
-    T = c_v t / H^2) and landing on every time of times_T.
+    (dt = 0, no drainage condition: the pressure is then uniform, as the closed form's initial state), then `scheme`
+    (SCHEMES: BDF2 after a first backward-Euler step, or backward Euler throughout) at steps growing geometrically
+    from T_first (steps_per_decade per decade of dimensionless time T = c_v t / H^2) and landing on every time of
+    times_T.
 
     Returns {"T", "t" (s), "depth" (m, below the top, on the centre line), "p" [(n,) Pa per T], "settlement" [m per
     T, downward positive], "p_initial" (Pa), "settlement_initial" (m), "c_v" (m^2/s), "dofs", "steps", "wall_s",
@@ -142,7 +196,7 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
     p_init, s_init = sample(w)
     w_old.x.array[:] = w.x.array
     # steps: geometric from T_first, each output time hit exactly
-    targets, marks = _marks(times_T, T_first, steps_per_decade, "terzaghi")
+    targets, marks = _marks(times_T, T_first, steps_per_decade, "terzaghi", scheme)
     out = {"T": [], "t": [], "p": [], "settlement": []}
     t_scale = height ** 2 / c_v
     dt_c = dx.fem.Constant(msh, 0.0)
@@ -155,7 +209,7 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
         out["p"].append(pv)
         out["settlement"].append(sv)
 
-    w, steps = _march(a, L, drained, dt_c, w_old, marks, targets, t_scale, "terzaghi", record)
+    w, steps = _march(a, L, drained, dt_c, w_old, marks, targets, t_scale, "terzaghi", record, scheme)
     u_h, p_h = w.sub(0).collapse(), w.sub(1).collapse()
     out.update(depth=depth, p_initial=p_init, settlement_initial=s_init, c_v=c_v, fields={"u": u_h, "p": p_h},
                dofs=int(W.dofmap.index_map.size_global * W.dofmap.index_map_bs), steps=steps,
@@ -164,7 +218,7 @@ def terzaghi(height=1.0, width=0.1, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10
 
 
 def mandel(a=1.0, b=1.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6, nx=32, ny=32,
-           times_T=(0.01, 0.05, 0.1, 0.2, 0.5, 1.0), steps_per_decade=20, T_first=1e-4):
+           times_T=(0.01, 0.05, 0.1, 0.2, 0.5, 1.0), steps_per_decade=20, T_first=1e-4, scheme="bdf2"):
     """Mandel's problem on the quarter 0 <= x <= a, 0 <= y <= b of the specimen: symmetry on x = 0 and y = 0
     (impermeable), the side x = a free and drained (p = 0), the plate y = b rigid, frictionless and impermeable,
     pressing with the force `force` (N per m, on the quarter's half-width a: 2F on the whole plate).
@@ -172,8 +226,9 @@ def mandel(a=1.0, b=1.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6
     The rigid plate: its displacement U is uniform and unknown, the plate's total force is prescribed. Each step
     solves twice with one factorisation, U = 0 with the history and U = 1 without it, and combines them so that
     the plate's force, the consistent reaction of the plate's dofs (virtual work with a lifting of u_y = 1 on the
-    plate), is -force. The undrained response is solved first (dt = 0, no drainage condition), then backward Euler
-    at steps growing geometrically in T = c t / a^2 (c Mandel's consolidation coefficient) and landing on times_T.
+    plate), is -force. The undrained response is solved first (dt = 0, no drainage condition), then `scheme` (as
+    terzaghi's) at steps growing geometrically in T = c t / a^2 (c Mandel's consolidation coefficient) and landing
+    on times_T.
 
     Returns {"T", "t" (s), "x" (m, along y = 0), "p" [(n,) Pa per T], "p_centre" [Pa per T], "plate_u" [m per T,
     negative: compressed], "p_initial" ((n,) Pa), "plate_u_initial" (m), "c" (m^2/s), "dofs", "steps", "wall_s",
@@ -243,13 +298,14 @@ def mandel(a=1.0, b=1.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6
     w, U = plate_step(0.0, mech)
     p_init, U_init = sample(w), U
     w_old.x.array[:] = w.x.array
-    targets, marks = _marks(times_T, T_first, steps_per_decade, "mandel")
+    targets, marks = _marks(times_T, T_first, steps_per_decade, "mandel", scheme)
     t_scale = a * a / c
     out = {"T": [], "t": [], "p": [], "p_centre": [], "plate_u": []}
-    steps = 0
-    for T_prev, T_next in zip(marks[:-1], marks[1:]):
-        w, U = plate_step((T_next - T_prev) * t_scale, drained)
-        w_old.x.array[:] = w.x.array
+    steps, hist = 0, _History(w_old)
+    for T_next, dt, c1, c2 in _steps(marks, t_scale, scheme, "mandel"):
+        hist.set(c1, c2)
+        w, U = plate_step(dt, drained)
+        hist.push(w)
         steps += 1
         if T_next in targets:
             pv = sample(w)
@@ -266,11 +322,11 @@ def mandel(a=1.0, b=1.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10, force=1e6
 
 
 def borehole(a=0.1, R=20.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=4e-10, p_w=1e6, h_wall=None, r_far=10.0,
-             times_T=(0.2, 0.5, 1.0, 2.0), steps_per_decade=40, T_first=1e-3):
+             times_T=(0.2, 0.5, 1.0, 2.0), steps_per_decade=40, T_first=1e-3, scheme="bdf2"):
     """A borehole of radius a whose wall is held at the pore pressure p_w and loaded by it (a normal traction p_w)
     from t = 0, on the quarter a <= r <= R of a disc (symmetry on x = 0 and y = 0, impermeable; the rim R fixed and
     drained, p = 0), meshed by gmsh at h_wall (default a / 8) within 6 a, growing to R / 10 from there to R / 2. The
-    undrained response is solved first (no drainage condition), then backward Euler at steps growing
+    undrained response is solved first (no drainage condition), then `scheme` (as terzaghi's) at steps growing
     geometrically from T_first in T = c t / a^2, c = kappa M m_d / m_u, landing on times_T. The pore pressure is
     sampled along y = 0 from the wall to r_far a.
 
@@ -338,7 +394,7 @@ def borehole(a=0.1, R=20.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=4e-10, p_w=1e
     p_init = sample(w)
     u_wall = dx.gather_points(dx.evaluate(w.sub(0).collapse(), np.array([[a * (1 + 1e-9), 1e-9 * a]]))[:, 0])
     w_old.x.array[:] = w.x.array
-    targets, marks = _marks(times_T, T_first, steps_per_decade, "borehole")
+    targets, marks = _marks(times_T, T_first, steps_per_decade, "borehole", scheme)
     t_scale = a * a / c
     dt_c = dx.fem.Constant(msh, 0.0)
     a_form, L = _forms(W, E, nu, alpha, M, kappa, dt_c, traction, ds(1), w_old)
@@ -349,7 +405,7 @@ def borehole(a=0.1, R=20.0, E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=4e-10, p_w=1e
         out["t"].append(t)
         out["p"].append(sample(w))
 
-    w, steps = _march(a_form, L, drained, dt_c, w_old, marks, targets, t_scale, "borehole", record)
+    w, steps = _march(a_form, L, drained, dt_c, w_old, marks, targets, t_scale, "borehole", record, scheme)
     out.update(r=r, p_initial=p_init, u_wall_initial=float(u_wall[0]), c=c,
                fields={"u": w.sub(0).collapse(), "p": w.sub(1).collapse()}, dofs=int(W.dofmap.index_map.size_global * W.dofmap.index_map_bs), steps=steps,
                wall_s=time.perf_counter() - t0)

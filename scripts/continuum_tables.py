@@ -95,6 +95,7 @@ def notched_borehole():
 
 
 BIOT = dict(E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10)     # the rock of tests/continuum/test_poroelastic_ref.py
+SCHEME = {"bdf2": "BDF2", "euler": "backward Euler"}
 
 
 def terzaghi():
@@ -103,12 +104,13 @@ def terzaghi():
     load = 1e6
     c = terzaghi_parameters(BIOT["E"], BIOT["nu"], BIOT["alpha"], BIOT["M"], BIOT["kappa"], load, 1.0)
     rows = []
-    for n, spd in ((8, 10), (16, 20), (32, 40), (64, 80)):
-        r = run(ny=n, steps_per_decade=spd, load=load, **BIOT)
+    for scheme, n, spd in ((s, n, spd) for s in ("bdf2", "euler") for n, spd in ((8, 10), (16, 20), (32, 40), (64, 80))):
+        r = run(ny=n, steps_per_decade=spd, load=load, scheme=scheme, **BIOT)
         ep = max(np.abs(p - terzaghi_pressure(r["depth"], t, c["p0"], c["c_v"], 1.0)).max() for p, t in zip(r["p"], r["t"]))
         es = max(abs(s - terzaghi_settlement(t, c["s0"], c["s_inf"], c["c_v"], 1.0)) for s, t in zip(r["settlement"], r["t"]))
-        rows.append([str(n), str(spd), str(r["dofs"]), f"{ep / load:.2e}", f"{es / c['s_inf']:.2e}", f"{r['wall_s']:.1f}"])
-    return {"header": ["cells over H", "steps per decade of T", "dofs", "max abs(p - series) / load",
+        rows.append([SCHEME[scheme], str(n), str(spd), str(r["dofs"]), f"{ep / load:.2e}", f"{es / c['s_inf']:.2e}",
+                     f"{r['wall_s']:.1f}"])
+    return {"header": ["scheme", "cells over H", "steps per decade of T", "dofs", "max abs(p - series) / load",
                        "max abs(s - series) / s_inf", "wall s"], "rows": rows}
 
 
@@ -118,16 +120,16 @@ def mandel():
     force = 1e6
     par = mandel_parameters(BIOT["E"], BIOT["nu"], BIOT["alpha"], BIOT["M"], BIOT["kappa"], force, 1.0)
     rows = []
-    for n, spd in ((8, 10), (16, 20), (32, 40), (64, 80)):
-        r = run(nx=n, ny=n, steps_per_decade=spd, force=force, **BIOT)
+    for scheme, n, spd in ((s, n, spd) for s in ("bdf2", "euler") for n, spd in ((8, 10), (16, 20), (32, 40), (64, 80))):
+        r = run(nx=n, ny=n, steps_per_decade=spd, force=force, scheme=scheme, **BIOT)
         exact = [mandel_pressure(r["x"], t, par, 1.0, BIOT["nu"]) for t in r["t"]]
         ec = max(abs(pc - e[0]) for pc, e in zip(r["p_centre"], exact)) / par["p0"]
         ep = max(np.abs(p - e).max() for p, e in zip(r["p"], exact)) / par["p0"]
         eu = max(abs(U / mandel_top_displacement(t, par, 1.0, 1.0, BIOT["nu"], force) - 1) for U, t in zip(r["plate_u"], r["t"]))
         peak, series_peak = max(r["p_centre"]) / par["p0"], max(e[0] for e in exact) / par["p0"]
-        rows.append([f"{n} x {n}", str(spd), str(r["dofs"]), f"{ec:.2e}", f"{ep:.2e}", f"{eu:.2e}",
+        rows.append([SCHEME[scheme], f"{n} x {n}", str(spd), str(r["dofs"]), f"{ec:.2e}", f"{ep:.2e}", f"{eu:.2e}",
                      f"{peak:.4f} ({series_peak:.4f})", f"{r['wall_s']:.1f}"])
-    return {"header": ["cells", "steps per decade of T", "dofs", "centre p error / p0", "max p error on y = 0 / p0",
+    return {"header": ["scheme", "cells", "steps per decade of T", "dofs", "centre p error / p0", "max p error on y = 0 / p0",
                        "plate displacement error", "largest centre p / p0 over the output times (series)", "wall s"],
             "rows": rows}
 

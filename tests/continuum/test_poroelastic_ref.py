@@ -1,4 +1,4 @@
-"""continuum_ref.poroelasticity (Biot, Taylor-Hood P2-P1, backward Euler) against Terzaghi's closed form, computed
+"""continuum_ref.poroelasticity (Biot, Taylor-Hood P2-P1, BDF2 or backward Euler) against Terzaghi's closed form, computed
 apart in verification/analytical/poroelastic.py, at generic parameters (nu = 0.3, alpha = 0.9: a wrong alpha, M or
 Lame constant moves p0, c_v or the settlements)."""
 import functools
@@ -40,20 +40,37 @@ def test_the_undrained_start_is_the_closed_forms():
 def test_consolidation_within_one_percent_of_the_load():
     """Issue #27: within 1% of the load (pressure) at the target resolution; the settlement within 1% of its final
     value. Target: 32 cells over H, 40 steps per decade of T from 1e-4 to 1, chosen after a first sweep of 8-32
-    cells (backward Euler is first order in dt: its error, not the mesh's, leads at late times)."""
+    cells with backward Euler (first order in dt: its error, not the mesh's, led at late times); BDF2 since."""
     ep, es, _ = errors(terzaghi(ny=32, steps_per_decade=40, **PAR))
     assert ep < 0.01 and es < 0.01, (ep, es)
 
 
-def test_the_error_falls_at_first_order_as_h_and_dt_refine_together():
-    e = [errors(terzaghi(ny=n, steps_per_decade=s, **PAR))[0] for n, s in ((8, 10), (16, 20), (32, 40))]
-    order = -np.polyfit(np.log([8, 16, 32]), np.log(e), 1)[0]
-    print("Terzaghi pressure errors", e, "observed order", order)
-    assert order > 0.8 and e[2] < e[1] < e[0]
+@pytest.mark.parametrize("scheme, low, high", [("bdf2", 1.7, 2.3), ("euler", 0.8, 1.2)])
+def test_each_scheme_converges_at_its_order_in_the_step(scheme, low, high):
+    """The settlement's error at 10, 20 and 40 steps per decade (32 cells, where the step's error leads the
+    settlement's): BDF2 second order (a wrong coefficient of its history makes it first order or inconsistent),
+    backward Euler first order, fitted from log dt against log e."""
+    e = [errors(terzaghi(ny=32, steps_per_decade=s, scheme=scheme, **PAR))[1] for s in (10, 20, 40)]
+    order = np.polyfit(np.log([1 / 10, 1 / 20, 1 / 40]), np.log(e), 1)[0]
+    print(scheme, "Terzaghi settlement errors", e, "observed order", order)
+    assert low < order < high and e[2] < e[1] < e[0]
+
+
+def test_bdf2_steps_are_exact_on_quadratics_and_refuse_a_jump():
+    """The variable-step BDF2 as a backward-Euler step (continuum_ref.poroelasticity._bdf2): for y = t^2 (y' = 2 t),
+    y_new - (c1 y_n - c2 y_{n-1}) = dt_eff y'(t_new) exactly at any step ratio below 1 + sqrt(2); a larger ratio
+    (where the variable-step BDF2 loses zero-stability) is refused by name."""
+    from continuum_ref.poroelasticity import _bdf2
+    for t_nm1, t_n, t_new in ((0.0, 1.0, 2.0), (0.3, 1.0, 1.25), (1.0, 1.5, 2.6)):
+        dt_eff, c1, c2 = _bdf2(t_new - t_n, t_n - t_nm1)
+        assert t_new ** 2 - (c1 * t_n ** 2 - c2 * t_nm1 ** 2) == pytest.approx(dt_eff * 2 * t_new, rel=1e-13)
+    assert _bdf2(0.5, None) == (0.5, 1.0, 0.0)
+    with pytest.raises(ContinuumError, match="sqrt"):
+        _bdf2(2.5, 1.0)
 
 
 @pytest.mark.parametrize("kw, key", [({"kappa": 0.0}, "kappa"), ({"alpha": 1.5}, "alpha"), ({"nu": 0.5}, "poisson_ratio"),
-                                     ({"ny": 1}, "ny"), ({"times_T": (0.0,)}, "times_T")])
+                                     ({"ny": 1}, "ny"), ({"times_T": (0.0,)}, "times_T"), ({"scheme": "cn"}, "scheme")])
 def test_bad_parameters_are_named(kw, key):
     with pytest.raises(ContinuumError, match=key):
         terzaghi(**kw)
@@ -65,7 +82,11 @@ def test_command_line_writes_the_result(tmp_path):
     assert r.returncode == 0, r.stderr
     res = json.load(open(tmp_path / "result.json"))
     assert len(res["T"]) == 6 and len(res["p"][0]) == len(res["depth"]) and res["mpi_ranks"] == 1
+    assert res["scheme"] == "bdf2"
     assert os.path.exists(tmp_path / "fields.xdmf")
+    r = subprocess.run([sys.executable, "-m", "continuum_ref", "kirsch", "--out", str(tmp_path), "--scheme", "euler"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 2 and "--scheme" in r.stderr and "kirsch" in r.stderr and "Traceback" not in r.stderr
 
 
 # --- Mandel's problem ----------------------------------------------------------------------------------------------
@@ -111,7 +132,7 @@ def test_mandel_undrained_start_and_the_rigid_plate():
 def test_mandel_within_two_percent_with_the_mandel_cryer_rise():
     """Issue #27: the centre's pore pressure over time (the rise above p0 included) and the plate's displacement
     within 2% (of p0; relative) at the target, 32 x 32 cells and 40 steps per decade of T, chosen after a first
-    sweep of 8-32 cells (backward Euler, first order in dt, leads the error at late times)."""
+    sweep of 8-32 cells with backward Euler (first order in dt, it led the error at late times); BDF2 since."""
     r = mandel(nx=32, ny=32, steps_per_decade=40, **MPAR)
     ec, eu, par = mandel_errors(r)
     assert ec < 0.02 and eu < 0.02, (ec, eu)
@@ -135,8 +156,8 @@ def test_the_borehole_front_and_its_undrained_wall():
     by Gaver-Stehfest, verification/analytical/poroelastic.py; exact for this problem in an infinite medium since the
     displacement is irrotational, Detournay & Cheng 1988), at h = a / 4 and generic parameters. At T = 1 and 2 the
     profile's length sqrt(c t) is a or more: P1 interpolation of its curvature errs by about h^2 / 8 |p''| ~ 0.8% of
-    p_w, backward Euler at 40 steps per decade by about as much (a relative step of 5.9% on |t dp/dt| <= p_w / 4),
-    so 2%. The undrained start is Lame's: p = 0 (the field is isochoric) and the wall moves out by p_w a / (2 mu),
+    p_w, the step (BDF2 at 40 steps per decade) by no more than backward Euler's about as much (a relative step of
+    5.9% on |t dp/dt| <= p_w / 4), so 2%. The undrained start is Lame's: p = 0 (the field is isochoric) and the wall moves out by p_w a / (2 mu),
     within 1%: the straight-sided wall (eight segments per quarter, sagitta 0.5% of a) and the disc's finite size,
     (a / R)^2 = 2.5e-5."""
     from continuum_ref.poroelasticity import borehole

@@ -22,7 +22,7 @@ ABOUT = ("A specimen 2a x 2b between rigid, frictionless, impermeable plates pre
          "(it rises to 1.058 p0 at T = 0.05, the Mandel-Cryer effect, then falls to 0.18 p0 at T = 1); `plate_u` the "
          "plate's displacement against the series, over its drained value F (1 - nu) b / (2 G a). FDEM is dynamic, "
          "with the damping of the Terzaghi case (which leaves a floor of about 1e-3); its plate is a `plate` "
-         "condition. continuum_ref refines its time step with its cells (20 steps per decade of T at n = 8, "
+         "condition. continuum_ref (BDF2) refines its time step with its cells (20 steps per decade of T at n = 8, "
          "doubling with n), as in the Terzaghi case.")
 TOLERANCE = {"p_centre": 0.02, "plate_u": 0.02}
 REASON = {"p_centre": "issue #27: within 2% at the target resolution; the Mandel-Cryer rise is 5.8% of p0, so a "
@@ -37,7 +37,8 @@ def tasks(quick):
             "cost": (n / 16) ** 3} for n in ns]
     cont = ns if quick else (8, 16, 32)
     out += [{"method": "continuum", "resolution": f"n = {n}, {20 * n // 8} steps per decade", "h": A / n, "n": n,
-             "steps_per_decade": 20 * n // 8, "target": n == target, "cost": (n / 16) ** 3} for n in cont]
+             "steps_per_decade": 20 * n // 8, "scheme": "bdf2", "target": n == target, "cost": (n / 16) ** 3}
+            for n in cont]
     return out
 
 
@@ -69,7 +70,7 @@ def run(task):
     if task["method"] == "continuum":
         from continuum_ref.poroelasticity import mandel
         r = mandel(a=A, b=B, E=E, nu=NU, alpha=ALPHA, M=M, kappa=KAPPA, force=FORCE, nx=task["n"], ny=task["n"],
-                   times_T=TIMES_T, steps_per_decade=task["steps_per_decade"])
+                   times_T=TIMES_T, steps_per_decade=task["steps_per_decade"], scheme=task["scheme"])
         ep, eu = errors(r["p_centre"], r["plate_u"], r["t"])
         peak = max(r["p_centre"]) / par["p0"]
         return {"error": {"p_centre": ep, "plate_u": eu}, "wall_s": r["wall_s"], "steps": r["steps"],

@@ -25,7 +25,7 @@ ABOUT = ("A borehole a = 0.1 m whose wall is held at the pore pressure p_w = 1 M
          "dynamic: at T = 0.2 (4 ms) the sudden load's waves have not decayed (damping c_d = 300 1/s), and the case "
          "fails there; `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The "
          "mesh is uniform at h within 6 a. The `dolfinx` rows solve the same Biot problem as a continuum "
-         "(continuum_ref.poroelasticity.borehole: Taylor-Hood, backward Euler at 40 steps per decade, the quarter "
+         "(continuum_ref.poroelasticity.borehole: Taylor-Hood, BDF2 at 40 steps per decade, the quarter "
          "disc of 200 a), sampled along y = 0 within 10 a, judged at h = a/8 with the same 2%. The breakdown pressure's dependence on the pressurisation rate needs "
          "the fracture network to take up the well's fluid, which a permeable matrix does not yet have "
          "(docs/status.md).")
@@ -36,9 +36,10 @@ REASON = {"p": "P1 pressure with lumped storage, O(h^2): at T = 0.2 the profile'
                "the disc's finite size adds (a / R)^2-small uniform strain"}
 
 
-CONTINUUM_REASON = ("dolfinx, Taylor-Hood P2-P1 on the quarter disc of 200 a, backward Euler at 40 steps per decade "
-                    "of T: P1 pressure O(h^2) as FDEM's (without the lumping), and backward Euler's first-order error, "
-                    "a relative step of 5.9% on |t dp/dt| <= p_w / 4, about 0.7% of p_w; the same 2%")
+CONTINUUM_REASON = ("dolfinx, Taylor-Hood P2-P1 on the quarter disc of 200 a, BDF2 at 40 steps per decade of T: "
+                    "P1 pressure O(h^2) as FDEM's (without the lumping), and the step's error, below backward "
+                    "Euler's first-order one, a relative step of 5.9% on |t dp/dt| <= p_w / 4, about 0.7% of p_w; "
+                    "the same 2%")
 
 
 def tasks(quick):
@@ -48,7 +49,8 @@ def tasks(quick):
             "cost": (n / 4) ** 3} for n in ns]
     if not quick:
         # the continuum column (issue #27: FDEM beside dolfinx beside the series); set before its first run
-        out += [{"method": "dolfinx", "resolution": f"h = a/{n}", "h": A / n, "n": n, "target": n == 8,
+        out += [{"method": "dolfinx", "resolution": f"h = a/{n}", "h": A / n, "n": n, "scheme": "bdf2",
+                 "target": n == 8,
                  "cost": 0.5 * (n / 4) ** 2, **({"tolerance": {"p": 0.02}, "tolerance_reason": CONTINUUM_REASON}
                                                 if n == 8 else {})} for n in (2, 4, 8, 16)]
     return out
@@ -74,7 +76,7 @@ def run(task):
     if task["method"] == "dolfinx":
         from continuum_ref.poroelasticity import borehole
         r = borehole(a=A, R=200 * A, E=E, nu=NU, alpha=ALPHA, M=M, kappa=KAPPA, p_w=P_W, h_wall=task["h"],
-                     times_T=TIMES_T)
+                     times_T=TIMES_T, scheme=task["scheme"])
         errs = [float(np.nanmax(np.abs(p - pe.radial_diffusion_pressure(r["r"], t, A, c, P_W)))) / P_W
                 for p, t in zip(r["p"], r["t"])]
         return {"error": {"p": max(errs)}, "p_error_late": max(errs[1:]), "wall_s": r["wall_s"],

@@ -3,15 +3,15 @@
 The column of examples/terzaghi.toml (H = 1 m, E = 1 GPa, nu = 0.3, alpha = 0.9, M = 5 GPa, kappa = 1e-9 m^2/(Pa s),
 a 1 MPa load on the drained top from t = 0) at ny = 8 ... 64 cells over its height. FDEM steps it explicitly (the
 matrix by backward Euler at the solid's step) with a global damping that settles the sudden load's waves; continuum_ref
-solves the quasi-static equations (undrained first, then backward Euler at steps growing geometrically). Both are read
-at T = c_v t / H^2 = 0.02, 0.05, 0.1, 0.2, 0.5 and 1.
+solves the quasi-static equations (undrained first, then BDF2 at steps growing geometrically; backward Euler beside it).
+Both are read at T = c_v t / H^2 = 0.02, 0.05, 0.1, 0.2, 0.5 and 1.
 """
 import numpy as np
 
 from . import example_scene, fdem_record, run_to_times
 
 NAME = "terzaghi"
-QUICK = False    # its continuum target fails (backward Euler's time error, 1.5% of the load): full report only
+QUICK = False    # full report only; tests/verification/test_terzaghi.py runs FDEM's coarse target in pytest
 TITLE = "Terzaghi's consolidation: pore pressure and settlement of a loaded column"
 H, E, NU, ALPHA, M, KAPPA, LOAD = 1.0, 1e9, 0.3, 0.9, 5e9, 1e-9, 1e6
 TIMES_T = (0.02, 0.05, 0.1, 0.2, 0.5, 1.0)
@@ -24,9 +24,11 @@ ABOUT = ("A laterally confined column H = 1 m on a rigid impermeable base, a loa
          "series, over the final settlement sigma H / m_d. FDEM is dynamic: T = 0.02 is 16 ms, about 7 periods of "
          "the column's first undrained mode, which the damping c = 2500 1/s has settled by then; the damping leaves "
          "a floor of about c_v rho c / m_u = 1.2e-3 in both quantities (the force -c m v of the slow settlement), "
-         "below which FDEM's error cannot fall as h does. continuum_ref is judged at 20 steps per decade of T, "
-         "where its backward-Euler error is 1.5% of the load at every ny (FAILED); `continuum dt refined`, "
-         "20 steps per decade at ny = 8 doubling with ny, stands beside it as a second reference.")
+         "below which FDEM's error cannot fall as h does. continuum_ref is judged at 20 steps per decade of T with "
+         "BDF2 (second order in the step); `continuum dt refined`, 20 steps per decade at ny = 8 doubling with ny, "
+         "stands beside it, and `continuum backward Euler` at 20 steps per decade, not judged: the scheme judged "
+         "until the twenty-fifth session, whose first-order error, 1.5% of the load at every ny, failed the case "
+         "(docs/continuum_ref.md).")
 TOLERANCE = {"p": 0.01, "settlement": 0.01}
 REASON = {"p": "issue #27: within 1% of the load at the target resolution; P1 pressure with lumped storage is "
                "O(h^2), and at T = 0.02 the drained layer 2 sqrt(c_v t) = 0.28 H spans 9 cells at ny = 32",
@@ -39,13 +41,16 @@ def tasks(quick):
     target = 16 if quick else 32
     out = [{"method": "fdem", "resolution": f"ny = {n}", "h": H / n, "n": n, "target": n == target,
             "cost": (n / 16) ** 2} for n in ns]
-    # the continuum's target is the one set before its first run, 20 steps per decade of T at every ny; it fails by
-    # backward Euler's O(dt) error, 1.5% of the load at every ny. The step refined with the cells (20 per decade at
-    # ny = 8, doubling with ny) is a second reference beside it, not judged.
+    # the continuum's target is the one set before its first run, 20 steps per decade of T at ny = 32. Backward
+    # Euler failed it by its O(dt) error (1.5% of the load at every ny); BDF2 solves the same steps since the
+    # twenty-fifth session, and backward Euler stays beside it, not judged. The step refined with the cells (20 per
+    # decade at ny = 8, doubling with ny) is a second reference beside it, not judged.
     out += [{"method": "continuum", "resolution": f"ny = {n}, 20 steps per decade", "h": H / n, "n": n,
-             "steps_per_decade": 20, "target": n == target} for n in ns]
+             "steps_per_decade": 20, "scheme": "bdf2", "target": n == target} for n in ns]
     out += [{"method": "continuum dt refined", "resolution": f"ny = {n}, {20 * n // 8} steps per decade", "h": H / n,
-             "n": n, "steps_per_decade": 20 * n // 8, "target": False} for n in ns]
+             "n": n, "steps_per_decade": 20 * n // 8, "scheme": "bdf2", "target": False} for n in ns]
+    out += [{"method": "continuum backward Euler", "resolution": f"ny = {n}, 20 steps per decade", "h": H / n,
+             "n": n, "steps_per_decade": 20, "scheme": "euler", "target": False} for n in ns]
     return out
 
 
@@ -81,7 +86,8 @@ def run(task):
     if task["method"].startswith("continuum"):
         from continuum_ref.poroelasticity import terzaghi
         r = terzaghi(height=H, width=2.0 * H / task["n"], E=E, nu=NU, alpha=ALPHA, M=M, kappa=KAPPA, load=LOAD,
-                     ny=task["n"], nx=2, times_T=TIMES_T, steps_per_decade=task["steps_per_decade"])
+                     ny=task["n"], nx=2, times_T=TIMES_T, steps_per_decade=task["steps_per_decade"],
+                     scheme=task["scheme"])
         ep, es = errors(np.asarray(r["depth"]), r["p"], r["settlement"], r["t"])
         return {"error": {"p": ep, "settlement": es}, "wall_s": r["wall_s"], "steps": r["steps"],
                 "elements": r["dofs"]}
