@@ -85,7 +85,8 @@ class Elasticity(Effect):
 
 
 class Damping(Effect):
-    """Munjiza's viscous material damping (per-material ratio of 2 h sqrt(E rho)) and global mass damping."""
+    """Munjiza's viscous material damping (per-material ratio of 2 h sqrt(E rho)), global mass damping and Cundall's
+    local damping."""
     name = "damping"
 
     def __init__(self, sim):
@@ -94,6 +95,7 @@ class Damping(Effect):
         E = _material_array(sim, "youngs_modulus")
         el.visc[:] = ratio * 2.0 * sim.model.tri_h * np.sqrt(E * el.rho)
         sim.damping_c = sim.scene["model"]["global_damping"]
+        sim.local_damping = sim.scene["model"]["local_damping"]
         self.elasticity = el
         self.viscous = bool((el.visc > 0).any())
         self.dissipated = 0.0

@@ -94,6 +94,10 @@ SECTIONS = {
         "gravity": ("point", [0.0, 0.0], None, "m/s^2", "body acceleration of the solid"),
         "global_damping": ("float", 0.0, (_nonneg, "a number >= 0"), "1/s",
                            "mass-proportional global damping c: a force -c m v on every node (quasi-static loading); 0 = off"),
+        "local_damping": ("float", 0.0, (lambda v: 0.0 <= v < 1.0, "a number in [0, 1)"), "-",
+                          "Cundall's local damping alpha: a force -alpha |f| sign(v) on each free component of every "
+                          "node, f its unbalanced force (quasi-static loading without a viscous drag on steady "
+                          "motion); 0 = off"),
     },
     "fluid": {
         "bulk_modulus": ("float", 2.2e9, (_pos, "a positive number"), "Pa", "fluid bulk modulus Kw"),
@@ -895,7 +899,8 @@ def _effects(file, raw, data):
             inferred.append("contact")
         if any(v != 0 for v in data["model"]["gravity"]):
             inferred.append("gravity")
-        if data["model"]["global_damping"] > 0 or any(m["damping_ratio"] > 0 for m in data["materials"].values()):
+        if (data["model"]["global_damping"] > 0 or data["model"]["local_damping"] > 0
+                or any(m["damping_ratio"] > 0 for m in data["materials"].values())):
             inferred.append("damping")
         if data["mechanical_bc"] or any(data["in_situ_stress"][k] != 0 for k in ("sxx", "syy", "sxy")):
             inferred.append("loads")

@@ -42,6 +42,7 @@ class Simulation:
         self.step_count = 0
         self.time = 0.0
         self.damping_c = 0.0
+        self.local_damping = 0.0
         self.work_external = 0.0
         self._stored0 = None          # the energies of the first monitored state (the energy balance's reference)
         self.fluid_subcycles_fixed = scene["fluid"]["subcycles"] if "fluid_flow" in self.enabled else 0
@@ -273,7 +274,7 @@ class Simulation:
         """The arguments of the node update (integrate.central_difference) in this step."""
         fext = self.node_fext if self._fext_written else self._no_fext
         return (self.node_x, self.node_v, self.node_f, joint_force, fext, self.model.node_mass, self.node_fixed,
-                self.node_vfix, dt, self.damping_c)
+                self.node_vfix, dt, self.damping_c, self.local_damping)
 
     def compile_node_update(self):
         """Compile the node update for this model's argument types (or load it from the cache) without stepping: a

@@ -1,18 +1,20 @@
-"""Explicit central-difference integration with lumped masses, prescribed velocities and mass damping."""
+"""Explicit central-difference integration with lumped masses, prescribed velocities, mass and local damping."""
 import numpy as np
 from numba import njit, prange
 
 
 @njit(parallel=True, cache=True)
 def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node_mass, node_fixed, node_vfix, dt,
-                       damping_c):
-    """Advance v (to t+dt/2) and x (to t+dt), (nn,2); node_fixed (nn,2) holds v = node_vfix there; force -c m v.
+                       damping_c, local_alpha):
+    """Advance v (to t+dt/2) and x (to t+dt), (nn,2); node_fixed (nn,2) holds v = node_vfix there; force -c m v and
+    Cundall's local damping -local_alpha |f| sign(v) per free component (v at t-dt/2; 0: off).
 
     The total force is node_f (internal forces gathered so far) + the node's two joint slots node_joint_force
     (nn,2,2) (an empty array where there are no joints) + node_fext (the external part; an empty array where no
     effect writes one); it is left in node_f.
     Returns the work (J/m) done in this step by the external forces and by the reactions at held components,
-    f . (x_{n+1} - x_{n-1}) / 2, the work dissipated by the mass damping, c m v_mid^2 dt, and the sum over nodes
+    f . (x_{n+1} - x_{n-1}) / 2, the work dissipated by the two dampings, (c m v_mid + alpha |f| sign(v)) . v_mid
+    dt, and the sum over nodes
     of the squared new speed (m2/s2): not finite if any velocity is not, and at least the largest squared speed,
     so that the guard needs find_bad_node only when it exceeds the bound.
     """
@@ -22,6 +24,7 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
     inv_dt = 1.0 / dt
     work = 0.0
     damped = 0.0
+    damped_local = 0.0
     speed2 = 0.0
     joints = node_joint_force.shape[0] > 0
     external = node_fext.shape[0] > 0      # not read where nothing writes it: 16 bytes a node less to move
@@ -30,6 +33,7 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
         inv_m = 1.0 / m
         w = 0.0
         dmp = 0.0
+        dmp_local = 0.0
         s2 = 0.0
         for d in range(2):
             fe = node_fext[i, d] if external else 0.0
@@ -38,22 +42,28 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
                 f += node_joint_force[i, 0, d] + node_joint_force[i, 1, d]
             node_f[i, d] = f
             v_old = node_v[i, d]
+            f_local = 0.0
             if node_fixed[i, d]:
                 v_new = node_vfix[i, d]
                 fe += m * (v_new - v_old) * inv_dt - f    # the reaction works too
             else:
-                v_new = c_old * v_old + c_f * f * inv_m
+                # Cundall (1987): opposes the motion by a fraction of the unbalanced force, so it stills
+                # oscillations and leaves a steady motion (whose force is small) nearly free
+                f_local = local_alpha * abs(f) * (1.0 if v_old > 0.0 else (-1.0 if v_old < 0.0 else 0.0))
+                v_new = c_old * v_old + c_f * (f - f_local) * inv_m
             v_mid = 0.5 * (v_old + v_new)
             w += fe * v_mid
             if not node_fixed[i, d]:
                 dmp += v_mid * v_mid
+                dmp_local += f_local * v_mid
             node_v[i, d] = v_new
             node_x[i, d] += dt * v_new
             s2 += v_new * v_new
         work += w
         damped += m * dmp
+        damped_local += dmp_local
         speed2 += s2
-    return dt * work, damping_c * dt * damped, speed2
+    return dt * work, damping_c * dt * damped + dt * damped_local, speed2
 
 
 @njit(cache=True)
