@@ -23,12 +23,16 @@ ABOUT = ("A borehole a = 0.1 m whose wall is held at the pore pressure p_w = 1 M
          "infinite medium (Detournay & Cheng 1988). Quantity `p`: the largest error of the pore pressure at the "
          "vertices within 10 a, over p_w, at T = c t / a^2 = 0.2, 0.5, 1 and 2 (the front reaches about 7 a). FDEM is "
          "dynamic: at T = 0.2 (4 ms) the sudden load's waves have not decayed (damping c_d = 300 1/s), and the case "
-         "fails there; `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The "
+         "fails there; `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The rows "
+         "`fdem local damping 0.2` run the same scene with Cundall's local damping alpha = 0.2 instead of the global "
+         "one (model.local_damping), chosen after the failure from a sweep at h = a/4 (T = 0.2 erred by 4.7, 1.0 "
+         "and 4.6% at alpha = 0.05, 0.2, 0.8): not judged. The "
          "mesh is uniform at h within 6 a. The `dolfinx` rows solve the same Biot problem as a continuum "
          "(continuum_ref.poroelasticity.borehole: Taylor-Hood, BDF2 at 40 steps per decade, the quarter "
          "disc of 200 a), sampled along y = 0 within 10 a, judged at h = a/8 with the same 2%. The breakdown pressure's dependence on the pressurisation rate needs "
          "the fracture network to take up the well's fluid, which a permeable matrix does not yet have "
          "(docs/status.md).")
+LOCAL_ALPHA = 0.2     # the `fdem local damping` rows (not judged): chosen from a sweep at h = a/4, after the failure
 TOLERANCE = {"p": 0.02}
 REASON = {"p": "P1 pressure with lumped storage, O(h^2): at T = 0.2 the profile's length sqrt(c t) = 0.45 a spans "
                "3.6 cells at h = a/8, where interpolating an erfc-like profile errs by about 0.5% and the lumping by "
@@ -48,6 +52,11 @@ def tasks(quick):
     out = [{"method": "fdem", "resolution": f"h = a/{n}", "h": A / n, "n": n, "target": n == target,
             "cost": (n / 4) ** 3} for n in ns]
     if not quick:
+        # Cundall's local damping instead of the global one, alpha chosen after the case failed (twenty-fifth
+        # session) from a sweep at h = a/4: T = 0.2 errs by 4.7, 1.0 and 4.6% at alpha = 0.05, 0.2, 0.8. Not judged.
+        out += [{"method": "fdem local damping 0.2", "resolution": f"h = a/{n}", "h": A / n, "n": n,
+                 "local_damping": LOCAL_ALPHA, "target": False, "cost": (n / 4) ** 3} for n in (2, 4, 8)]
+    if not quick:
         # the continuum column (issue #27: FDEM beside dolfinx beside the series); set before its first run
         out += [{"method": "dolfinx", "resolution": f"h = a/{n}", "h": A / n, "n": n, "scheme": "bdf2",
                  "target": n == 8,
@@ -61,10 +70,11 @@ def c_diffusion():
     return pe.terzaghi_parameters(E, NU, ALPHA, M, KAPPA, 1.0, 1.0)["c_v"]
 
 
-def scene(n):
+def scene(n, local_damping=None):
     h = A / n
+    damping = {} if local_damping is None else {"model.global_damping": 0.0, "model.local_damping": local_damping}
     return example_scene("permeable_borehole.toml", {
-        "geometry.holes[0].mesh_size": h, "geometry.refine[0].mesh_size": h,
+        **damping, "geometry.holes[0].mesh_size": h, "geometry.refine[0].mesh_size": h,
         "time.end_time": TIMES_T[-1] * A * A / c_diffusion(),
         "output.times": [], "output.interval": 10 ** 6, "output.probes": []})
 
@@ -81,7 +91,7 @@ def run(task):
                 for p, t in zip(r["p"], r["t"])]
         return {"error": {"p": max(errs)}, "p_error_late": max(errs[1:]), "wall_s": r["wall_s"],
                 "steps": r["steps"], "elements": r["dofs"], "u_wall_initial": r["u_wall_initial"]}
-    sim = fdem.Simulation(scene(task["n"]))
+    sim = fdem.Simulation(scene(task["n"], task.get("local_damping")))
     sim.monitors()           # the energy balance's reference state: the start
     mf = sim.effect("matrix_flow")
     r = np.linalg.norm(sim.mesh.points, axis=1)
