@@ -9,6 +9,8 @@ a rigid seepage-only scene allocates no joints and calls no solid kernel. Hooks 
   coupling_forces(sim)
   stable_dt(sim)      -> (dt, reason) or None
   energies(sim)       -> dict of scalars for history.csv
+  half_step_energy(sim) -> J/m to add to the effect's stored energies in the energy balance, to bring them to the
+                       half step t + dt/2 where the central difference's velocity, kinetic energy and work live
   fields(sim)         -> dict of arrays
 """
 from __future__ import annotations
@@ -71,6 +73,19 @@ class Elasticity(Effect):
         dt = sim.model.tri_h / self.p_wave
         t = int(np.argmin(dt))
         return float(dt[t]), f"P-wave crossing of triangle {t} (h = {sim.model.tri_h[t]:.3g} m, c_p = {self.p_wave[t]:.4g} m/s)"
+
+    def _strain_and_prestress(self, sim, node_x):
+        m = sim.model
+        e = elastic.triangle_strain_energy(node_x, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu)
+        if self.prestressed:
+            e += elastic.triangle_prestress_work(node_x, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.sigma0)
+        return e
+
+    def half_step_energy(self, sim):
+        # the energies are those of x_(n+1), a half step ahead of the velocity's t_(n+1/2): the mean of x_n's and
+        # x_(n+1)'s is that time's to second order (x_n = x_(n+1) - dt v_(n+1/2))
+        return 0.5 * (self._strain_and_prestress(sim, sim.node_x - sim.dt * sim.node_v)
+                      - self._strain_and_prestress(sim, sim.node_x))
 
     def energies(self, sim):
         m = sim.model
@@ -225,6 +240,11 @@ class Cohesion(Effect):
         w2 = w_tri ** 2 + 2.0 * k / m.node_mass
         n = int(np.argmax(w2))
         return float(2.0 / np.sqrt(w2[n])), f"joint penalty pf = {self.pf.max():.3g} Pa with triangle stiffness at node {n}"
+
+    def half_step_energy(self, sim):
+        # the joints' work runs to x_n, where the step's joint forces were taken: on to t_(n+1/2) they do
+        # -f . v dt / 2 more
+        return -0.5 * sim.dt * float(np.einsum("ikd,id->", self.node_force, sim.node_v))
 
     def energies(self, sim):
         grown = self.broken & ~sim.model.joint_preset

@@ -384,6 +384,9 @@ class Simulation:
             stored = row["kinetic_energy"] + row.get("elastic_energy", 0.0) + row.get("prestress_work", 0.0) + \
                 row.get("joint_work", 0.0) + row.get("contact_energy", 0.0) + row.get("friction_dissipated", 0.0) + \
                 row.get("damping_dissipated", 0.0) + row.get("pore_energy", 0.0) + row.get("pore_dissipated", 0.0)
+            # each effect's energies brought to t + dt/2, the time of the velocity and of the work (first order
+            # in dt without it: 3e-4 of the work in a fracturing run, tests/unit/test_energy_balance.py)
+            stored += sum(e.half_step_energy(self) for e in self.effects if hasattr(e, "half_step_energy"))
             # the pore fluid's boundary work is work done on the system, as the external forces' is
             supplied = self.work_external + row.get("pore_boundary_work", 0.0) + row.get("pore_prestress_work", 0.0)
             # the balance of changes since the start: the initial state (initial velocities, rounding-level strain

@@ -55,9 +55,25 @@ def test_an_unstressed_run_has_no_prestress_term_and_its_first_row_is_zero():
     assert rows[0]["energy_balance_error"] == 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="FAILED when first run (2026-12-19): the unstressed run ends at 3.1e-4, the "
-                   "stressed one at 2e-5; the cause is not found (candidates: the kinetic energy taken at half steps, "
-                   "the staggered crack-face pressure of a fast opening). Kept strict: it passes once fixed.")
+@pytest.mark.xfail(strict=True, reason="FAILED when first run (2026-12-19) at 3.1e-4. Causes found (twenty-fifth "
+                   "session), both first order in dt (halving dt halved the error): the strain energy was taken at "
+                   "x_(n+1) and the joints' work at x_n while the kinetic energy and the work are at t_(n+1/2), now "
+                   "brought to it (1.06e-4 left); and the viscous dissipation, counted as P(v_(n-1/2)) dt while the "
+                   "viscous force works on the step's mean velocity, which differ by O(1) in the modes that flip "
+                   "sign every step. Without the viscous damping the same run reads 8e-6 (the test below). Kept "
+                   "strict: it passes once the viscous work is counted as done.")
 def test_an_unstressed_run_balances_within_1e_4():
     rows = history(confined_injection(sxx=0.0, syy=0.0))
     assert abs(rows[-1]["energy_balance_error"]) < 1e-4
+
+
+def test_an_unstressed_run_without_viscous_damping_balances_within_1e_4():
+    """The fracturing run of the test above without Munjiza's viscous damping: within 1e-4 (it reads about 1e-5).
+    Before the energies were brought to the half step (Simulation.monitors, each effect's half_step_energy) it read
+    3e-4, first order in dt: the strain energy of x_(n+1) and the joints' work to x_n beside the kinetic energy and
+    the work of t_(n+1/2)."""
+    scene = confined_injection(sxx=0.0, syy=0.0)
+    scene["materials"]["granite"]["damping_ratio"] = 0.0
+    rows = history(scene)
+    assert rows[-1]["broken_joints"] > 0 and rows[-1]["joint_work"] > 0.1 * rows[-1]["external_work"]
+    assert abs(rows[-1]["energy_balance_error"]) < 1e-4, rows[-1]["energy_balance_error"]
