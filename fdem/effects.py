@@ -56,6 +56,7 @@ class Elasticity(Effect):
         self.prestressed = any(s0[k] != 0 for k in ("sxx", "syy", "sxy"))
         self.stress = np.zeros((m.n_triangles, 3))
         self.visc_power = np.zeros(m.n_triangles)
+        self.visc_rate = np.zeros((m.n_triangles, 3))     # the rate of deformation of the last step (viscous work)
         self.p_wave = np.sqrt((self.lam + 2 * self.mu) / self.rho)
         self.corner_f = np.zeros((3 * m.n_triangles, 2)) if m.continuous else None
 
@@ -63,11 +64,25 @@ class Elasticity(Effect):
         m = sim.model
         if m.continuous:
             elastic.triangle_corner_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, self.lam, self.mu,
-                                           self.visc, self.sigma0, self.corner_f, self.stress, self.visc_power)
+                                           self.visc, self.sigma0, self.corner_f, self.stress, self.visc_power,
+                                           self.visc_rate)
             joints.gather_slots(m.node_corner_ptr, m.node_corner_slot, self.corner_f, sim.node_f)
             return
         elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu,
-                                self.visc, self.sigma0, sim.node_f, self.stress, self.visc_power)
+                                self.visc, self.sigma0, sim.node_f, self.stress, self.visc_power, self.visc_rate)
+
+    def pending_viscous_work(self, sim):
+        """The viscous work (J/m) of the last step, which the next step's triangle pass would report: the kernel run
+        on scratch copies, so the state and the step's forces are left as they are."""
+        m = sim.model
+        power, stress, rate = np.zeros(m.n_triangles), np.zeros((m.n_triangles, 3)), self.visc_rate.copy()
+        if m.continuous:
+            elastic.triangle_corner_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, self.lam, self.mu,
+                                           self.visc, self.sigma0, np.zeros_like(self.corner_f), stress, power, rate)
+        else:
+            elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam,
+                                    self.mu, self.visc, self.sigma0, np.zeros_like(sim.node_f), stress, power, rate)
+        return sim.dt * float(power.sum())
 
     def stable_dt(self, sim):
         dt = sim.model.tri_h / self.p_wave
@@ -121,7 +136,9 @@ class Damping(Effect):
         self.dissipated += mass_damped
 
     def energies(self, sim):
-        return {"damping_dissipated": self.dissipated}
+        # each triangle pass reports the viscous work of the step before it: the last step's is taken apart
+        pending = self.elasticity.pending_viscous_work(sim) if self.viscous else 0.0
+        return {"damping_dissipated": self.dissipated + pending}
 
 
 class Cohesion(Effect):

@@ -39,9 +39,9 @@ def _green_lagrange(t, node_x, tri_nodes, tri_Dinv0):
 
 @njit(inline="always")
 def _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tri_mu, tri_visc, tri_sigma0,
-                            tri_stress, tri_visc_power):
+                            tri_stress, tri_visc_power, tri_visc_rate):
     """Forces (f1x, f1y, f2x, f2y) N/m on corners 1 and 2 of triangle t (corner 0 takes minus their sum); writes
-    its Cauchy stress and viscous power."""
+    its Cauchy stress, the viscous power of the step before and this step's rate of deformation."""
     i0, i1, i2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
     a00, a01, a10, a11, F00, F01, F10, F11, E00, E11, E01 = _green_lagrange(t, node_x, tri_nodes, tri_Dinv0)
     J = F00 * F11 - F01 * F10
@@ -76,7 +76,14 @@ def _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tr
         s00 += visc * L00
         s11 += visc * L11
         s01 += visc * D01
-        tri_visc_power[t] = 0.5 * (a00 * a11 - a01 * a10) * visc * (L00 * L00 + L11 * L11 + 2.0 * D01 * D01)
+        # the step before's viscous stress, visc p, worked on that step's mean rate of deformation (p + this
+        # step's) / 2: its work, not visc p : p, which differs by O(1) in a mode that flips sign every step
+        p00, p11, p01 = tri_visc_rate[t, 0], tri_visc_rate[t, 1], tri_visc_rate[t, 2]
+        tri_visc_power[t] = 0.25 * (a00 * a11 - a01 * a10) * visc * (
+            p00 * (p00 + L00) + p11 * (p11 + L11) + 2.0 * p01 * (p01 + D01))
+        tri_visc_rate[t, 0] = L00
+        tri_visc_rate[t, 1] = L11
+        tri_visc_rate[t, 2] = D01
     s00 += tri_sigma0[t, 0]
     s11 += tri_sigma0[t, 1]
     s01 += tri_sigma0[t, 2]
@@ -97,14 +104,16 @@ def _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tr
 
 @njit(parallel=True, cache=True)
 def triangle_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_area0, tri_lam, tri_mu, tri_visc, tri_sigma0,
-                    node_f, tri_stress, tri_visc_power):
+                    node_f, tri_stress, tri_visc_power, tri_visc_rate):
     """Set the elastic + viscous nodal forces node_f (nn,2) N/m (set, not added: each triangle owns its three
     nodes in the FDEM mesh, so this also clears node_f for the step, and the scatter is race-free); write Cauchy
-    stress (nt,3) [sxx, syy, sxy] Pa and the power dissipated by the viscous stress (nt,) W/m (written only where
-    tri_visc > 0)."""
+    stress (nt,3) [sxx, syy, sxy] Pa. Where tri_visc > 0: the rate of deformation (nt,3) [Dxx, Dyy, Dxy] 1/s of
+    the step before, tri_visc_rate, is read and this step's written, and tri_visc_power (nt,) W/m is the power
+    the viscous stress of the step before dissipated on that step's mean velocity (0 at the first step)."""
     for t in prange(tri_nodes.shape[0]):
         f1x, f1y, f2x, f2y = _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tri_mu,
-                                                     tri_visc, tri_sigma0, tri_stress, tri_visc_power)
+                                                     tri_visc, tri_sigma0, tri_stress, tri_visc_power,
+                                                     tri_visc_rate)
         i0, i1, i2 = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
         node_f[i1, 0] = f1x
         node_f[i1, 1] = f1y
@@ -116,12 +125,13 @@ def triangle_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_area0, tri_lam, tr
 
 @njit(parallel=True, cache=True)
 def triangle_corner_forces(node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tri_mu, tri_visc, tri_sigma0,
-                           corner_f, tri_stress, tri_visc_power):
+                           corner_f, tri_stress, tri_visc_power, tri_visc_rate):
     """The same forces written per corner, corner_f (3 nt, 2) N/m at slot 3 t + k, for meshes whose triangles
     share nodes (model.continuous): a CSR gather then sums them per node without races."""
     for t in prange(tri_nodes.shape[0]):
         f1x, f1y, f2x, f2y = _triangle_corner_forces(t, node_x, node_v, tri_nodes, tri_Dinv0, tri_lam, tri_mu,
-                                                     tri_visc, tri_sigma0, tri_stress, tri_visc_power)
+                                                     tri_visc, tri_sigma0, tri_stress, tri_visc_power,
+                                                     tri_visc_rate)
         corner_f[3 * t, 0] = -(f1x + f2x)
         corner_f[3 * t, 1] = -(f1y + f2y)
         corner_f[3 * t + 1, 0] = f1x

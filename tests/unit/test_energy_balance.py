@@ -55,16 +55,15 @@ def test_an_unstressed_run_has_no_prestress_term_and_its_first_row_is_zero():
     assert rows[0]["energy_balance_error"] == 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="FAILED when first run (2026-12-19) at 3.1e-4. Causes found (twenty-fifth "
-                   "session), both first order in dt (halving dt halved the error): the strain energy was taken at "
-                   "x_(n+1) and the joints' work at x_n while the kinetic energy and the work are at t_(n+1/2), now "
-                   "brought to it (1.06e-4 left); and the viscous dissipation, counted as P(v_(n-1/2)) dt while the "
-                   "viscous force works on the step's mean velocity, which differ by O(1) in the modes that flip "
-                   "sign every step. Without the viscous damping the same run reads 8e-6 (the test below). Kept "
-                   "strict: it passes once the viscous work is counted as done.")
 def test_an_unstressed_run_balances_within_1e_4():
+    """FAILED when first run (2026-12-19) at 3.1e-4, kept as a strict expected failure until the causes were found
+    (twenty-fifth session), both first order in dt (halving dt halved the error): the strain energy was taken at
+    x_(n+1) and the joints' work at x_n beside the kinetic energy and the work of t_(n+1/2) (1.06e-4 left once
+    brought to the half step); and the viscous dissipation was counted as P(v_(n-1/2)) dt while the viscous force
+    works on the step's mean velocity, which differ by O(1) in the modes that flip sign every step. Both mended, it
+    reads about 2e-7."""
     rows = history(confined_injection(sxx=0.0, syy=0.0))
-    assert abs(rows[-1]["energy_balance_error"]) < 1e-4
+    assert abs(rows[-1]["energy_balance_error"]) < 1e-4, rows[-1]["energy_balance_error"]
 
 
 def test_an_unstressed_run_without_viscous_damping_balances_within_1e_4():

@@ -37,7 +37,7 @@ def forces_and_stress(x, X0, tri_nodes, Dinv, area, E=30e9, nu=0.25, plane_stres
     f = np.zeros_like(x)
     s = np.zeros((nt, 3))
     elastic.triangle_forces(x, np.zeros_like(x), tri_nodes, Dinv, area, np.full(nt, lam), np.full(nt, mu),
-                            np.zeros(nt), np.zeros((nt, 3)), f, s, np.zeros(nt))
+                            np.zeros(nt), np.zeros((nt, 3)), f, s, np.zeros(nt), np.zeros((nt, 3)))
     return f, s, lam, mu
 
 
@@ -79,7 +79,8 @@ def test_continuous_mesh_corner_forces_gather_to_the_fdem_sums():
     corner = np.zeros((3 * nt, 2))
     s2 = np.zeros((nt, 3))
     elastic.triangle_corner_forces(xp, np.zeros_like(xp), shared, Dinv, np.full(nt, lam), np.full(nt, mu),
-                                   np.zeros(nt), np.zeros((nt, 3)), corner, s2, np.zeros(nt))
+                                   np.zeros(nt), np.zeros((nt, 3)), corner, s2, np.zeros(nt),
+                                   np.zeros((nt, 3)))
     ptr, slot = csr_from_pairs(shared.ravel(), 9)
     fv = np.zeros((9, 2))
     joints.gather_slots(ptr, slot, corner, fv)
@@ -89,7 +90,8 @@ def test_continuous_mesh_corner_forces_gather_to_the_fdem_sums():
     assert np.array_equal(s2, s)
     x = P @ F.T
     elastic.triangle_corner_forces(x, np.zeros_like(x), shared, Dinv, np.full(nt, lam), np.full(nt, mu),
-                                   np.zeros(nt), np.zeros((nt, 3)), corner, s2, np.zeros(nt))
+                                   np.zeros(nt), np.zeros((nt, 3)), corner, s2, np.zeros(nt),
+                                   np.zeros((nt, 3)))
     fv[:] = 0.0
     joints.gather_slots(ptr, slot, corner, fv)
     assert np.abs(fv[4]).max() / np.abs(fv).max() < 1e-10
