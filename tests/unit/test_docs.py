@@ -191,3 +191,19 @@ def test_what_performance_md_says_of_the_scale_holds():
     per = lambda k: (mb[("1M", k)][0] - mb[("250k", k)][0]) / (mb[("1M", k)][1] - mb[("250k", k)][1]) * 1e3
     assert f"about {per('dry'):.2f} kB per element" in text and f"{per('fluid'):.2f} with the fluid network" in text
     assert f"1M triangles hold {mb[('1M', 'dry')][0] / 1e3:.1f} GB dry and {mb[('1M', 'fluid')][0] / 1e3:.1f} GB" in text
+
+
+def test_what_continuum_ref_md_says_of_the_poroelastic_tables_holds():
+    """The sentence under docs/continuum_ref.md's Terzaghi and Mandel tables: its errors are the tables' (docs/data/
+    continuum_tables.json), the first and last row of each scheme, and the orders it states hold between them."""
+    tables = json.load(open(os.path.join(ROOT, "docs", "data", "continuum_tables.json")))["tables"]
+    text = " ".join(open(os.path.join(ROOT, "docs", "continuum_ref.md")).read().split())
+    for name, col, quoted in (("terzaghi", 4, {"BDF2": "3.10e-02, 1.01e-02, 2.63e-03, 6.48e-04", "backward Euler": "2.90e-02 to 3.91e-03"}),
+                              ("mandel", 4, {"BDF2": "7.82e-03 to 1.36e-04", "backward Euler": "3.76e-02 to 5.10e-03"})):
+        rows = tables[name]["rows"]
+        for scheme, phrase in quoted.items():
+            errs = [r[col] for r in rows if r[0] == scheme]
+            assert len(errs) == 4 and phrase in text, (name, scheme)
+            assert all(e in text for e in (errs[0], errs[-1])) and (len(phrase.split(", ")) < 4 or phrase == ", ".join(errs))
+            ratio = float(errs[0]) / float(errs[-1])     # over three halvings of h and of dt
+            assert (ratio > 2 ** 5 if scheme == "BDF2" else 2 ** 2.5 < ratio < 2 ** 3.5), (name, scheme, ratio)
