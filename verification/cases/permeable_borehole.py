@@ -25,7 +25,7 @@ ABOUT = ("A borehole a = 0.1 m whose wall is held at the pore pressure p_w = 1 M
          "dynamic: at T = 0.2 (4 ms) the sudden load's waves have not decayed (damping c_d = 300 1/s), and the case "
          "fails there; `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The rows "
          "`fdem local damping 0.2` run the same scene with Cundall's local damping alpha = 0.2 instead of the global "
-         "one (model.local_damping), chosen after the failure from a sweep at h = a/4 (T = 0.2 erred by 4.7, 1.0 "
+         "one (model.local_damping), chosen after the failure from a sweep at h = a/4 (T = 0.2 erred by 4.75, 0.97 "
          "and 4.6% at alpha = 0.05, 0.2, 0.8: scripts/borehole_damping.py 4 --local 0.05 0.2 0.8 at commit "
          "060c756, AMD EPYC): not judged. The "
          "mesh is uniform at h within 6 a. The `dolfinx` rows solve the same Biot problem as a continuum "
@@ -54,7 +54,7 @@ def tasks(quick):
             "cost": (n / 4) ** 3} for n in ns]
     if not quick:
         # Cundall's local damping instead of the global one, alpha chosen after the case failed (twenty-fifth
-        # session) from a sweep at h = a/4: T = 0.2 errs by 4.7, 1.0 and 4.6% at alpha = 0.05, 0.2, 0.8. Not judged.
+        # session) from a sweep at h = a/4: T = 0.2 errs by 4.75, 0.97 and 4.6% at alpha = 0.05, 0.2, 0.8. Not judged.
         out += [{"method": "fdem local damping 0.2", "resolution": f"h = a/{n}", "h": A / n, "n": n,
                  "local_damping": LOCAL_ALPHA, "target": False, "cost": (n / 4) ** 3} for n in (2, 4, 8)]
     if not quick:
