@@ -618,6 +618,11 @@ def _check_semantics(file, raw, data):
             raise SceneError(file, f"initial_velocity[{i}].material", iv["material"], f"a material from [materials] (have {sorted(data['materials'])})")
         if data["model"]["rigid"]:
             raise SceneError(file, f"initial_velocity[{i}]", iv["material"], "a deformable scene (model.rigid = false)")
+    if data["model"]["rigid"]:
+        for key in ("global_damping", "local_damping"):
+            if data["model"][key] > 0:
+                raise SceneError(file, f"model.{key}", data["model"][key], "0 when model.rigid = true (a rigid scene "
+                                 "has no solid to damp)")
     for i, b in enumerate(data["boundaries"]):
         if len(b["box"]) != 4 or b["box"][0] > b["box"][2] or b["box"][1] > b["box"][3]:
             raise SceneError(file, f"boundaries[{i}].box", b["box"], "[xmin, ymin, xmax, ymax] with xmin <= xmax, ymin <= ymax")
