@@ -286,6 +286,8 @@ def run_summary(sim, status, reason):
             s["steady"] = sim.steady_result
     if sim.has("cohesion"):
         s["breakage_events"] = len(sim.effect("cohesion").events)
+    if sim.solid:
+        s["energy_balance"] = {"largest_error": sim.energy_balance_largest, "at_step": sim.energy_balance_largest_step}
     return s
 
 

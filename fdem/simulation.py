@@ -45,6 +45,8 @@ class Simulation:
         self.local_damping = 0.0
         self.work_external = 0.0
         self._stored0 = None          # the energies of the first monitored state (the energy balance's reference)
+        self.energy_balance_largest = 0.0        # the largest energy_balance_error of the monitored rows, and its step
+        self.energy_balance_largest_step = 0
         self.fluid_subcycles_fixed = scene["fluid"]["subcycles"] if "fluid_flow" in self.enabled else 0
         self.pressure_limit = scene["fluid"]["bulk_modulus"]
         self._effects = {}
@@ -395,6 +397,10 @@ class Simulation:
                 self._stored0 = stored
             change = stored - self._stored0
             row["energy_balance_error"] = (supplied - change) / max(abs(supplied), abs(change), 1e-300)
+            # the largest over the rows so far, for summary.json (scalars on the simulation: a checkpoint keeps them)
+            if abs(row["energy_balance_error"]) >= abs(self.energy_balance_largest):
+                self.energy_balance_largest = row["energy_balance_error"]
+                self.energy_balance_largest_step = self.step_count
         if self.fracture_monitor:
             row.update(fracture.measures(self))
         if self.probes:

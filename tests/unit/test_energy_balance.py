@@ -49,6 +49,23 @@ def test_a_confined_pressurised_run_balances_its_energy():
     assert abs(last["energy_balance_error"]) < 1e-4, last["energy_balance_error"]
 
 
+def test_the_largest_error_of_the_rows_is_kept_for_the_summary():
+    """Simulation.energy_balance_largest (summary.json's `energy_balance`) is the largest energy_balance_error of the
+    monitored rows, with its step."""
+    scene = confined_injection(steps=750)
+    sim = fdem.Simulation(scene)
+    rows = [sim.monitors()]
+    for _ in range(3):
+        sim.run(steps=250)
+        rows.append(sim.monitors())
+    worst = max(rows, key=lambda r: abs(r["energy_balance_error"]))
+    assert sim.energy_balance_largest == worst["energy_balance_error"] != 0.0
+    assert sim.energy_balance_largest_step == worst["step"]
+    from fdem.output import run_summary
+    assert run_summary(sim, "completed", "")["energy_balance"] == {"largest_error": worst["energy_balance_error"],
+                                                                  "at_step": worst["step"]}
+
+
 def test_an_unstressed_run_has_no_prestress_term_and_its_first_row_is_zero():
     rows = history(confined_injection(sxx=0.0, syy=0.0))
     assert "prestress_work" not in rows[-1]
