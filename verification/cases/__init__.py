@@ -31,12 +31,15 @@ def load(name):
 
 
 def fdem_record(sim, error, **extra):
-    """The common record of one FDEM run: error, stepping wall time (JIT apart), steps, elements, ns/element-step."""
+    """The common record of one FDEM run: error, stepping wall time (JIT apart), steps, elements, ns/element-step and,
+    for a solid, the largest energy_balance_error of the rows the run monitored (Simulation.energy_balance_largest)."""
     steps = max(sim.step_count, 1)
     elements = sim.elements()
     rec = {"error": {k: float(v) for k, v in error.items()}, "wall_s": float(sim.stepping_s), "steps": int(sim.step_count),
            "elements": int(elements),
            "ns_per_element_step": float(sim.stepping_s / max(steps - 1, 1) / max(elements, 1) * 1e9) if sim.step_count > 1 else None}
+    if sim.solid:
+        rec["energy_balance_largest"] = float(sim.energy_balance_largest)
     rec.update(extra)
     return rec
 
