@@ -60,28 +60,30 @@ class Elasticity(Effect):
         self.p_wave = np.sqrt((self.lam + 2 * self.mu) / self.rho)
         self.corner_f = np.zeros((3 * m.n_triangles, 2)) if m.continuous else None
 
-    def solid_forces(self, sim):
+    def _triangle_pass(self, sim, forces, stress, power, rate):
+        """The triangles' kernel: forces into `forces` (the per-corner slots of a continuous mesh, else the nodes')."""
         m = sim.model
         if m.continuous:
             elastic.triangle_corner_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, self.lam, self.mu,
-                                           self.visc, self.sigma0, self.corner_f, self.stress, self.visc_power,
-                                           self.visc_rate)
+                                           self.visc, self.sigma0, forces, stress, power, rate)
+        else:
+            elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu,
+                                    self.visc, self.sigma0, forces, stress, power, rate)
+
+    def solid_forces(self, sim):
+        m = sim.model
+        self._triangle_pass(sim, self.corner_f if m.continuous else sim.node_f, self.stress, self.visc_power,
+                            self.visc_rate)
+        if m.continuous:
             joints.gather_slots(m.node_corner_ptr, m.node_corner_slot, self.corner_f, sim.node_f)
-            return
-        elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam, self.mu,
-                                self.visc, self.sigma0, sim.node_f, self.stress, self.visc_power, self.visc_rate)
 
     def pending_viscous_work(self, sim):
         """The viscous work (J/m) of the last step, which the next step's triangle pass would report: the kernel run
         on scratch copies, so the state and the step's forces are left as they are."""
         m = sim.model
-        power, stress, rate = np.zeros(m.n_triangles), np.zeros((m.n_triangles, 3)), self.visc_rate.copy()
-        if m.continuous:
-            elastic.triangle_corner_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, self.lam, self.mu,
-                                           self.visc, self.sigma0, np.zeros_like(self.corner_f), stress, power, rate)
-        else:
-            elastic.triangle_forces(sim.node_x, sim.node_v, m.tri_nodes, m.tri_Dinv0, m.tri_area0, self.lam,
-                                    self.mu, self.visc, self.sigma0, np.zeros_like(sim.node_f), stress, power, rate)
+        power = np.zeros(m.n_triangles)
+        self._triangle_pass(sim, np.zeros_like(self.corner_f if m.continuous else sim.node_f),
+                            np.zeros((m.n_triangles, 3)), power, self.visc_rate.copy())
         return sim.dt * float(power.sum())
 
     def stable_dt(self, sim):

@@ -49,7 +49,8 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
             else:
                 # Cundall (1987): opposes the motion by a fraction of the unbalanced force, so it stills
                 # oscillations and leaves a steady motion (whose force is small) nearly free
-                f_local = local_alpha * abs(f) * (1.0 if v_old > 0.0 else (-1.0 if v_old < 0.0 else 0.0))
+                if local_alpha > 0.0:
+                    f_local = local_alpha * abs(f) * (1.0 if v_old > 0.0 else (-1.0 if v_old < 0.0 else 0.0))
                 v_new = c_old * v_old + c_f * (f - f_local) * inv_m
             v_mid = 0.5 * (v_old + v_new)
             w += fe * v_mid

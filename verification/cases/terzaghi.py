@@ -45,12 +45,11 @@ def tasks(quick):
     # Euler failed it by its O(dt) error (1.5% of the load at every ny); BDF2 solves the same steps since the
     # twenty-fifth session, and backward Euler stays beside it, not judged. The step refined with the cells (20 per
     # decade at ny = 8, doubling with ny) is a second reference beside it, not judged.
-    out += [{"method": "continuum", "resolution": f"ny = {n}, 20 steps per decade", "h": H / n, "n": n,
-             "steps_per_decade": 20, "scheme": "bdf2", "target": n == target} for n in ns]
-    out += [{"method": "continuum dt refined", "resolution": f"ny = {n}, {20 * n // 8} steps per decade", "h": H / n,
-             "n": n, "steps_per_decade": 20 * n // 8, "scheme": "bdf2", "target": False} for n in ns]
-    out += [{"method": "continuum backward Euler", "resolution": f"ny = {n}, 20 steps per decade", "h": H / n,
-             "n": n, "steps_per_decade": 20, "scheme": "euler", "target": False} for n in ns]
+    for method, scheme, judged, per_decade in (("continuum", "bdf2", True, lambda n: 20),
+                                               ("continuum dt refined", "bdf2", False, lambda n: 20 * n // 8),
+                                               ("continuum backward Euler", "euler", False, lambda n: 20)):
+        out += [{"method": method, "resolution": f"ny = {n}, {per_decade(n)} steps per decade", "h": H / n, "n": n,
+                 "steps_per_decade": per_decade(n), "scheme": scheme, "target": judged and n == target} for n in ns]
     return out
 
 
