@@ -44,7 +44,7 @@ class Simulation:
         self.damping_c = 0.0
         self.local_damping = 0.0
         self.work_external = 0.0
-        self._stored0 = None          # the energies of the first monitored state (the energy balance's reference)
+        self._stored0 = None          # the energies before the first step (the energy balance's reference)
         self.energy_balance_largest = 0.0        # the largest energy_balance_error of the monitored rows, and its step
         self.energy_balance_largest_step = 0
         self.fluid_subcycles_fixed = scene["fluid"]["subcycles"] if "fluid_flow" in self.enabled else 0
@@ -286,6 +286,11 @@ class Simulation:
         integrate.central_difference(*(a[:0] if isinstance(a, np.ndarray) else a for a in args))
 
     def step(self):
+        if self._stored0 is None and self.solid:
+            # the energy balance's reference is the state before the first step, also when the first monitored
+            # row comes later (a case sampling a run, the API): otherwise the work done before it would read as
+            # an imbalance of 1
+            self.monitors()
         dt = self.dt
         clock = self.kernel_seconds is not None     # fdem bench: seconds per part of the step
         if self.solid:

@@ -93,3 +93,17 @@ def test_an_unstressed_run_without_viscous_damping_balances_within_1e_4():
     rows = history(scene)
     assert rows[-1]["broken_joints"] > 0 and rows[-1]["joint_work"] > 0.1 * rows[-1]["external_work"]
     assert abs(rows[-1]["energy_balance_error"]) < 1e-4, rows[-1]["energy_balance_error"]
+
+
+def test_the_reference_is_the_state_before_the_first_step_when_the_first_row_comes_later():
+    """A run monitored only after some steps (a verification case's samples, the API) balances against the state
+    before its first step, not against its first monitored row: the same error as a run monitored from step 0
+    (the reference at the first row read 1.0 there, every work before it counted as an imbalance)."""
+    scene = confined_injection(steps=500)
+    late = fdem.Simulation(scene)
+    late.run(steps=500)
+    row = late.monitors()
+    early = history(scene)[-1]
+    assert row["energy_balance_error"] == pytest.approx(early["energy_balance_error"], rel=1e-9, abs=1e-15)
+    assert abs(row["energy_balance_error"]) < 1e-4
+    assert late.energy_balance_largest == row["energy_balance_error"] or abs(late.energy_balance_largest) < 1e-4

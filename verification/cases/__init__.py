@@ -20,8 +20,8 @@ CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1"
          "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff", "borehole_breakdown"]
 
 
-# built and tested, not yet in CASES (none today): a case waits here while its runs are made
-PENDING = []
+# built and tested, not yet in CASES: a case waits here while its runs are made
+PENDING = ["kgd_permeable"]
 
 
 def load(name):

@@ -104,9 +104,15 @@ def scene(h, leak_off=C_L, q0=Q0):
 def sample(sim, samples=60):
     """Step sim to its end, recording the lengths, the inlet pressure and the fluid volumes at `samples` times, denser
     early."""
+    return sample_rows(sim, ("leaking_length", "fracture_half_length", "fracture_dissipated", "inlet_pressure",
+                             "fluid_injected", "fluid_stored", "fluid_leaked", "fluid_leak_owed", "fluid_mass_error"),
+                       samples)
+
+
+def sample_rows(sim, keys, samples=60):
+    """Step sim to its end, recording the monitors' `keys` and the time at `samples` steps, denser early: a dict
+    of lists."""
     from .kgd_toughness import step_sampling
-    keys = ("leaking_length", "fracture_half_length", "fracture_dissipated", "inlet_pressure", "fluid_injected",
-            "fluid_stored", "fluid_leaked", "fluid_leak_owed", "fluid_mass_error")
     series = {"t": [], **{k: [] for k in keys}}
 
     def record(row):
@@ -179,27 +185,33 @@ def figure(runs, path):
         line, = ax.loglog(s["t"], 0.5 * np.asarray(s["leaking_length"]), marker=".", ms=3, lw=0.8,
                           label=f"{r['method']}, {r['resolution']}: leaking")
         ax.loglog(s["t"], np.maximum(s["fracture_half_length"], 1e-3), color=line.get_color(), lw=0.6, ls="--")
-    ax.set_ylim(0.2, 3.0)
-    ax.set_xlim(1e-3, 1.1 * T_END)
-    ax.xaxis.set_minor_formatter(plt.NullFormatter())
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("half-length (m); dashed colour: the D = 1 tip")
-    ax.legend(fontsize=6, loc="upper left")
+    time_panel(ax, (0.2, 3.0), "half-length (m); dashed colour: the D = 1 tip", T_END, loc="upper left")
     ax = axes[1]
     for leak_off, q0, style in ((C_L, Q0, "k-"), (MID["leak_off"], MID["q0"], "k-.")):
         ref = reference(t, leak_off, q0)
         ax.semilogx(t, ref["volume"] / (q0 * t), style, lw=1.6, label=f"transition, Q0 = {q0:g}, C_L = {leak_off:g}")
-    for r in fr:
-        s = r["series"]
-        ax.semilogx(s["t"], np.asarray(s["fluid_stored"]) / np.maximum(s["fluid_injected"], 1e-300), marker=".",
-                    ms=3, lw=0.8, label=f"{r['method']}, {r['resolution']}")
-    ax.set_ylim(0.0, 0.5)
-    ax.set_xlim(1e-3, 1.1 * T_END)
-    ax.xaxis.set_minor_formatter(plt.NullFormatter())
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("stored / injected")
-    ax.legend(fontsize=6)
+    stored_panel(ax, fr, (0.0, 0.5), "stored / injected", T_END)
     fig.suptitle("KGD with Carter leak-off: FDEM against the storage-to-leak-off transition")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def time_panel(ax, ylim, ylabel, t_end, loc="best"):
+    """The axes of a panel over time (a log axis from 1 ms to the end), its limits, labels and legend."""
+    import matplotlib.pyplot as plt
+    ax.set_ylim(*ylim)
+    ax.set_xlim(1e-3, 1.1 * t_end)
+    ax.xaxis.set_minor_formatter(plt.NullFormatter())
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=6, loc=loc)
+
+
+def stored_panel(ax, runs, ylim, ylabel, t_end):
+    """Each run's stored / injected fluid over time, on a panel of time_panel's axes."""
+    for r in runs:
+        s = r["series"]
+        ax.semilogx(s["t"], np.asarray(s["fluid_stored"]) / np.maximum(s["fluid_injected"], 1e-300), marker=".",
+                    ms=3, lw=0.8, label=f"{r['method']}, {r['resolution']}")
+    time_panel(ax, ylim, ylabel, t_end)
