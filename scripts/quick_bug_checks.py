@@ -52,6 +52,8 @@ BUGS = [
     ("notched_borehole", "fdem/kernels/joints.py", "        sig = ft * (2.0 * x - x * x) * z if x < 1.0 else ft * z",
      "        sig = 0.8 * ft * (2.0 * x - x * x) * z if x < 1.0 else 0.8 * ft * z",
      "the joints' tensile curve at 0.8 ft (not caught: docs/verification.md)"),
+    ("kgd_permeable", "fdem/matrix_flow.py", 'self.mobility = k / sim.scene["fluid"]["viscosity"]',
+     'self.mobility = 2.0 * k / sim.scene["fluid"]["viscosity"]', "the matrix's mobility doubled, 2 k / mu"),
 ]
 
 

@@ -2,9 +2,10 @@
 factor of Haimson & Fairhurst to Hubbert & Willis (verification/analytical/breakdown.py).
 
 A borehole of radius a = 0.1 m in a disc of 40 a (fixed rim, drained at p0 = 0), isotropic in-situ total stress
--5 MPa, breakable joints (ft = 2 MPa) everywhere. The wall's pressure P rises at 2.8 GPa/s (to 14 MPa in 5 ms): a
-mechanical pressure on the wall always, and, in the penetrating run, the same pore pressure held at the wall. Each task
-runs both on one mesh and reads the wall pressure at which the first joint starts to soften (damage > 0).
+-5 MPa, breakable joints (ft = 2 MPa) everywhere. The wall's pressure P rises from the in-situ 5 MPa to 14 MPa in
+5 ms (1.8 GPa/s): a mechanical pressure on the wall always, and, in the penetrating run, the same pore pressure held
+at the wall. Each task runs both on one mesh and reads the wall pressure at which the first joint starts to soften
+(damage > 0).
 """
 import math
 
@@ -18,9 +19,11 @@ A, R_OVER_A, E, NU, ALPHA, M, FT, SIG, K = 0.1, 40.0, 10e9, 0.3, 0.9, 5e9, 2e6, 
 RAMP, P_END = 5e-3, 14e6
 ABOUT = ("A borehole a = 0.1 m in a disc of 40 a (rim fixed and drained at p0 = 0), E = 10 GPa, nu = 0.3, alpha = 0.9, "
          "M = 5 GPa, k = 2e-12 m^2 (c = 7.7 m^2/s, a^2/c = 1.3 ms), isotropic in-situ total stress 5 MPa compressive, "
-         "breakable joints with ft = 2 MPa; the wall pressure rises to 14 MPa in 5 ms (3.8 a^2/c, and above 20 h^2/c "
-         "at every mesh). The `non-penetrating` run loads the wall mechanically only; the `penetrating` run also holds "
-         "the pore pressure at the wall. Breakdown is read as the wall pressure at which the first joint starts to "
+         "breakable joints with ft = 2 MPa; the wall pressure rises from the in-situ 5 MPa to 14 MPa in 5 ms (3.8 "
+         "a^2/c, and above 20 h^2/c at every mesh). The `non-penetrating` run loads the wall mechanically only; the "
+         "`penetrating` run also holds the pore pressure at the wall at the same pressure (until the twenty-sixth "
+         "session it rose from 0 while the mechanical pressure rose from 5 MPa, and the onset was read as "
+         "14 MPa t / 5 ms, neither the wall's pressure: docs/physics.md). Breakdown is read as the wall pressure at which the first joint starts to "
          "soften. Hubbert & Willis: P = 2 sigma + T = 12 MPa; Haimson & Fairhurst: (2 sigma + T) / (2 - 2 eta) = 8.08 "
          "MPa (eta = 0.257). Judged: their ratio, `hf_over_hw`, against 1 / (2 - 2 eta) = 0.673, because on one mesh "
          "both runs share the wall's discretisation factor (the first joint's end-point traction and the triangles' "
@@ -56,7 +59,8 @@ def scene(h, penetrating):
     from fdem.scene import parse_scene
     R = R_OVER_A * A
     rim = [[R * math.cos(2 * math.pi * k / 48), R * math.sin(2 * math.pi * k / 48)] for k in range(48)]
-    wall = [[0.0, 0.0], [RAMP, P_END]]
+    # the penetrating wall holds the pore pressure at the wall's pressure, in-situ part included, at every time
+    wall = [[0.0, -SIG], [RAMP, P_END]]
     return parse_scene({
         "geometry": {"mesh_size": R / 8, "grading": 0.3, "polygons": [{"name": "disc", "material": "rock", "points": rim}],
                      "holes": [{"name": "bore", "center": [0.0, 0.0], "radius": A, "mesh_size": h}],
@@ -76,6 +80,11 @@ def scene(h, penetrating):
         "time": {"end_time": RAMP}, "output": {"interval": 10 ** 9, "pictures": False}}, "<borehole breakdown>")
 
 
+def wall_pressure(t):
+    """The wall's whole pressure at t (Pa): the in-situ -SIG held from the start, ramped to P_END at RAMP."""
+    return -SIG + (P_END + SIG) * min(t / RAMP, 1.0)
+
+
 def onset(sim):
     """(wall pressure Pa when the first joint starts to soften, that joint's distance from the centre m), or None."""
     co = sim.effect("cohesion")
@@ -85,7 +94,7 @@ def onset(sim):
         if (d > 0).any():
             j = int(np.argmax(d))
             xy = sim.model.node_x0[sim.model.joint_nodes[j, :2]].mean(axis=0)
-            return P_END * sim.time / RAMP, float(np.hypot(*xy))
+            return wall_pressure(sim.time), float(np.hypot(*xy))
     return None
 
 

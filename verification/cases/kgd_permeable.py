@@ -31,7 +31,7 @@ ABOUT = ("Plane strain KGD from a seed of half-length a0 = 0.3 m in a fixed 16 m
          "kappa = k / mu = 1.25e-9 m^2/(Pa s), Biot modulus M = 160 MPa, so c = kappa M = 0.2 m^2/s and the diffusion "
          "length sqrt(c t) is 8.1 cm at the end; Biot coefficient 0, a rigid porous matrix), and the wetted crack "
          "faces exchange with it (docs/physics.md, \"The fracture network and the matrix\"). By t = 0.033 s the "
-         "crack holds 28% of what was injected, the matrix the rest: mid-way between the storage and the leak-off "
+         "crack holds 29% of what was injected, the matrix the rest: mid-way between the storage and the leak-off "
          "regimes. Reference: the project's own solution (verification/analytical/matrix_leakoff.py): LEFM's volume "
          "and uniform net pressure, and the matrix's diffusion from every face from the time it was wetted, in 2D "
          "by finite volumes (grid 5 mm, judged) and in 1D by Duhamel's principle (beside it: the 2D leaks 0.9% "
@@ -43,7 +43,7 @@ ABOUT = ("Plane strain KGD from a seed of half-length a0 = 0.3 m in a fixed 16 m
          "from the reference's). docs/propagation.md.")
 _FRONT = ("the wetted front is known to one element (it moves by whole crack elements of length h: h / l = 1.6% at "
           "the target h = 2 cm and l = 1.26 m)")
-_STORE = ("the crack stores about 28% of the injected fluid, and the FDEM crack's volume at its wetted length may "
+_STORE = ("the crack stores about 29% of the injected fluid, and the FDEM crack's volume at its wetted length may "
           "fall short of LEFM's by 1.5 times the wetted zone ahead of the energy length (about l_cz = 4.4 cm, so 5% "
           "of V), which moves l by about 1.5%")
 _MATRIX = ("the matrix's exchange: the skin (a tenth of the face's altitude, 1.7 mm at 2 cm) lowers the flux by "
