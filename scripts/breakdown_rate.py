@@ -1,6 +1,7 @@
 """Does FDEM's borehole breakdown depend on the pressurisation rate? The scene of the report's case borehole_breakdown
 (verification/cases/borehole_breakdown.py) at one mesh, its permeability divided by SCALE, the wall's pressure ramped
-to 14 MPa in each RAMP s (penetrating: the pore pressure held at the wall too), beside one non-penetrating run at 5 ms;
+from the in-situ 5 MPa to 14 MPa in each RAMP s (penetrating: the pore pressure held at the wall too), beside one
+non-penetrating run at 5 ms;
 each run's onset (the wall pressure when the first joint starts to soften) against Detournay & Cheng's flaw criterion
 with the flaw as long as the wall's first element (verification/analytical/breakdown.py, rate_breakdown_pressure):
     .venv/bin/python scripts/breakdown_rate.py N SCALE RAMP [RAMP ...]      (h = a / N; one thread)
@@ -91,8 +92,9 @@ def main(argv):
             ratio = f", / non-penetrating {found[2] / dry[2]:.4f}" if found[2] and dry[2] else ""
             print(f"  first joint broken at {_mpa(found[2])}{ratio}", flush=True)
         rate = (14e6 + bb.SIG) / ramp
-        ref = bd.rate_breakdown_pressure(rate, bb.A, c, h, -bb.SIG, bb.FT, bb.ALPHA, bb.NU)
-        reach = (c * ref / rate) ** 0.5 / h
+        # the wall's pressure starts at the in-situ -SIG, held from t = 0, as the scene's does
+        ref = bd.rate_breakdown_pressure(rate, bb.A, c, h, -bb.SIG, bb.FT, bb.ALPHA, bb.NU, step=-bb.SIG)
+        reach = (c * (ref + bb.SIG) / rate) ** 0.5 / h
         print(f"penetrating, {ramp * 1e3:g} ms ramp: onset {p / 1e6:.3f} MPa, joint at r = {r / bb.A:.3f} a "
               f"({wall:.0f} s), / non-penetrating {p / p_dry:.4f}; reference {ref / 1e6:.3f} MPa, / dry flaw "
               f"{ref / fast:.4f}, reach {reach:.2f}", flush=True)

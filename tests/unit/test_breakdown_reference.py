@@ -35,7 +35,7 @@ RA, RC, RATE, RT = 0.07, 3.1, 2.3e9, 2e-4       # generic: sqrt(c t) = 0.025 m, 
 SIG_ISO = -4.4e6     # Pa, the isotropic far-field total stress (tension positive): 4.4 MPa compressive
 
 
-def _radial_diffusion_by_lines(r_out, t_end, a, c, rate, n_r=1500, n_t=1500):
+def _radial_diffusion_by_lines(r_out, t_end, a, c, rate, n_r=1500, n_t=1500, held=0.0):
     """Pore pressure and moment at r_out by Crank-Nicolson on p_t = c (p_rr + p_r / r), written in u = ln r (an even
     grid in u, fine at the wall), from p = 0, wall p = rate t, p = 0 at R = a + 20 sqrt(c t_end); independent of the
     Laplace transforms it checks. The moment m = (1 / r^2) int_a^r p rho drho by the trapezoidal rule."""
@@ -56,9 +56,9 @@ def _radial_diffusion_by_lines(r_out, t_end, a, c, rate, n_r=1500, n_t=1500):
     for step in range(n_t):
         t0, t1 = step * dt, (step + 1) * dt
         b = rhs_op @ p[1:-1]
-        b[0] += 0.5 * dt * k[0] * (rate * t0 + rate * t1)   # the wall's value, at both ends of the step
+        b[0] += 0.5 * dt * k[0] * (2.0 * held + rate * t0 + rate * t1)   # the wall's value, at both ends of the step
         p[1:-1] = lhs.solve(b)
-        p[0] = rate * t1
+        p[0] = held + rate * t1
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] * r[1:] + p[:-1] * r[:-1]) * np.diff(r))])
     return np.interp(r_out, r, p), np.interp(r_out, r, cum) / np.asarray(r_out) ** 2
 
@@ -105,3 +105,26 @@ def test_the_flaw_breaks_between_its_dry_and_wet_levels_lower_when_slower(length
     assert levels[0] == pytest.approx(fast, rel=0.02)
     assert slow <= levels[-1] <= 1.03 * slow
     assert all(x > y for x, y in zip(levels, levels[1:]))
+
+
+def test_a_step_and_a_ramp_are_the_diffusion_solution():
+    """The wall held at step + rate t from t = 0 (the borehole_breakdown case's pressure, the in-situ part held from
+    the start): p and m against Crank-Nicolson, whose first steps ring at the jump (damped by t_end: 2e-3 of the
+    wall's pressure)."""
+    import numpy as np
+    r = RA + np.array([0.0, 0.003, 0.01, 0.025, 0.05])
+    step = 0.6 * RATE * RT
+    p, m = bd.ramp_pore_fields(r, RT, RA, RC, RATE, step=step)
+    p_fd, m_fd = _radial_diffusion_by_lines(r, RT, RA, RC, RATE, n_t=3000, held=step)
+    P = step + RATE * RT
+    assert p[0] == pytest.approx(P, rel=1e-4)
+    assert np.max(np.abs(p - p_fd)) < 2e-3 * P
+    assert np.max(np.abs(m - m_fd)) < 2e-3 * P
+    # the step's share is not the ramp's: without it the fields are off by far more than the bound
+    p0, _ = bd.ramp_pore_fields(r, RT, RA, RC, RATE)
+    assert np.max(np.abs(p0 - p_fd)) > 0.1 * P
+    # the breakdown of a flaw under the step and the ramp lies between the flaw's two limits
+    length = 0.02
+    fast, slow = bd.averaged_limits(RA, length, -SIG_ISO, 2e6, ALPHA, NU)
+    Pb = bd.rate_breakdown_pressure(RATE, RA, RC, length, -SIG_ISO, 2e6, ALPHA, NU, step=2e6)
+    assert min(fast, slow) < Pb < max(fast, slow)

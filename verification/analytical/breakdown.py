@@ -45,11 +45,12 @@ def haimson_fairhurst(sigma_h, sigma_H, T, alpha, nu, p0=0.0):
 # pressure has penetrated, sqrt(c t) against l: a fast ramp leaves the flaw nearly dry and breaks near the averaged
 # Hubbert & Willis level, a slow one near the averaged Haimson & Fairhurst level.
 
-def ramp_pore_fields(r, t, a, c, rate, n=14):
+def ramp_pore_fields(r, t, a, c, rate, n=14, step=0.0):
     """(p, m) (Pa, arrays like r): the pore pressure p(r, t) and its moment m = (1 / r^2) int_a^r p rho drho at radii
-    r >= a (m), t > 0 (s), for a wall pore pressure rate t (Pa/s) from t = 0: the Laplace transforms
-    rate / s^2 K0(r q) / K0(a q) and rate / s^2 (a K1(a q) - r K1(r q)) / (q r^2 K0(a q)), q = sqrt(s / c), inverted
-    by Gaver-Stehfest with n terms (scaled Bessel functions: no overflow far out)."""
+    r >= a (m), t > 0 (s), for a wall pore pressure step + rate t (Pa, Pa/s) from t = 0: the Laplace transforms
+    F(s) K0(r q) / K0(a q) and F(s) (a K1(a q) - r K1(r q)) / (q r^2 K0(a q)), q = sqrt(s / c), with the wall's
+    F(s) = step / s + rate / s^2, inverted by Gaver-Stehfest with n terms (scaled Bessel functions: no overflow far
+    out)."""
     import math
 
     import numpy as np
@@ -65,18 +66,20 @@ def ramp_pore_fields(r, t, a, c, rate, n=14):
         q = math.sqrt(s / c)
         k0a = k0e(a * q)
         decay = np.exp(-(r - a) * q)
-        p += v[k - 1] * k0e(r * q) / k0a * decay / s ** 2
-        m += v[k - 1] * (a * k1e(a * q) - r * k1e(r * q) * decay) / (q * r * r * k0a) / s ** 2
-    return rate * ln2t * p, rate * ln2t * m
+        wall = step / s + rate / s ** 2
+        p += v[k - 1] * wall * k0e(r * q) / k0a * decay
+        m += v[k - 1] * wall * (a * k1e(a * q) - r * k1e(r * q) * decay) / (q * r * r * k0a)
+    return ln2t * p, ln2t * m
 
 
-def ramp_effective_hoop_stress(r, t, a, c, rate, sigma, alpha, nu, n=14):
-    """s(r, t) (Pa, tension positive) above, for a penetrating wall at P = rate t (Pa/s) under the isotropic far-field
-    compression sigma (Pa), Biot coefficient alpha, drained Poisson ratio nu."""
+def ramp_effective_hoop_stress(r, t, a, c, rate, sigma, alpha, nu, n=14, step=0.0):
+    """s(r, t) (Pa, tension positive) above, for a penetrating wall at P = step + rate t (Pa, Pa/s; the wall's load
+    and its pore pressure alike, the rock's initial pore pressure 0) under the isotropic far-field compression sigma
+    (Pa), Biot coefficient alpha, drained Poisson ratio nu."""
     eta = poroelastic_stress_coefficient(alpha, nu)
-    p, m = ramp_pore_fields(r, t, a, c, rate, n)
+    p, m = ramp_pore_fields(r, t, a, c, rate, n, step)
     ratio = (a / r) ** 2
-    return -sigma * (1.0 + ratio) + rate * t * ratio + 2.0 * eta * (m - p) + p
+    return -sigma * (1.0 + ratio) + (step + rate * t) * ratio + 2.0 * eta * (m - p) + p
 
 
 def averaged_limits(a, length, sigma, T, alpha, nu):
@@ -92,11 +95,12 @@ def averaged_limits(a, length, sigma, T, alpha, nu):
     return fast, slow
 
 
-def rate_breakdown_pressure(rate, a, c, length, sigma, T, alpha, nu, n=14, points=16):
-    """Pa: the wall pressure P = rate t at which the mean of the effective hoop stress over [a, a + length] (Gauss-
-    Legendre, `points` points) reaches the tensile strength T, for a penetrating wall pressurised at rate (Pa/s) in a
-    rock of diffusivity c (m^2/s) under the isotropic far-field compression sigma (Detournay & Cheng 1992's flaw
-    criterion, with the flaw length `length` m)."""
+def rate_breakdown_pressure(rate, a, c, length, sigma, T, alpha, nu, n=14, points=16, step=0.0):
+    """Pa: the wall pressure P = step + rate t at which the mean of the effective hoop stress over [a, a + length]
+    (Gauss-Legendre, `points` points) reaches the tensile strength T, for a penetrating wall pressurised at rate
+    (Pa/s) from `step` (Pa, held from t = 0; the rock's pore pressure 0 before) in a rock of diffusivity c (m^2/s)
+    under the isotropic far-field compression sigma (Detournay & Cheng 1992's flaw criterion, with the flaw length
+    `length` m)."""
     import numpy as np
     from scipy.optimize import brentq
     x, w = np.polynomial.legendre.leggauss(points)
@@ -104,10 +108,11 @@ def rate_breakdown_pressure(rate, a, c, length, sigma, T, alpha, nu, n=14, point
     w = 0.5 * w
 
     def excess(t):
-        return float(np.dot(w, ramp_effective_hoop_stress(r, t, a, c, rate, sigma, alpha, nu, n))) - T
+        return float(np.dot(w, ramp_effective_hoop_stress(r, t, a, c, rate, sigma, alpha, nu, n, step))) - T
 
     fast, _ = averaged_limits(a, length, sigma, T, alpha, nu)
     hf = haimson_fairhurst(sigma, sigma, T, alpha, nu)
     # the mean rises with t; it lies between the point (Haimson & Fairhurst) and the dry flaw's (fast) levels
-    t_b = brentq(excess, 0.5 * min(hf, fast) / rate, 1.5 * max(hf, fast) / rate, xtol=1e-15, rtol=1e-12)
-    return rate * t_b
+    lo = max(0.5 * min(hf, fast) - step, 1e-6 * max(hf, fast)) / rate
+    t_b = brentq(excess, lo, (1.5 * max(hf, fast) - step) / rate, xtol=1e-15, rtol=1e-12)
+    return step + rate * t_b
