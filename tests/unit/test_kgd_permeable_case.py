@@ -44,3 +44,16 @@ def test_the_text_s_numbers_are_the_reference_s():
     assert f"{100 * 0.02 / 0.47:.1f}%" == "4.3%" and "4.3% at l = 0.47 m" in kp.REASON["transition"]
     assert f"{100 * 0.04 / 0.47:.1f}%" == "8.5%" and "8.5% at 0.47 m" in kp.QUICK_REASON
     assert f"{100 * 0.04 / one['half_length'][-1]:.1f}%" == "3.2%" and "3.2% of l at the end" in kp.QUICK_REASON
+
+
+def test_propagation_md_quotes_the_same_numbers():
+    import os
+    text = open(os.path.join(os.path.dirname(kp.__file__), "..", "..", "docs", "propagation.md")).read()
+    section = text[text.index("## KGD in a permeable matrix"):text.index("## Not done")]
+    for phrase in ("29% of the\n  fluid stored at the end", "`sqrt(c t)` is 8.1 cm at the end",
+                   "the 2D solution leaks 0.9% more than the 1D one at\n  t = 0.01 s and 0.27% at the end",
+                   "h / l\n  = 1.6% at 2 cm at the end, 4.3% at t = 0.01 s", "1.2% at the end",
+                   "Hence 5% at the end and 7%"):
+        assert phrase in section, phrase
+    assert (kp.TOLERANCE["half_length"], kp.TOLERANCE["transition"]) == (0.05, 0.07)
+    assert f"bound {kp.QUICK_BOUNDS['half_length']:.3f}" in section

@@ -17,11 +17,11 @@ import importlib
 CASES = ["example1_dam", "example2_crack", "example3_network", "example4_model1", "example4_model2", "sneddon",
          "lame_borehole", "notched_borehole", "joint_energy", "wave_speed", "block_stiffness", "brazilian_disc", "kgd_toughness", "griffith_volume", "griffith_size_effect", "kgd_size_effect",
          "kgd_viscosity",
-         "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff", "borehole_breakdown"]
+         "terzaghi", "mandel", "permeable_borehole", "kgd_leakoff", "kgd_permeable", "borehole_breakdown"]
 
 
-# built and tested, not yet in CASES: a case waits here while its runs are made
-PENDING = ["kgd_permeable"]
+# built and tested, not yet in CASES (none today): a case waits here while its runs are made
+PENDING = []
 
 
 def load(name):
