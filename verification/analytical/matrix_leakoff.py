@@ -60,6 +60,40 @@ def default_grid(t_end, steps):
     return t_end * (np.arange(steps + 1) / steps) ** 2
 
 
+def crack_volume(P, l, Ep):
+    """V = 2 pi P l^2 / E': the volume of both wings of a crack of half-length l under a uniform net pressure P, m^2."""
+    return 2.0 * math.pi * P * l * l / Ep
+
+
+def _stay_or_grow(l, injected, Ep, K_Ic, uptake, xtol):
+    """(l, P) that balance `injected` = crack_volume(P, l) + uptake(l, P) for the matrix's uptake (m^2, affine in P at a
+    given length): first at the crack's length l with P free; if that P exceeds K_Ic / sqrt(pi l), by growth at
+    P = K_Ic / sqrt(pi l) (brentq on a monotone function, to xtol m)."""
+    u0 = uptake(l, 0.0)
+    p = (injected - u0) / (crack_volume(1.0, l, Ep) + uptake(l, 1.0) - u0)
+    if p <= K_Ic / math.sqrt(math.pi * l):
+        return l, max(p, 0.0)
+
+    def balance(x):
+        px = K_Ic / math.sqrt(math.pi * x)
+        return crack_volume(px, x, Ep) + uptake(x, px) - injected
+
+    upper = 2.0 * l
+    while balance(upper) < 0.0:
+        upper *= 2.0
+    grown = brentq(balance, l, upper, xtol=xtol, rtol=1e-13)
+    return grown, K_Ic / math.sqrt(math.pi * grown)
+
+
+def _outputs(t_out, T, L, P, Ep, Q0, t_b):
+    """The marched (T, L, P) at the times t_out, with the crack's volume and the leaked rest."""
+    l_out = np.interp(t_out, T, L)
+    p_out = np.interp(t_out, T, P)
+    V = crack_volume(p_out, l_out, Ep)
+    return {"t": t_out, "half_length": l_out, "net_pressure": p_out, "volume": V, "leaked": Q0 * t_out - V,
+            "t_breakdown": t_b}
+
+
 def kgd_k_matrix_leakoff(t_out, Ep, K_Ic, Q0, a0, kappa, c, steps=3000):
     """The half-length l, net pressure P, crack volume V and leaked volume at the times t_out (s, increasing), of the
     module's volume balance marched on `steps` graded steps to the last time. Returns a dict of arrays (m, Pa, m^2,
@@ -77,33 +111,13 @@ def kgd_k_matrix_leakoff(t_out, Ep, K_Ic, Q0, a0, kappa, c, steps=3000):
         t = T[n]
         w0, w1 = _kernel_weights(t, T[:n + 1])
         f = P[:n] * L[:n]
-        # the leak-off of every interval but the last's end point, which holds the unknown
+        # the leak-off of every interval but the last's end point, which holds the unknown P l
         known = beta * float((w0 * f).sum() + (w1[:-1] * f[1:]).sum())
         wl = beta * w1[-1]
-        # at its length l = L[n-1], the balance Q0 t = 2 pi P l^2 / E' + known + wl P l is linear in P
-        l = L[n - 1]
-        p = (Q0 * t - known) / (2.0 * math.pi * l * l / Ep + wl * l)
-        p_grow = K_Ic / math.sqrt(math.pi * l)
-        if p <= p_grow:
-            L[n], P[n] = l, max(p, 0.0)
-            continue
-        if math.isnan(t_b):
+        L[n], P[n] = _stay_or_grow(L[n - 1], Q0 * t, Ep, K_Ic, lambda x, px: known + wl * px * x, 1e-14 * L[n - 1])
+        if math.isnan(t_b) and L[n] > L[n - 1]:
             t_b = t
-
-        def balance(x):
-            px = K_Ic / math.sqrt(math.pi * x)
-            return 2.0 * math.pi * px * x * x / Ep + known + wl * px * x - Q0 * t
-
-        upper = 2.0 * l
-        while balance(upper) < 0.0:
-            upper *= 2.0
-        L[n] = brentq(balance, l, upper, xtol=1e-14 * l, rtol=1e-13)
-        P[n] = K_Ic / math.sqrt(math.pi * L[n])
-    l_out = np.interp(t_out, T, L)
-    p_out = np.interp(t_out, T, P)
-    V = 2.0 * math.pi * p_out * l_out ** 2 / Ep
-    return {"t": t_out, "half_length": l_out, "net_pressure": p_out, "volume": V, "leaked": Q0 * t_out - V,
-            "t_breakdown": t_b, "grid": T, "grid_half_length": L, "grid_pressure": P}
+    return {**_outputs(t_out, T, L, P, Ep, Q0, t_b), "grid": T, "grid_half_length": L, "grid_pressure": P}
 
 
 def kgd_k_matrix_leakoff_2d(t_out, Ep, K_Ic, Q0, a0, kappa, c, dx, extent=None, steps_per_limit=0.5):
@@ -139,12 +153,10 @@ def kgd_k_matrix_leakoff_2d(t_out, Ep, K_Ic, Q0, a0, kappa, c, dx, extent=None, 
         t = n * dt
         # explicit finite volumes: fluxes between neighbours; the symmetry lines are closed, the far sides at p = 0
         q = np.zeros_like(p)
-        dxf = p[:, 1:] - p[:, :-1]
-        dyf = p[1:, :] - p[:-1, :]
         # a link's face is dx long, halved on the symmetry lines
-        fx = dxf.copy()
+        fx = p[:, 1:] - p[:, :-1]
         fx[0, :] *= 0.5
-        fy = dyf.copy()
+        fy = p[1:, :] - p[:-1, :]
         fy[:, 0] *= 0.5
         q[:, :-1] += fx
         q[:, 1:] -= fx
@@ -159,32 +171,12 @@ def kgd_k_matrix_leakoff_2d(t_out, Ep, K_Ic, Q0, a0, kappa, c, dx, extent=None, 
             held = x <= length + 1e-12 * dx
             return base + float((face_w[held] * (pressure - p[0, held])).sum())
 
-        # at its length the balance Q0 t = 2 pi P l^2 / E' + content(l, P) is linear in P
-        held = x <= l + 1e-12 * dx
-        a_p = 2.0 * math.pi * l * l / Ep + float(face_w[held].sum())
-        p_free = (Q0 * t - base + float((face_w[held] * p[0, held]).sum())) / a_p
-        if p_free <= K_Ic / math.sqrt(math.pi * l):
-            P = max(p_free, 0.0)
-        else:
-            if math.isnan(t_b):
-                t_b = t
-
-            def balance(y):
-                py = K_Ic / math.sqrt(math.pi * y)
-                return 2.0 * math.pi * py * y * y / Ep + content(y, py) - Q0 * t
-
-            upper = 2.0 * l
-            while balance(upper) < 0.0:
-                upper *= 2.0
-            l = brentq(balance, l, upper, xtol=1e-3 * dx)
-            P = K_Ic / math.sqrt(math.pi * l)
+        grown, P = _stay_or_grow(l, Q0 * t, Ep, K_Ic, content, 1e-3 * dx)
+        if math.isnan(t_b) and grown > l:
+            t_b = t
+        l = grown
         p[0, x <= l + 1e-12 * dx] = P
         T.append(t)
         L.append(l)
         PP.append(P)
-    T, L, PP = np.asarray(T), np.asarray(L), np.asarray(PP)
-    l_out = np.interp(t_out, T, L)
-    p_out = np.interp(t_out, T, PP)
-    V = 2.0 * math.pi * p_out * l_out ** 2 / Ep
-    return {"t": t_out, "half_length": l_out, "net_pressure": p_out, "volume": V, "leaked": Q0 * t_out - V,
-            "t_breakdown": t_b, "dx": dx}
+    return {**_outputs(t_out, np.asarray(T), np.asarray(L), np.asarray(PP), Ep, Q0, t_b), "dx": dx}

@@ -129,21 +129,21 @@ def errors(series):
     l_w = 0.5 * np.asarray(series["wetted_length"])
     late = t >= T_JUDGE
     out = {}
-    for suffix, ref in (("", reference_2d(t)), ("_1d", reference(t))):
+    ref2 = reference_2d(t)
+    for suffix, ref in (("", ref2), ("_1d", reference(t))):
         out["half_length" + suffix] = l_w[-1] / ref["half_length"][-1] - 1.0
         out["transition" + suffix] = float(np.max(np.abs(l_w[late] / ref["half_length"][late] - 1.0))) \
             if late.any() else math.nan
-    ref = reference_2d(t)
     energy_length = A0 + np.asarray(series["fracture_dissipated"]) / (2.0 * GI)
     injected = np.maximum(np.asarray(series["fluid_injected"]), 1e-300)
     out.update({
         "mass_balance": float(max(np.max(np.abs(series["fluid_mass_error"])),
                                   np.max(np.abs(series["matrix_mass_error"])))),
-        "d1_half_length": series["fracture_half_length"][-1] / ref["half_length"][-1] - 1.0,
-        "energy_length": energy_length[-1] / ref["half_length"][-1] - 1.0,
-        "inlet_pressure": float(np.median(series["inlet_pressure"][-3:])) / ref["net_pressure"][-2] - 1.0,
+        "d1_half_length": series["fracture_half_length"][-1] / ref2["half_length"][-1] - 1.0,
+        "energy_length": energy_length[-1] / ref2["half_length"][-1] - 1.0,
+        "inlet_pressure": float(np.median(series["inlet_pressure"][-3:])) / ref2["net_pressure"][-2] - 1.0,
         "leaked_fraction": float(series["matrix_from_network"][-1] / injected[-1]
-                                 - ref["leaked"][-1] / (Q0 * t[-1]))})
+                                 - ref2["leaked"][-1] / (Q0 * t[-1]))})
     return out
 
 
