@@ -510,10 +510,14 @@ class FluidFlow(Effect):
 
     # -- network --------------------------------------------------------------------------------------------
     def on_cracks(self, sim, cracks):
+        """Cracks (k,) became flow paths (their joints broke or softened); returns the crack elements that joined the
+        network now (those and any active ones they connect), (m,) sorted."""
         self.crack_active[cracks] = True
+        before = self.net_cracks
         network.grow_network(np.asarray(cracks, dtype=np.int64), self.crack_f0, self.crack_f1, self.crack_active,
                              self.crack_in_network, self.in_network, self.ptr, self.fcrack)
         self.index_network()
+        return np.setdiff1d(self.net_cracks, before, assume_unique=True)
 
     def index_network(self):
         """Index arrays of the in-network cracks and nodes, which the sub-cycle kernel loops over."""

@@ -92,6 +92,7 @@ class MatrixFlow:
         self._lu = None
         self._lu_dt = 0.0
         self.exchange_in = 0.0          # m^2 per m the matrix has taken from the fracture network
+        self.handed_over = 0.0          # m^2 per m the joints joining the network took with them (in exchange_in, < 0)
         self.exchange_due = np.zeros(0)     # (nf,) m^2 each network node owes the matrix (negative: is owed)
         self.exchange = sim.has("fluid_flow")
         if self.exchange:
@@ -202,10 +203,29 @@ class MatrixFlow:
                                   self.vertex_dA)
 
     def joints_broken(self, sim, js):
-        """Joints js broke: their gap stays in the content as it was (frozen), and the pore pressure stops pushing
-        them (the fracture network's fluid acts on their faces from now on)."""
+        """Joints js (k,) broke: the pore pressure stops pushing them. Without a fracture network to take them over
+        their gap stays in the content as it was (frozen); with one, joints_to_network hands their fluid over."""
         if len(self.joint_pored) and self.joint_in_matrix[js].any():
             self.joint_pored = np.setdiff1d(self.joint_pored, js)
+
+    def joints_to_network(self, sim, js):
+        """Joints js (k,) joined the fracture network (broken, or softened with fluid.enter_joints = "softening"): the
+        network's fluid fills their gap and pushes their faces from now on, so the matrix lets them go. The pore fluid
+        in each end's gap, V_k - V_k(0) (m^2 per m, as the content counted it), leaves its vertex's content and is
+        owed to the network node there (exchange_due, paid by fluid_losses); the matrix's books count it as
+        exchanged, so both mass balances hold. Without the hand-over the gap's fluid would stay in the matrix while
+        the network filled the same opening again (docs/physics.md, "Pore pressure in the joints")."""
+        js = np.intersect1d(js, self._joints_in_matrix)
+        if not len(js):
+            return
+        self.joint_pored = np.setdiff1d(self.joint_pored, js)
+        self._joints_in_matrix = np.setdiff1d(self._joints_in_matrix, js)
+        g = (self.joint_gap[js] - self.joint_gap0[js]).ravel()                  # (2k,) m^2 per m, end by end
+        v = self.joint_vertex[js].ravel()
+        np.add.at(self.vertex_dA, v, -g)
+        self.exchange_in -= float(g.sum())
+        self.handed_over += float(g.sum())
+        np.add.at(self.exchange_due, sim.effect("fluid_flow").vertex_to_fluid[v], -g)
 
     def joint_prestress_work(self):
         """J/m: the work of the initial pore pressure p0 on the joints' gaps, p0 (V - V0): the pore pressure pushes
@@ -319,7 +339,7 @@ class MatrixFlow:
         return {"pore_energy": 0.5 * float((self.storage * q * q).sum()), "pore_dissipated": self.dissipated,
                 "pore_boundary_work": self.boundary_work, "matrix_fluid_stored": stored,
                 "matrix_inflow": self.boundary_in, "matrix_mass_error": err, "matrix_from_network": self.exchange_in,
-                "matrix_exchange_owed": float(self.exchange_due.sum()), "pore_prestress_work": self.joint_prestress_work(),
+                "matrix_exchange_owed": float(self.exchange_due.sum()), "matrix_handed_over": self.handed_over, "pore_prestress_work": self.joint_prestress_work(),
                 "max_pore_pressure": self.p0 + float(self.pore_q[self.active].max(initial=0.0))}
 
     def fields(self, sim):

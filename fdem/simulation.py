@@ -266,7 +266,12 @@ class Simulation:
             pos = np.searchsorted(fl.crack_edge, edges)
             ok = (pos < len(fl.crack_edge)) & (fl.crack_edge[np.minimum(pos, len(fl.crack_edge) - 1)] == edges)
             if ok.any():
-                fl.on_cracks(self, pos[ok])
+                joined = fl.on_cracks(self, pos[ok])
+                if self.has("matrix_flow") and len(joined):
+                    # the fracture network's fluid now fills these joints and pushes on their faces: the matrix
+                    # hands over the pore fluid in their gaps and stops pushing (docs/physics.md)
+                    js = fl.crack_joint[joined]
+                    self.effect("matrix_flow").joints_to_network(self, js[js >= 0])
 
     # -- one step (Fig. 8) ---------------------------------------------------------------------------------
     def _joint_force(self):
