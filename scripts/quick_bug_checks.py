@@ -94,7 +94,10 @@ def main(argv):
         rec = {"case": case, "bug": what, "file": rel, "rc": r.returncode}
         try:
             c = json.load(open(os.path.join(case_out, "results.json")))["cases"][0]
-            rec.update(passed=c["passed"], failures=c["failures"],
+            # caught: a failure beyond the case's known ones (docs/verification.md, "Known failures")
+            known = set(c.get("known_failures") or ())
+            rec.update(passed=c["passed"] if c["passed"] else (False if set(c["failures"]) - known else True),
+                       failures=c["failures"],
                        targets=[{"run": f"{x['method']} {x['resolution']}", "error": x["error"], "failed": x.get("failed")}
                                 for x in c["runs"] if x["target"]])
         except (OSError, ValueError, KeyError, IndexError) as e:

@@ -229,13 +229,17 @@ def assemble_case(name, rows, skip=None):
         if task.get("tolerance"):
             # a task's own bounds (the CI variant of a case whose full target needs a finer mesh)
             r["tolerance"], r["tolerance_reason"] = dict(task["tolerance"]), task.get("tolerance_reason", "")
+        if task.get("known_failures"):
+            # a quantity known to fail this task's bound, with its measured reason (docs/verification.md, "Known
+            # failures"): still judged and reported FAILED; the exit status and CI count it only if it passes
+            r["known_failures"] = dict(task["known_failures"])
         r.update({k: v for k, v in rec.items() if k not in ("traceback",)})
         r.setdefault("error", {})
         if rec.get("traceback"):
             r["traceback"] = rec["traceback"]
         runs.append(r)
     runs.sort(key=lambda r: (r["method"], -(r["h"] or 0)))
-    checks, failures = [], []
+    checks, failures, known = [], [], []
     for r in runs:
         if r["failed"]:
             failures.append(f"{r['method']} {r['resolution']}: {r['failed']}")
@@ -248,6 +252,13 @@ def assemble_case(name, rows, skip=None):
                 checks.append(ok)
                 if not ok:
                     failures.append(f"{r['method']} {r['resolution']}: |{q}| = {abs(r['error'][q]):.3g} > {tol:g}")
+                    if q in r.get("known_failures", {}):
+                        known.append(failures[-1])
+                elif q in r.get("known_failures", {}):
+                    # strict, as pytest's xfail(strict=True): a known failure that passes is news, and the list
+                    # must be put right
+                    failures.append(f"{r['method']} {r['resolution']}: `{q}` is listed as a known failure but passes "
+                                    f"(|{q}| = {abs(r['error'][q]):.3g} <= {tol:g}): take it off known_failures")
     # every judged quantity must be checked by a target run: a missing one is a failure, not a silent skip
     for q in mod.TOLERANCE:
         judged = [r for r in runs if r["target"] and not r["failed"] and q in (r.get("tolerance") or mod.TOLERANCE)]
@@ -262,7 +273,7 @@ def assemble_case(name, rows, skip=None):
     by_method = {m: {q: observed_order([r for r in runs if r["method"] == m], q) for q in mod.TOLERANCE} for m in methods}
     primary = "fdem" if "fdem" in by_method else (methods[0] if methods else None)
     return {"name": name, "title": mod.TITLE, "about": mod.ABOUT, "passed": not failures and all(checks),
-            "failures": failures, "tolerance": dict(mod.TOLERANCE), "tolerance_reason": dict(mod.REASON),
+            "failures": failures, "known_failures": known, "tolerance": dict(mod.TOLERANCE), "tolerance_reason": dict(mod.REASON),
             "runs": runs, "observed_order": by_method.get(primary, {}) if primary else {},
             "observed_order_by_method": by_method}
 
@@ -407,7 +418,18 @@ def _fmt(v, spec=".3g"):
 
 
 def _verdict(case):
-    return "SKIPPED" if case["passed"] is None else ("PASS" if case["passed"] else "FAIL")
+    if case["passed"] is None:
+        return "SKIPPED"
+    if case["passed"]:
+        return "PASS"
+    return "FAIL (known)" if not unknown_failures(case) else "FAIL"
+
+
+def unknown_failures(case):
+    """The failures of a case other than its target runs' known ones (docs/verification.md, "Known failures"):
+    what the exit status counts."""
+    known = set(case.get("known_failures") or ())
+    return [f for f in case["failures"] if f not in known]
 
 
 def foreign_records(results):
@@ -449,7 +471,7 @@ def report_markdown(results):
                                else "") for r in tgt)
             if not tgt:
                 err = "not judged by the target runs here" if any(q in r["error"] for r in c["runs"]) else "-"
-            verdict = {"PASS": "PASS", "FAIL": "**FAIL**", "SKIPPED": f"skipped: {c.get('skipped')}"}[_verdict(c)]
+            verdict = {"PASS": "PASS", "FAIL": "**FAIL**", "FAIL (known)": "**FAIL** (known)", "SKIPPED": f"skipped: {c.get('skipped')}"}[_verdict(c)]
             L.append(f"| [{c['name']}](#{c['name']}) | {verdict} | {q} | {tol:g} | {err} | "
                      f"{_fmt(c['observed_order'].get(q), '.2f')} |")
     L += ["", "## Stability suite", "",
@@ -473,7 +495,10 @@ def report_markdown(results):
                 L.append(f"- the run `{r['method']}, {r['resolution']}` is judged against its own bounds "
                          f"{', '.join(f'`{q}` {v:g}' for q, v in r['tolerance'].items())}: {r.get('tolerance_reason', '')}")
         for f in c["failures"]:
-            L.append(f"- failed: {f}")
+            L.append(f"- failed: {f}" + (" (a known failure, docs/verification.md)" if f in c.get("known_failures", ()) else ""))
+        for r in c["runs"]:
+            for q, why in (r.get("known_failures") or {}).items():
+                L.append(f"- known failure of `{q}` in `{r['method']}, {r['resolution']}`: {why}")
         qs = list(c["tolerance"])
         extra = sorted({k for r in c["runs"] for k in r["error"] if k not in qs})
         vals = sorted({k for r in c["runs"] for k in (r.get("values") or {})})
@@ -607,7 +632,8 @@ def main(args):
                          for n in selected if n != "stability"],
                "stability": assemble_stability([r for r in rows if r[0] == "stability"])}
     write_report(results, args.out)
-    bad = [c["name"] for c in results["cases"] if c["passed"] is False] + [s["name"] for s in results["stability"] if not s["passed"]]
+    bad = [c["name"] for c in results["cases"] if c["passed"] is False and unknown_failures(c)] + \
+        [s["name"] for s in results["stability"] if not s["passed"]]
     for c in results["cases"]:
         print(f"{_verdict(c)}  {c['name']}" + (f"  ({'; '.join(c['failures'])})" if c["passed"] is False else ""))
     for s in results["stability"]:

@@ -90,6 +90,36 @@ def test_a_task_with_its_own_bounds_is_judged_against_them():
     assert not c2["passed"] and "0.05" in c2["failures"][0]
 
 
+def test_a_known_failure_is_reported_failed_and_counted_only_if_it_passes_or_another_fails(monkeypatch, tmp_path):
+    """A task's known_failures (docs/verification.md, "Known failures"): the case is still FAILED, with the failure
+    and its reason in the report; the exit status ignores it; a known failure that passes (strict, as pytest's
+    xfail) or a second quantity that fails sets the exit status."""
+    def setup(q, r, known):
+        mod = types.SimpleNamespace(NAME="fake", TITLE="fake case", ABOUT="a", TOLERANCE={"q": 0.1, "r": 0.1},
+                                    REASON={"q": "because", "r": "because"},
+                                    tasks=lambda quick: [{"method": "fdem", "resolution": "coarse", "h": 1.0,
+                                                          "target": True, "tolerance": {"q": 0.1, "r": 0.1},
+                                                          "known_failures": known}],
+                                    run=lambda t: {"error": {"q": q, "r": r}, "wall_s": 0.1, "steps": 1, "elements": 1})
+        monkeypatch.setattr(cases, "load", lambda name, real=cases.load: mod if name == "fake" else real(name))
+        monkeypatch.setattr(cases, "CASES", [c for c in cases.CASES if c != "fake"] + ["fake"])
+
+    setup(0.3, 0.0, {"q": "the measured reason"})
+    rc, res = _verify(tmp_path, "fake")
+    c = res["cases"][0]
+    assert rc == 0 and c["passed"] is False and c["known_failures"] == c["failures"] and "0.3 > 0.1" in c["failures"][0]
+    md = (tmp_path / "report.md").read_text()
+    assert "FAIL (known)" in md and "the measured reason" in md
+    monkeypatch.undo()
+    setup(0.3, 0.2, {"q": "the measured reason"})                  # another quantity fails too
+    rc, res = _verify(tmp_path, "fake")
+    assert rc == 1 and len(res["cases"][0]["failures"]) == 2
+    monkeypatch.undo()
+    setup(0.05, 0.0, {"q": "the measured reason"})                 # the known failure passes: the list is wrong
+    rc, res = _verify(tmp_path, "fake")
+    assert rc == 1 and "take it off known_failures" in res["cases"][0]["failures"][0]
+
+
 def test_every_record_and_the_report_name_their_commit(monkeypatch, tmp_path):
     """Issue #23: each run record carries its provenance (commit, dirty flag, machine, versions, date) and the
     header names the report's commit; a report of one clean commit lists no foreign record."""

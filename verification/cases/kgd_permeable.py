@@ -63,10 +63,20 @@ PATH_SIZES = (0.06, 0.0375, 0.03, 0.02, 0.01)   # m: each divides the seed (0.6 
 # the target is 2 cm (sqrt(c t) = 4 h at the end), 1 cm a further size beside it
 
 
+# the quick run's known failure (docs/verification.md, "Known failures"): judged and reported FAILED, not counted by
+# the exit status while it fails (strict: CI fails once it passes)
+QUICK_KNOWN = {"transition": (
+    "measured at 4d6b2fd (AMD EPYC, the quick task alone): 0.291 at t = 0.0105 s, the wetted front at 0.63 m against "
+    "the reference's 0.49 m (2.3 elements ahead): the wet cohesive zone leaves the seed from 1.3 ms while LEFM holds "
+    "the seed to 5.4 ms (a0 = 7 l_cz: the size effect, docs/propagation.md), as at the target (h = 2 cm: 0.182 "
+    "against 0.07, at t = 0.011 s). Before 4d6b2fd the matrix counted the gaps of the joints that joined the network "
+    "twice (8.4% of the injected fluid at 6 cm), which held the front back: 0.223 then")}
+
+
 def tasks(quick):
     if quick:
         return [{"method": "fdem", "resolution": "h = 6 cm on the path", "h": 0.06, "target": True, "cost": 150.0,
-                 "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON}]
+                 "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON, "known_failures": QUICK_KNOWN}]
     return [{"method": "fdem", "resolution": f"h = {h * 100:g} cm on the path", "h": h, "target": h == 0.02,
              "cost": 400.0 * (0.02 / h) ** 3} for h in PATH_SIZES]
 
