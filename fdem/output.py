@@ -338,7 +338,7 @@ HISTORY_UNITS = {"step": "-", "time": "s", "broken_joints": "-", "network_cracks
                  "fluid_stored": "m^2", "fluid_injected": "m^2", "fluid_inflow": "m^2", "fluid_outflow": "m^2",
                  "fluid_leaked": "m^2", "fluid_leak_owed": "m^2", "leaking_length": "m", "matrix_fluid_stored": "m^2", "matrix_inflow": "m^2",
                  "matrix_mass_error": "-", "max_pore_pressure": "Pa", "matrix_from_network": "m^2",
-                 "matrix_exchange_owed": "m^2"}
+                 "matrix_exchange_owed": "m^2", "matrix_handed_over": "m^2"}
 
 
 def history_unit(name):
