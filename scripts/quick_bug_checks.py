@@ -15,6 +15,8 @@ import shutil
 import subprocess
 import sys
 
+from verification.report import unknown_failures
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # (case, file, the source as it is, the source with the bug, the bug in words)
 BUGS = [
@@ -95,8 +97,7 @@ def main(argv):
         try:
             c = json.load(open(os.path.join(case_out, "results.json")))["cases"][0]
             # caught: a failure beyond the case's known ones (docs/verification.md, "Known failures")
-            known = set(c.get("known_failures") or ())
-            rec.update(passed=c["passed"] if c["passed"] else (False if set(c["failures"]) - known else True),
+            rec.update(passed=c["passed"] if c["passed"] else not unknown_failures(c),
                        failures=c["failures"],
                        targets=[{"run": f"{x['method']} {x['resolution']}", "error": x["error"], "failed": x.get("failed")}
                                 for x in c["runs"] if x["target"]])
