@@ -112,8 +112,10 @@ def wait(group):
                     f"the run compiles them itself")
         return
     now = time.perf_counter()
-    log.info(f"the {group} kernels compiled in the second process ({now - t0:.1f} s after its start; the run waited "
-             f"{now - t_wait:.1f} s for them)")
+    done = err.decode(errors="replace").strip().splitlines()[-1:] if err else []
+    # which of the two was the longer path: the helper's compile, or the run's own work before it asked
+    log.info(f"the {group} kernels compiled in the second process ({done[0] + '; ' if done else ''}the run asked "
+             f"for them {t_wait - t0:.1f} s after the helper's start and waited {now - t_wait:.1f} s)")
 
 
 def compile_contact():
@@ -121,6 +123,7 @@ def compile_contact():
     from .bench import block_scene, fragment
     from .kernels import contact as ck
     from .simulation import Simulation
+    t0 = time.perf_counter()
     # the run compiles these itself (it calls them before it waits, or while it waits: Contact.compile_after_pairs);
     # here their Python source does
     for name in ("broad_phase", "carry_slip", "triangle_boxes", "add_forces", "power"):
@@ -132,6 +135,8 @@ def compile_contact():
     co.after_step(sim)
     if len(co.pairs) == 0:
         raise RuntimeError("the helper's block has no contact pairs: nothing was compiled")
+    # the last line of stderr, which the run's log quotes
+    print(f"the helper compiled them in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
 
 
 if __name__ == "__main__":

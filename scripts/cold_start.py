@@ -8,7 +8,8 @@ solve); the table gives that time, the whole command's time
 (with writing the run folder's pictures), and the largest peak memory of the run and its helper process (the
 largest, not their sum: RUSAGE_CHILDREN). With `fdem run`'s contact helper on, as shipped, and, for the examples
 with contact, off (FDEM_NO_WARMUP=1) beside it. Writes docs/data/cold_start.json with the commit, the machine and
-the command, and the docs' blocks, as scripts/continuum_tables.py does.
+the command, and the docs' blocks, as scripts/continuum_tables.py does. `--before CMD --after CMD` run around each
+cold run (the commands are recorded with the table): on a machine that runs other work, pause it meanwhile.
 """
 from __future__ import annotations
 
@@ -25,12 +26,24 @@ sys.path.insert(0, os.path.join(ROOT, "scripts"))
 DATA = os.path.join(ROOT, "docs", "data", "cold_start.json")
 ONLY = None      # --examples
 REPEAT = 1       # --repeat
+BEFORE = AFTER = None     # --before, --after: shell commands run around each cold run
 WRAPPER = ("import resource, subprocess, sys; r = subprocess.call(sys.argv[1:]); "
            "print('PEAK_KB', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, flush=True); sys.exit(r)")
 
 
 def first_progress(example, helper=True):
-    """(s to the first progress line, s to the end, peak RSS MB of the largest process) of a cold `fdem run`."""
+    """(s to the first progress line, s to the end, peak RSS MB of the largest process) of a cold `fdem run`, between
+    the --before and --after commands."""
+    if BEFORE:
+        subprocess.run(BEFORE, shell=True, check=True)
+    try:
+        return _first_progress(example, helper)
+    finally:
+        if AFTER:
+            subprocess.run(AFTER, shell=True, check=True)
+
+
+def _first_progress(example, helper):
     env = dict(os.environ, NUMBA_CACHE_DIR=tempfile.mkdtemp(prefix="fdem-cold-"))
     if not helper:
         env["FDEM_NO_WARMUP"] = "1"
@@ -102,8 +115,14 @@ if __name__ == "__main__":
     ap.add_argument("--examples", nargs="*", default=None)
     ap.add_argument("--repeat", type=int, default=1, help="cold runs per example with the helper: the table gives "
                     "their median first progress (the machine's speed drifts between runs), its range beside")
+    ap.add_argument("--before", default=None, help="a shell command run before each cold run (and --after one after "
+                    "it): to pause other work on this machine meanwhile, e.g. `kill -STOP PID` and `kill -CONT PID`, "
+                    "each run then paused for under a minute")
+    ap.add_argument("--after", default=None)
     known, rest = ap.parse_known_args()
     ONLY = known.examples
     REPEAT = max(1, known.repeat)
-    sys.exit(continuum_tables.main(rest, tables={"cold_start": cold_start}, data=DATA,
-                                   command="python scripts/cold_start.py" + (f" --repeat {REPEAT}" if REPEAT > 1 else "")))
+    BEFORE, AFTER = known.before, known.after
+    command = ("python scripts/cold_start.py" + (f" --repeat {REPEAT}" if REPEAT > 1 else "")
+               + "".join(f" --{k} {v!r}" for k, v in (("before", BEFORE), ("after", AFTER)) if v))
+    sys.exit(continuum_tables.main(rest, tables={"cold_start": cold_start}, data=DATA, command=command))
