@@ -604,8 +604,12 @@ def main(args):
         print(f"fdem verify --resume: {len(resumed)} of {len(jobs)} tasks taken from {journal_path}", file=sys.stderr)
         taken = {job_key(r[:3], args.quick) for r in resumed}
         jobs = [j for j in jobs if job_key(j, args.quick) not in taken]
-        # the journal goes on: the rows taken are in it already
-        keep = [line for line in open(journal_path) if _journal_key(line) in taken]
+        # the journal goes on: the rows taken are in it already, and so stay the lines of tasks this invocation
+        # does not have (other cases: a later --resume of them takes them); its own tasks' other lines (failed, of
+        # another commit or machine) go, since it runs those tasks again
+        wanted = {job_key(j, args.quick) for j in jobs} | taken
+        keep = [line for line in open(journal_path)
+                if _journal_key(line) is not None and (_journal_key(line) in taken or _journal_key(line) not in wanted)]
         with open(journal_path, "w") as f:
             f.writelines(keep)
     elif os.path.exists(journal_path):     # an earlier invocation's, kept one level back

@@ -260,6 +260,24 @@ def test_resume_takes_nothing_of_another_commit_or_machine_or_a_failed_task(monk
         assert sorted(ran) == [0.25, 0.5, 1.0], kw
 
 
+def test_a_resume_of_some_cases_keeps_the_journal_lines_of_the_others(monkeypatch, tmp_path):
+    """`fdem verify --resume --cases A` takes A's lines and must leave another case's lines of the same journal for a
+    later `--resume` of that case (it once dropped them)."""
+    _fixed_provenance(monkeypatch)
+    _fake_case(monkeypatch, lambda t: {"error": {"q": t["h"] ** 2}, "wall_s": 1e-3, "steps": 10, "elements": 4})
+    _verify_resume(tmp_path, resume=False)
+    path = tmp_path / report.JOURNAL
+    line = json.loads(path.read_text().splitlines()[0])
+    line["key"] = line["key"].replace('"fake"', '"another_case"')     # a task of a case this invocation lacks
+    other = json.dumps(line) + "\n"
+    with open(path, "a") as f:
+        f.write(other)
+        f.write("{not json\n")                                        # an interrupted write: dropped
+    _verify_resume(tmp_path, resume=True)
+    lines = path.read_text().splitlines(keepends=True)
+    assert other in lines and len(lines) == 4
+
+
 def test_without_resume_the_earlier_journal_is_kept_one_level_back(monkeypatch, tmp_path):
     _fixed_provenance(monkeypatch)
     _fake_case(monkeypatch, lambda t: {"error": {"q": t["h"] ** 2}, "wall_s": 1e-3, "steps": 10, "elements": 4})
