@@ -187,12 +187,29 @@ class _meshing_notices:
 MESHING_NOTICE_S = 30.0
 
 
+def _ignore_sigpipe_again():
+    """gmsh.initialize resets SIGPIPE to its default action (/proc/self/status shows it), after which a write to a
+    closed pipe or socket kills the process instead of raising BrokenPipeError: `fdem run`'s compile helper died so,
+    its lock left behind, when its run had ended before it. Set it back to ignored, as Python starts, unless the
+    program chose otherwise; through libc, since the disposition is the process's and signal.signal works only on
+    the main thread (a Dask worker meshes on another)."""
+    import ctypes
+    import signal
+    if signal.getsignal(signal.SIGPIPE) != signal.SIG_IGN:
+        return
+    libc = ctypes.CDLL(None)
+    libc.signal.restype = ctypes.c_void_p
+    libc.signal.argtypes = (ctypes.c_int, ctypes.c_void_p)
+    libc.signal(int(signal.SIGPIPE), 1)          # 1: SIG_IGN
+
+
 def _gmsh(scene, mats):
     import gmsh
 
     g = scene["geometry"]
     h = g["mesh_size"]
     gmsh.initialize(interruptible=False)
+    _ignore_sigpipe_again()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.NumThreads", 1)

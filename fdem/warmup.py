@@ -135,8 +135,10 @@ def compile_contact():
     co.after_step(sim)
     if len(co.pairs) == 0:
         raise RuntimeError("the helper's block has no contact pairs: nothing was compiled")
-    # the last line of stderr, which the run's log quotes
-    print(f"the helper compiled them in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    try:          # the last line of stderr, which the run's log quotes
+        print(f"the helper compiled them in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    except BrokenPipeError:
+        pass      # the run ended before it (it called no pair kernel): nobody reads it
 
 
 if __name__ == "__main__":

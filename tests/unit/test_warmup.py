@@ -33,9 +33,12 @@ def test_the_helper_compiles_what_a_run_loads(tmp_path):
     lock = tmp_path / "cache" / "fdem-contact-helper.lock"
     os.makedirs(lock.parent)
     lock.touch()
-    r = subprocess.run([sys.executable, "-m", "fdem.warmup", "contact", str(lock)], env=env, capture_output=True,
-                       text=True, timeout=600)
-    assert r.returncode == 0, r.stderr
+    # its run may end first (one that calls no pair kernel): the pipe of its stderr is closed then, and the helper
+    # must still finish and give its lock back (gmsh's SIGPIPE default once killed it there, the lock left behind)
+    p = subprocess.Popen([sys.executable, "-m", "fdem.warmup", "contact", str(lock)], env=env,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    p.stderr.close()
+    assert p.wait(timeout=600) == 0               # not -13 (SIGPIPE)
     assert not lock.exists()                      # the helper gives its lock back
     r = subprocess.run([sys.executable, "-c", CHECK], env=env, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
