@@ -178,6 +178,9 @@ def test_what_performance_md_says_of_the_cold_start_holds():
     assert f"Without the helper they take {min(no_helper):.1f}-{max(no_helper):.1f} s" in text
     assert ("**not met**" in text.split("cold_start.json#cold_start")[1][:2000]) == (max(without + helper) > 20.0)
     assert f"The largest process peaks at {max(int(r[4]) for r in rows)} MB" in text
+    status = " ".join(open(os.path.join(ROOT, "docs", "status.md")).read().split())
+    if max(without + helper) <= 20.0:
+        assert f"every example at {max(without + helper):.1f} s or less" in status
 
 
 def test_what_performance_md_says_of_the_scale_holds():
