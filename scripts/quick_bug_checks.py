@@ -9,6 +9,7 @@ runs/quick-bug-checks): whether the case passed (it must not), its failures and 
 a clean tree; it leaves the tree as it found it. A bug whose run does not finish is stopped by a ^C of its verify
 process; the file is restored all the same.
 """
+import contextlib
 import json
 import os
 import shutil
@@ -59,6 +60,24 @@ BUGS = [
 ]
 
 
+@contextlib.contextmanager
+def bug_applied(rel, old, new):
+    """The file rel (relative to the repository) with its one occurrence of old replaced by new while the block runs,
+    restored byte for byte afterwards, whatever happens (ValueError, and nothing changed, unless old is there once)."""
+    path = os.path.join(ROOT, rel)
+    src = open(path).read()
+    if src.count(old) != 1:
+        raise ValueError(f"{rel}: the line of the bug is not there once ({src.count(old)} times)")
+    shutil.copy(path, path + ".bugbak")
+    try:
+        open(path, "w").write(src.replace(old, new))
+        yield
+    finally:
+        shutil.copy(path + ".bugbak", path)
+        os.remove(path + ".bugbak")
+    assert open(path).read() == src
+
+
 def main(argv):
     out = "runs/quick-bug-checks"
     if "--out" in argv:
@@ -75,24 +94,17 @@ def main(argv):
     for case, rel, old, new, what in BUGS:
         if argv and case not in argv:
             continue
-        path = os.path.join(ROOT, rel)
-        src = open(path).read()
-        if src.count(old) != 1:
-            print(f"quick_bug_checks.py: {rel}: the line of the bug for {case} is not there once "
-                  f"({src.count(old)} times): update BUGS", file=sys.stderr)
-            return 2
-        shutil.copy(path, path + ".bugbak")
         case_out = os.path.join(out, case)
         try:
-            open(path, "w").write(src.replace(old, new))
-            shutil.rmtree(case_out, ignore_errors=True)
-            r = subprocess.run([sys.executable, "-m", "fdem.cli", "verify", "--quick", "--cases", case, "--no-progress",
-                                "--workers", "0", "--out", case_out], cwd=ROOT, capture_output=True, text=True,
-                               env=dict(os.environ, FDEM_NO_WARMUP="1", NUMBA_NUM_THREADS="1"))
-        finally:
-            shutil.copy(path + ".bugbak", path)
-            os.remove(path + ".bugbak")
-        assert open(path).read() == src
+            with bug_applied(rel, old, new):
+                shutil.rmtree(case_out, ignore_errors=True)
+                r = subprocess.run([sys.executable, "-m", "fdem.cli", "verify", "--quick", "--cases", case,
+                                    "--no-progress", "--workers", "0", "--out", case_out], cwd=ROOT,
+                                   capture_output=True, text=True,
+                                   env=dict(os.environ, FDEM_NO_WARMUP="1", NUMBA_NUM_THREADS="1"))
+        except ValueError as e:
+            print(f"quick_bug_checks.py: {e} (the bug for {case}): update BUGS", file=sys.stderr)
+            return 2
         rec = {"case": case, "bug": what, "file": rel, "rc": r.returncode}
         try:
             c = json.load(open(os.path.join(case_out, "results.json")))["cases"][0]
