@@ -78,12 +78,18 @@ def bug_applied(rel, old, new):
     assert open(path).read() == src
 
 
+def out_option(argv, default):
+    """The value of --out DIR in argv (removed from it), or default."""
+    if "--out" not in argv:
+        return default
+    k = argv.index("--out")
+    out = argv[k + 1]
+    del argv[k:k + 2]
+    return out
+
+
 def main(argv):
-    out = "runs/quick-bug-checks"
-    if "--out" in argv:
-        k = argv.index("--out")
-        out = argv[k + 1]
-        del argv[k:k + 2]
+    out = out_option(argv, "runs/quick-bug-checks")
     unknown = set(argv) - {b[0] for b in BUGS}
     if unknown:
         print(f"quick_bug_checks.py: no bug listed for {sorted(unknown)}; cases with bugs: "

@@ -15,7 +15,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from quick_bug_checks import ROOT, bug_applied  # noqa: E402
+from quick_bug_checks import ROOT, bug_applied, out_option  # noqa: E402
 
 TESTS = ["tests/unit/test_matrix_flow.py", "tests/unit/test_pore_joints.py", "tests/unit/test_pore_joint_handover.py",
          "tests/unit/test_leak_off.py", "tests/verification/test_terzaghi.py", "tests/verification/test_mandel.py",
@@ -47,13 +47,9 @@ BUGS = [
 
 
 def main(argv):
-    out = "runs/suite-bug-checks"
-    if "--out" in argv:
-        k = argv.index("--out")
-        out = argv[k + 1]
-        del argv[k:k + 2]
-    chosen = [int(a) for a in argv] or list(range(1, len(BUGS) + 1))
-    if any(not 1 <= k <= len(BUGS) for k in chosen):
+    out = out_option(argv, "runs/suite-bug-checks")
+    chosen = [int(a) for a in argv if a.isdigit()] or list(range(1, len(BUGS) + 1))
+    if len(chosen) != len(argv) and argv or any(not 1 <= k <= len(BUGS) for k in chosen):
         print(f"suite_bug_checks.py: bugs are numbered 1-{len(BUGS)}, not {argv}", file=sys.stderr)
         return 2
     os.makedirs(out, exist_ok=True)
