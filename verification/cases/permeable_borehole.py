@@ -11,10 +11,10 @@ import numpy as np
 from . import example_scene, fdem_record, run_to_times
 
 NAME = "permeable_borehole"
-QUICK = False    # fails at T = 0.2 by the sudden load's waves at every h: full report only
+QUICK = False    # fails at T = 0.2 at every h (FDEM's waves, reflected by the coarsening far mesh): full report only
 TITLE = "A borehole pressurised in a permeable matrix: the pore-pressure front"
 A, P_W, E, NU, ALPHA, M, KAPPA = 0.1, 1e6, 1e9, 0.3, 0.9, 5e9, 4e-10
-# the judged times, set before the case's first run; T = 0.2 fails by the sudden load's waves (4.7% at h = a/4)
+# the judged times, set before the case's first run; T = 0.2 fails by FDEM's reflected waves (4.75% at h = a/4)
 TIMES_T = (0.2, 0.5, 1.0, 2.0)
 ABOUT = ("A borehole a = 0.1 m whose wall is held at the pore pressure p_w = 1 MPa and loaded by it from t = 0, in a "
          "disc of 200 a (examples/permeable_borehole.toml): E = 1 GPa, nu = 0.3, alpha = 0.9, M = 5 GPa, "
@@ -22,8 +22,10 @@ ABOUT = ("A borehole a = 0.1 m whose wall is held at the pore pressure p_w = 1 M
          "(Carslaw & Jaeger 1959, Sect. 13.3, inverted by Gaver-Stehfest), exact for this poroelastic problem in an "
          "infinite medium (Detournay & Cheng 1988). Quantity `p`: the largest error of the pore pressure at the "
          "vertices within 10 a, over p_w, at T = c t / a^2 = 0.2, 0.5, 1 and 2 (the front reaches about 7 a). FDEM is "
-         "dynamic: at T = 0.2 (4 ms) the sudden load's waves have not decayed (damping c_d = 300 1/s), and the case "
-         "fails there; `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The rows "
+         "dynamic: at T = 0.2 (4 ms) its waves, reflected back where the scene's mesh coarsens beyond 6 a, have not "
+         "decayed (damping c_d = 300 1/s), and the case fails there; the same borehole with inertia in one radial "
+         "dimension (verification/analytical/poroelastic_dynamic.py) is within 0.37% of the quasi-static reference "
+         "at T = 0.2 (docs/physics.md, 'What fails at T = 0.2'); `p_error_late` is the largest error over T = 0.5, 1 and 2, beside it, not judged. The rows "
          "`fdem local damping 0.2` run the same scene with Cundall's local damping alpha = 0.2 instead of the global "
          "one (model.local_damping), chosen after the failure from a sweep at h = a/4 (T = 0.2 erred by 4.75, 0.97 "
          "and 4.6% at alpha = 0.05, 0.2, 0.8: scripts/borehole_damping.py 4 --local 0.05 0.2 0.8 at commit "
