@@ -335,6 +335,11 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("fdem: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of stdout ended (`fdem info SCENE | head`): no file error, nothing to say; stdout goes to
+        # /dev/null so that the interpreter's last flush finds nothing to fail on, and the code is a SIGPIPE's
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except OSError as e:
         print(f"fdem: file error: {file_error(e)}", file=sys.stderr)
         return 4

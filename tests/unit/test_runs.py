@@ -276,3 +276,15 @@ def test_checkpoint_time_interval_and_keep(tmp_path):
     dt = json.loads((run / "summary.json").read_text())["dt"]
     # the newest two of the checkpoints at the first steps past 5e-4, 1e-3, 1.5e-3 s
     assert [int(np.floor(t / 5e-4 + 1e-9)) for t in times] == [2, 3] and all((t % 5e-4) < dt for t in times)
+
+
+def test_a_closed_output_pipe_ends_quietly_with_sigpipes_code():
+    """`fdem info SCENE | head`: the reader of stdout ends first. fdem says nothing and exits 141 (as a program a
+    SIGPIPE stops), not a file error (4) with a message about an unnamed file, and not killed by SIGPIPE itself, which
+    gmsh's initialisation had made the default (fdem.mesh sets it back to ignored)."""
+    p = subprocess.Popen([sys.executable, "-m", "fdem.cli", "info", os.path.join(ROOT, "examples", "block_pull.toml")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+    p.stdout.close()                 # before fdem writes anything
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=300) == 141, err
+    assert err == ""
