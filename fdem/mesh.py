@@ -187,12 +187,13 @@ class _meshing_notices:
 MESHING_NOTICE_S = 30.0
 
 
-def _ignore_sigpipe_again():
+def ignore_sigpipe_again():
     """gmsh.initialize resets SIGPIPE to its default action (/proc/self/status shows it), after which a write to a
     closed pipe or socket kills the process instead of raising BrokenPipeError: `fdem run`'s compile helper died so,
     its lock left behind, when its run had ended before it. Set it back to ignored, as Python starts, unless the
     program chose otherwise; through libc, since the disposition is the process's and signal.signal works only on
-    the main thread (a Dask worker meshes on another)."""
+    the main thread (a Dask worker meshes on another). Called after every gmsh.initialize of fdem's, and by the
+    report after each task (continuum_ref's solvers mesh with gmsh in the worker's process too)."""
     import ctypes
     import signal
     if signal.getsignal(signal.SIGPIPE) != signal.SIG_IGN:
@@ -209,7 +210,7 @@ def _gmsh(scene, mats):
     g = scene["geometry"]
     h = g["mesh_size"]
     gmsh.initialize(interruptible=False)
-    _ignore_sigpipe_again()
+    ignore_sigpipe_again()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.NumThreads", 1)

@@ -39,6 +39,8 @@ def execute(kind, name, task, folder=None):
         rec["failed"] = None
     except Exception as e:   # noqa: BLE001 - a failing case must become a failed row, with its reason
         rec = {"failed": f"{type(e).__name__}: {e}", "traceback": traceback.format_exc(limit=6)}
+    from fdem.mesh import ignore_sigpipe_again
+    ignore_sigpipe_again()      # a task's gmsh (continuum_ref's too) left SIGPIPE at its default in this worker
     rec["task_wall_s"] = time.perf_counter() - t0 + catalogue.resumed_wall_s()
     if catalogue.resumed_wall_s():
         rec["resumed_after_s"] = catalogue.resumed_wall_s()     # this much of it ran before an interruption

@@ -312,3 +312,30 @@ def test_the_default_workers_are_the_cores_this_process_may_use(monkeypatch):
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {1}, raising=False)
     monkeypatch.setattr(os, "cpu_count", lambda: 16)
     assert report.usable_cores() == 1           # taskset -c 1 on a 16-core machine: one worker, not 16
+
+
+def test_a_task_that_resets_sigpipe_leaves_its_worker_ignoring_it(monkeypatch):
+    """gmsh's initialisation (continuum_ref meshes in the worker's own process) and importing dolfinx reset SIGPIPE
+    to its default, after which a write to a closed socket kills a Dask worker instead of raising: report.execute
+    sets it back to ignored after each task."""
+    import ctypes
+    import signal
+
+    def ignored():
+        mask = int(next(l for l in open("/proc/self/status") if l.startswith("SigIgn")).split()[1], 16)
+        return bool(mask >> (signal.SIGPIPE - 1) & 1)
+
+    libc = ctypes.CDLL(None)
+    libc.signal.restype = ctypes.c_void_p
+    libc.signal.argtypes = (ctypes.c_int, ctypes.c_void_p)
+
+    def run(t):
+        libc.signal(int(signal.SIGPIPE), 0)      # SIG_DFL, as gmsh.initialize leaves it
+        assert not ignored()
+        return {"error": {"q": 0.0}, "wall_s": 1e-3, "steps": 1, "elements": 1}
+    _fake_case(monkeypatch, run)
+    try:
+        report.execute("case", "fake", {"method": "fdem", "resolution": "h = 1", "h": 1.0, "target": True})
+        assert ignored()
+    finally:
+        libc.signal(int(signal.SIGPIPE), 1)      # this process as Python starts it, whatever happened
