@@ -1,8 +1,9 @@
 """A borehole suddenly pressurised in a poroelastic disc, with inertia: the dynamic reference for `permeable_borehole`.
 
 The case's reference (Carslaw & Jaeger's radial diffusion, `poroelastic.radial_diffusion_pressure`) is quasi-static;
-FDEM is explicit dynamics, and its sudden load's waves are still in the near field at c t / a^2 = 0.2. This module
-solves the same problem with inertia, as a further check of what FDEM computes there (not as the case's judge):
+FDEM is explicit dynamics, and the case fails at c t / a^2 = 0.2. This module solves the same problem with inertia,
+as a further check of what FDEM computes there (not as the case's judge; docs/physics.md, "What fails at T = 0.2":
+inertia alone stays within 0.4% of the quasi-static reference there):
 
     rho u_tt + c_d rho u_t = d sigma_rr / dr + (sigma_rr - sigma_tt) / r,   sigma = sigma' - alpha (p - p0) I,
     (1 / M) p_t + alpha d/dt (u_r + u / r) = (1 / r) d/dr (kappa r p_r),
