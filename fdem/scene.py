@@ -925,7 +925,10 @@ def _effects(file, raw, data):
         if not rigid:
             inferred.append("coupling")
     if "effects" not in raw:
-        return inferred, True
+        # in EFFECTS' order, as a given list is: the resolved scene (a checkpoint's) then parses to itself (inferred
+        # in the order found, a permeable jointed scene read its effects back in another order, and its checkpoints
+        # were refused as another scene's); the Simulation builds and steps the effects in its own order either way
+        return [e for e in EFFECTS if e in inferred], True
     given = raw["effects"]
     if not isinstance(given, list) or not all(isinstance(e, str) for e in given):
         raise SceneError(file, "effects", given, f"a list of effect names from {list(EFFECTS)}")

@@ -83,3 +83,46 @@ def test_execute_carries_the_earlier_wall_time_and_removes_the_folder(tmp_path, 
     _, _, _, rec = report.execute("case", "fake", {"h": 1.0}, str(folder))
     assert rec["failed"] is None and rec["task_wall_s"] >= 100.0 and rec["resumed_after_s"] == 100.0
     assert not os.path.exists(folder)
+
+
+def test_a_permeable_kgd_resumes_bit_for_bit(tmp_path, monkeypatch):
+    """kgd_permeable's run (fracture network, permeable matrix, pore pressure in the joints, the joints' hand-over to
+    the network) through its Resumable, interrupted after 3 of 6 samples and resumed: every sampled quantity the same
+    bits as the uninterrupted run's, joints broken on the way."""
+    from fdem.simulation import Simulation
+    from verification.cases import kgd_permeable as kp
+    monkeypatch.setattr(cases, "CHECKPOINT_S", 0.0)
+    monkeypatch.setattr(cases.Resumable, "_here", staticmethod(lambda: dict(CLEAN)))
+
+    def build():
+        sc = kp.scene(0.06)
+        sc.data["time"]["end_time"] = 0.25 * kp.T_END
+        return Simulation(sc)
+
+    def sampled(folder, stop_after=None):
+        cases.set_task_folder(folder)
+        rs = cases.Resumable(build)
+        count = [0]
+        real = rs.save_if_due
+
+        def save_then_stop(state, force=False):
+            real(state, force)
+            count[0] += 1
+            if stop_after is not None and count[0] >= stop_after:
+                raise Interrupted("the session ended")
+        rs.save_if_due = save_then_stop
+        try:
+            return rs, kp.sample(rs.sim, samples=6, resumable=rs)
+        except Interrupted:
+            return rs, None
+        finally:
+            cases.set_task_folder(None)
+
+    _, whole = sampled(None)
+    folder = str(tmp_path / "task")
+    assert sampled(folder, stop_after=3)[1] is None
+    rs, resumed = sampled(folder)
+    assert rs.resumed and rs.sim.step_count == rs.sim.n_steps
+    assert int(rs.sim.effect("cohesion").broken.sum()) > 0
+    for q in whole:
+        assert np.array_equal(np.asarray(resumed[q]), np.asarray(whole[q])), q

@@ -288,3 +288,16 @@ def test_a_closed_output_pipe_ends_quietly_with_sigpipes_code():
     err = p.stderr.read().decode()
     assert p.wait(timeout=300) == 141, err
     assert err == ""
+
+
+def test_every_examples_resolved_scene_parses_to_itself():
+    """A checkpoint stores the resolved scene and a resume parses it again and compares (fdem.checkpoint.check_scene):
+    the resolution must be idempotent for every shipped scene. The effects a scene infers were once listed in the
+    order found, which a permeable jointed scene's reparse put in another, so its runs could not be resumed."""
+    import tomllib
+
+    from fdem.scene import load_scene, parse_scene
+    for path in sorted(glob.glob(os.path.join(ROOT, "examples", "*.toml"))):
+        sc = load_scene(path)
+        again = parse_scene(tomllib.loads(sc.to_toml()), path)
+        assert again.to_toml() == sc.to_toml(), path

@@ -101,26 +101,29 @@ def scene(h, leak_off=C_L, q0=Q0):
     return sc
 
 
-def sample(sim, samples=60):
+def sample(sim, samples=60, resumable=None):
     """Step sim to its end, recording the lengths, the inlet pressure and the fluid volumes at `samples` times, denser
-    early."""
+    early (a Resumable's run, sim its .sim, goes on from its saved series)."""
     return sample_rows(sim, ("leaking_length", "fracture_half_length", "fracture_dissipated", "inlet_pressure",
                              "fluid_injected", "fluid_stored", "fluid_leaked", "fluid_leak_owed", "fluid_mass_error"),
-                       samples)
+                       samples, resumable)
 
 
-def sample_rows(sim, keys, samples=60):
+def sample_rows(sim, keys, samples=60, resumable=None):
     """Step sim to its end, recording the monitors' `keys` and the time at `samples` steps, denser early: a dict
-    of lists."""
+    of lists. With a Resumable (verification.cases; sim its .sim) the series is checkpointed with the run, and a
+    resumed run goes on from the series it saved."""
     from .kgd_toughness import step_sampling
     series = {"t": [], **{k: [] for k in keys}}
+    if resumable is not None and resumable.state:
+        series = resumable.state["series"]
 
     def record(row):
         series["t"].append(row["time"])
         for q in keys:
             series[q].append(float(row[q]))
 
-    step_sampling(sim, record, samples)
+    step_sampling(sim, record, samples, resumable, series)
     return series
 
 
@@ -143,9 +146,11 @@ def errors(series, leak_off=C_L, q0=Q0):
 
 def run(task):
     from fdem.simulation import Simulation
+    from . import Resumable
     leak_off, q0 = task.get("leak_off", C_L), task.get("q0", Q0)
-    sim = Simulation(scene(task["h"], leak_off, q0))
-    series = sample(sim)
+    rs = Resumable(lambda: Simulation(scene(task["h"], leak_off, q0)))     # its 1 cm run takes some 40 min of a core
+    sim = rs.sim
+    series = sample(sim, resumable=rs)
     fl = sim.effect("fluid_flow")
     stored_fraction = series["fluid_stored"][-1] / series["fluid_injected"][-1]
     ref_fraction = float(reference([T_END], leak_off, q0)["volume"][0] / (q0 * T_END))

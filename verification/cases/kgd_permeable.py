@@ -127,10 +127,11 @@ KEYS = ("wetted_length", "fracture_half_length", "fracture_dissipated", "inlet_p
         "matrix_mass_error")
 
 
-def sample(sim, samples=60):
-    """Step sim to its end, recording KEYS at `samples` times, denser early."""
+def sample(sim, samples=60, resumable=None):
+    """Step sim to its end, recording KEYS at `samples` times, denser early (a Resumable's run, sim its .sim, goes on
+    from its saved series)."""
     from .kgd_leakoff import sample_rows
-    return sample_rows(sim, KEYS, samples)
+    return sample_rows(sim, KEYS, samples, resumable)
 
 
 def errors(series):
@@ -159,8 +160,10 @@ def errors(series):
 
 def run(task):
     from fdem.simulation import Simulation
-    sim = Simulation(scene(task["h"]))
-    series = sample(sim)
+    from . import Resumable
+    rs = Resumable(lambda: Simulation(scene(task["h"])))     # its 1 cm run takes some 80 min of a core
+    sim = rs.sim
+    series = sample(sim, resumable=rs)
     stored = series["fluid_stored"][-1] / series["fluid_injected"][-1]
     ref = reference([T_END])
     ref_stored = float(ref["volume"][0] / (Q0 * T_END))
