@@ -202,10 +202,21 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
             done(futures[f], f.result())
     finally:
         bar.close()
+        shut_down(client, cluster)
+    return out, engine
+
+
+def shut_down(client, cluster):
+    """Close the Dask client and the local cluster (None: an outside scheduler's). Every task's row is in hand by
+    then (and in the journal): a cluster slow to shut down on a loaded machine is reported, not raised (a tornado
+    TimeoutError, an OSError, once lost a finished report so, as "fdem: file error")."""
+    try:
         client.close()
         if cluster is not None:
             cluster.close()
-    return out, engine
+    except OSError as e:
+        print(f"fdem verify: the Dask cluster did not shut down cleanly ({type(e).__name__}: {e}); the results are "
+              "kept", file=sys.stderr)
 
 
 # -- assembling the results ------------------------------------------------------------------------------------

@@ -339,3 +339,13 @@ def test_a_task_that_resets_sigpipe_leaves_its_worker_ignoring_it(monkeypatch):
         assert ignored()
     finally:
         libc.signal(int(signal.SIGPIPE), 1)      # this process as Python starts it, whatever happened
+
+
+def test_a_cluster_slow_to_shut_down_does_not_lose_the_report(capsys):
+    """Dask's close raising a TimeoutError (an OSError: tornado's, on a loaded machine) after every task finished once
+    ended `fdem verify` as a file error with no report written; report.shut_down reports it and goes on."""
+    class Slow:
+        def close(self):
+            raise TimeoutError()
+    report.shut_down(Slow(), Slow())
+    assert "did not shut down cleanly" in capsys.readouterr().err
