@@ -9,7 +9,9 @@ edge: the matrix's cost is its own column). The intact blocks on one thread are 
 
 Each scene runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in five blocks and
 the figures are the fastest block's (the median block's is recorded too); `--repeat N` runs the family N times and
-records every run's figure and their median.
+records every run's figure and their median. The intact blocks' two-thread speed-up is measured a second way too, in
+pairs of blocks on one and two threads that alternate on one simulation, each pair beside a compute-bound loop on one
+and two threads (the machine's own ceiling in that spell): time_threads_paired.
 """
 from __future__ import annotations
 
@@ -20,6 +22,7 @@ import time
 
 import numba
 import numpy as np
+from numba import njit, prange
 
 from ..scene import parse_scene
 from ..simulation import Simulation
@@ -27,6 +30,7 @@ from . import coupled
 from .reference import ReferenceUnavailable, library, reference_arrays, reference_run
 
 BLOCKS = 5       # timed blocks per scene and thread count
+PAIRS = 6        # pairs of blocks on one and two threads (time_threads_paired)
 FAMILY = [("block_2k", 0.024, False), ("block_10k", 0.0107, False), ("block_40k", 0.0054, False),
           ("block_10k_fragmenting", 0.0107, True), ("block_10k_permeable", 0.0107, False)]
 # the permeable block's matrix: a sandstone-like k = 1e-15 m^2, alpha = 0.8, M = 10 GPa, water
@@ -143,6 +147,60 @@ def time_scene(name, h, fragmenting, threads, steps):
     return r
 
 
+@njit(parallel=True, cache=True)
+def _ceiling_work(a, reps):
+    """A compute-bound parallel loop over a (n,) that moves no memory: what two threads of this machine give at best."""
+    s = 0.0
+    for i in prange(a.shape[0]):
+        x = a[i]
+        for r in range(reps):
+            x = x * 0.999999 + 1e-7 * np.sqrt(x + r)
+        s += x
+    return s
+
+
+def _seconds(f):
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
+
+def time_threads_paired(name, h, steps, threads=2):
+    """The two-thread speed-up of an intact block, measured in PAIRS pairs of blocks of steps // BLOCKS on one thread
+    and on `threads`, alternating on one simulation (one then two, two then one), so that both halves of a pair see
+    the same spell of a shared machine (a whole run on two threads after a whole run on one does not); each pair
+    also times _ceiling_work, as many calls as the block has steps, each as long as a step on one thread: the
+    machine's speed-up in that spell for work that no memory traffic or synchronisation within the step slows (the
+    step has several parallel loops per step, so this is a ceiling, not a reference). Returns {scene, threads,
+    speedup_pairs, speedup_median, ceiling_pairs, ceiling_median}."""
+    numba.set_num_threads(threads)
+    sim = Simulation(block_scene(h))
+    per_block = max(1, steps // BLOCKS)
+    a = np.random.default_rng(0).random(4096)
+    for t in (1, threads):      # compile both (one specialisation) and warm each thread count
+        numba.set_num_threads(t)
+        sim.step()
+        _ceiling_work(a, 1)
+    numba.set_num_threads(1)
+    step_s = _seconds(lambda: [sim.step() for _ in range(per_block)]) / per_block
+    reps = max(1, int(step_s / (_seconds(lambda: _ceiling_work(a, 200)) / 200)))
+
+    def block(t):
+        numba.set_num_threads(t)
+        return _seconds(lambda: [sim.step() for _ in range(per_block)]), \
+            _seconds(lambda: [_ceiling_work(a, reps) for _ in range(per_block)])
+
+    speedup, ceiling = [], []
+    for k in range(PAIRS):
+        order = (1, threads) if k % 2 == 0 else (threads, 1)
+        got = {t: block(t) for t in order}
+        speedup.append(got[1][0] / got[threads][0])
+        ceiling.append(got[1][1] / got[threads][1])
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return {"scene": name, "threads": threads, "speedup_pairs": speedup, "speedup_median": _median(speedup),
+            "ceiling_pairs": ceiling, "ceiling_median": _median(ceiling), "steps_per_block": per_block}
+
+
 def time_coupled(name, size, variant, threads, steps):
     """One scene of the coupled family (fdem/bench/coupled.py) in one variant at one thread count."""
     numba.set_num_threads(threads)
@@ -205,6 +263,11 @@ def targets(records):
             for n, _, frag in FAMILY:
                 if not frag and not n.endswith("_permeable") and (n, 1) in med and (n, t) in med:
                     lines.append(f"{n}: {med[(n, 1)] / med[(n, t)]:.2f}x faster on {t} threads (target >= 1.8)")
+                    r = rec[(n, t)]
+                    if "speedup_paired_median" in r:
+                        lines.append(f"{n}: {r['speedup_paired_median']:.2f}x faster on {t} threads in paired blocks, "
+                                     f"median of {len(r['speedup_paired'])} pairs (a compute-bound loop in the same "
+                                     f"pairs: {r['ceiling_paired_median']:.2f}x; target >= 1.8)")
         for r in records:
             if r["threads"] == t and r.get("variant") in ("explicit", "implicit"):
                 dry = med.get((f"{r['base_scene']}_dry", t))
@@ -232,6 +295,7 @@ def main(args):
     prov = record("fdem bench" + (" --coupled" if coupled_family else "") + (" --quick" if args.quick else "")
                   + (f" --repeat {repeat}" if repeat > 1 else ""))
     runs = {}       # (scene, threads) -> its records, one per run
+    paired = {}     # scene -> its time_threads_paired records, one per run
     for run in range(repeat):
         print(HEADER if repeat == 1 else f"run {run + 1} of {repeat}\n{HEADER}")
         for threads in sorted({1, min(2, max_threads)}):
@@ -243,6 +307,14 @@ def main(args):
                 r = job()
                 print(_row(r), flush=True)
                 runs.setdefault((r["scene"], threads), []).append(r)
+        if not coupled_family and max_threads >= 2:
+            for n, h, frag in family:
+                if not frag and not n.endswith("_permeable"):
+                    p = time_threads_paired(n, h, steps)
+                    print(f"{n}: paired blocks, 1 / 2 threads {' '.join(f'{x:.2f}' for x in p['speedup_pairs'])}; "
+                          f"the compute-bound loop beside them {' '.join(f'{x:.2f}' for x in p['ceiling_pairs'])}",
+                          flush=True)
+                    paired.setdefault(n, []).append(p)
     # whole runs of the family, repeated: the scenes interleave in time, so a slow spell of a shared machine
     # (seconds long, longer than one scene's blocks) does not fall on one scene only; the fastest run is kept, with
     # the first run's compile time, and the median of the runs beside it (the figure for a claim)
@@ -257,6 +329,12 @@ def main(args):
                      reference_ns_per_element_step_median=_median([x["reference_ns_per_element_step"] for x in rs]),
                      over_reference_runs=[x["over_reference_median_block"] for x in rs],
                      over_reference_median=_median([x["over_reference_median_block"] for x in rs]))
+        p = paired.get(r["scene"]) if r["threads"] >= 2 else None
+        if p:
+            sp = [x for q in p for x in q["speedup_pairs"]]
+            ce = [x for q in p for x in q["ceiling_pairs"]]
+            r.update(speedup_paired=sp, speedup_paired_median=_median(sp), ceiling_paired=ce,
+                     ceiling_paired_median=_median(ce))
         records.append(r)
     if repeat > 1:
         print(f"fastest of {repeat} runs\n{HEADER}")

@@ -34,6 +34,8 @@ def test_quick_bench_writes_the_records(tmp_path):
         # the intact block on one thread is timed beside the reference loop, block for block, and only it (where a C
         # compiler builds the reference: the bench says so otherwise)
         assert ("over_reference_median" in x) == (HAVE_CC and x["scene"] == "block_2k" and x["threads"] == 1)
+        # the intact block's two-thread record carries the paired measurement too (with two threads to have)
+        assert ("speedup_paired_median" in x) == (x["threads"] >= 2 and x["scene"] == "block_2k")
         # the permeable block's matrix is timed on its own, and only there
         assert (x["kernels"]["matrix"] > 0) == (x["scene"] == "block_10k_permeable")
     assert "fastest of 2 runs" in r.stdout
@@ -49,6 +51,12 @@ def test_target_lines_come_from_the_records():
     assert "fragmenting / intact 10k on 2 thread(s): 4.00x (target <= 3)" in lines
     assert "block_10k: 2.00x faster on 2 threads (target >= 1.8)" in lines
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)
+    lines = targets([rec("block_10k", 1, 30.0), dict(rec("block_10k", 2, 20.0), speedup_paired=[1.5, 1.7, 1.9],
+                                                     speedup_paired_median=1.7, ceiling_paired=[1.9, 2.0, 1.95],
+                                                     ceiling_paired_median=1.95)])
+    assert "block_10k: 1.50x faster on 2 threads (target >= 1.8)" in lines
+    assert "block_10k: 1.70x faster on 2 threads in paired blocks, median of 3 pairs (a compute-bound loop in the " \
+        "same pairs: 1.95x; target >= 1.8)" in lines
     lines = targets([rec("block_10k", 1, 30.0), rec("block_10k_permeable", 1, 75.0), rec("block_2k", 1, 33.0)])
     assert "permeable / impermeable 10k on 1 thread(s): 2.50x (the matrix effect's cost)" in lines
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)   # not the permeable one
@@ -68,3 +76,15 @@ def test_bad_repeat_is_refused():
     r = subprocess.run([sys.executable, "-m", "fdem.cli", "bench", "--repeat", "0"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 2 and "--repeat 0" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_paired_blocks_record_every_pair():
+    import numba
+    from fdem.bench import PAIRS, time_threads_paired
+    threads = min(2, numba.config.NUMBA_NUM_THREADS)
+    p = time_threads_paired("block_2k", 0.1, 10, threads=threads)
+    assert p["threads"] == threads and p["steps_per_block"] == 2
+    assert len(p["speedup_pairs"]) == len(p["ceiling_pairs"]) == PAIRS
+    assert all(x > 0 for x in p["speedup_pairs"] + p["ceiling_pairs"])
+    assert min(p["speedup_pairs"]) <= p["speedup_median"] <= max(p["speedup_pairs"])
+    assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS      # left as it found it
