@@ -237,9 +237,8 @@ class Cohesion(Effect):
                 self.events.append((sim.step_count, int(j), mode, float(x), float(y)))
             sim.joints_broken(js)
         if self.report_softening:
-            fresh = np.flatnonzero((self.damage.max(axis=1) > 0.0) & ~self.softening_reported)
+            fresh = joints.newly_softening(self.damage, self.softening_reported)
             if len(fresh):
-                self.softening_reported[fresh] = True
                 sim.joints_softening(fresh)
 
     def break_joints(self, sim, js):

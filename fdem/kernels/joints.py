@@ -224,6 +224,27 @@ def gather_slots(node_ptr, node_slot, slot_force, node_f):
 
 
 @njit(cache=True)
+def newly_softening(joint_damage, joint_reported):
+    """Indices (k,) of the joints not yet flagged in joint_reported (nj,) whose damage (nj, 2) is positive at either
+    end: they passed their peak since the last call, and are flagged now. One read of the damage when none has (the
+    common step); NumPy's damage.max(axis=1) over a short axis took more of a fluid-driven run than the joint forces."""
+    nj = joint_damage.shape[0]
+    n = 0
+    for j in range(nj):
+        if not joint_reported[j] and (joint_damage[j, 0] > 0.0 or joint_damage[j, 1] > 0.0):
+            n += 1
+    out = np.empty(n, dtype=np.int64)
+    if n:
+        k = 0
+        for j in range(nj):
+            if not joint_reported[j] and (joint_damage[j, 0] > 0.0 or joint_damage[j, 1] > 0.0):
+                out[k] = j
+                joint_reported[j] = True
+                k += 1
+    return out
+
+
+@njit(cache=True)
 def joint_mean_opening(x_n0, y_n0, x_n1, y_n1, x_m0, y_m0, x_m1, y_m1):
     """(mean normal opening u_n m, length m) of a joint from its nodes' positions (n0 n1 on triangle A, m0 m1 on B).
     Scalars only: numba passes arrays to a function with reference counting that a hot loop pays for at every call."""
