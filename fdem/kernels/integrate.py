@@ -28,7 +28,14 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
     speed2 = 0.0
     joints = node_joint_force.shape[0] > 0
     external = node_fext.shape[0] > 0      # not read where nothing writes it: 16 bytes a node less to move
+    # flat views indexed by unsigned integers, as the joint kernel: constant strides, no negative-index test
+    x, v, f_in, fj = node_x.reshape(-1), node_v.reshape(-1), node_f.reshape(-1), node_joint_force.reshape(-1)
+    fx, held, vfix = node_fext.reshape(-1), node_fixed.reshape(-1), node_vfix.reshape(-1)
+    # whether either damping is on, decided once: their sums and Cundall's force cost a sixth of an undamped update
+    damped_any = damping_c != 0.0 or local_alpha > 0.0
+    local = local_alpha > 0.0
     for i in prange(node_x.shape[0]):
+        u = np.uint64(i)
         m = node_mass[i]
         inv_m = 1.0 / m
         w = 0.0
@@ -36,29 +43,30 @@ def central_difference(node_x, node_v, node_f, node_joint_force, node_fext, node
         dmp_local = 0.0
         s2 = 0.0
         for d in range(2):
-            fe = node_fext[i, d] if external else 0.0
-            f = node_f[i, d] + fe
+            k = np.uint64(2) * u + np.uint64(d)
+            fe = fx[k] if external else 0.0
+            f = f_in[k] + fe
             if joints:
-                f += node_joint_force[i, 0, d] + node_joint_force[i, 1, d]
-            node_f[i, d] = f
-            v_old = node_v[i, d]
+                f += fj[np.uint64(4) * u + np.uint64(d)] + fj[np.uint64(4) * u + np.uint64(2 + d)]
+            f_in[k] = f
+            v_old = v[k]
             f_local = 0.0
-            if node_fixed[i, d]:
-                v_new = node_vfix[i, d]
+            if held[k]:
+                v_new = vfix[k]
                 fe += m * (v_new - v_old) * inv_dt - f    # the reaction works too
             else:
                 # Cundall (1987): opposes the motion by a fraction of the unbalanced force, so it stills
                 # oscillations and leaves a steady motion (whose force is small) nearly free
-                if local_alpha > 0.0:
+                if local:
                     f_local = local_alpha * abs(f) * (1.0 if v_old > 0.0 else (-1.0 if v_old < 0.0 else 0.0))
                 v_new = c_old * v_old + c_f * (f - f_local) * inv_m
             v_mid = 0.5 * (v_old + v_new)
             w += fe * v_mid
-            if not node_fixed[i, d]:
+            if damped_any and not held[k]:
                 dmp += v_mid * v_mid
                 dmp_local += f_local * v_mid
-            node_v[i, d] = v_new
-            node_x[i, d] += dt * v_new
+            v[k] = v_new
+            x[k] += dt * v_new
             s2 += v_new * v_new
         work += w
         damped += m * dmp

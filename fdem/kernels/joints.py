@@ -131,44 +131,56 @@ def joint_forces(node_x, joint_nodes, joint_h, joint_material, material_law, joi
     nj = joint_nodes.shape[0]
     nbroke = 0
     has_offset = joint_offset.shape[0] > 0    # an empty array: no in-situ stress, and no loads spent on it
+    # flat views indexed by unsigned integers: constant strides, and no test for negative indices at every access
+    # (numba wraps a signed index around); some 13% of the kernel's time on the bench block
+    x = node_x.reshape(-1)
+    jn = joint_nodes.reshape(-1)
+    law_t = material_law.reshape(-1)
+    dmg = joint_damage.reshape(-1)
+    st = joint_state.reshape(-1)
+    slot = node_joint_force.reshape(-1)
+    off = joint_offset.reshape(-1)
     for j in prange(nj):
         joint_newly_broken[j] = False
+        u = np.uint64(j)
+        n0, n1 = np.uint64(jn[4 * u]), np.uint64(jn[4 * u + 1])
+        m0, m1 = np.uint64(jn[4 * u + 2]), np.uint64(jn[4 * u + 3])
         if joint_broken[j]:
-            for q in range(4):
-                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 0] = 0.0
-                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 1] = 0.0
+            # n0 and m1 start their edge (slot 0), n1 and m0 end it (slot 1): SLOT_OF
+            for q in (4 * n0, 4 * m1, 4 * n1 + 2, 4 * m0 + 2):
+                slot[q] = 0.0
+                slot[q + 1] = 0.0
             continue
-        n0, n1, m0, m1 = joint_nodes[j, 0], joint_nodes[j, 1], joint_nodes[j, 2], joint_nodes[j, 3]
+        # every load first, every store last: the arrays may alias as far as the compiler knows, so a store in
+        # between would force it to load again what it already holds
+        x_n0, y_n0, x_n1, y_n1 = x[2 * n0], x[2 * n0 + 1], x[2 * n1], x[2 * n1 + 1]
+        x_m0, y_m0, x_m1, y_m1 = x[2 * m0], x[2 * m0 + 1], x[2 * m1], x[2 * m1 + 1]
         # chord of the joint's mid-line: length L times the unit tangent t; L n = (ty, -tx)
-        tx = 0.5 * (node_x[n1, 0] + node_x[m1, 0] - node_x[n0, 0] - node_x[m0, 0])
-        ty = 0.5 * (node_x[n1, 1] + node_x[m1, 1] - node_x[n0, 1] - node_x[m0, 1])
+        tx = 0.5 * (x_n1 + x_m1 - x_n0 - x_m0)
+        ty = 0.5 * (y_n1 + y_m1 - y_n0 - y_m0)
         L = math.sqrt(tx * tx + ty * ty)
         inv_L = 1.0 / L
-        law = joint_material[j]
+        lw = np.uint64(9) * np.uint64(joint_material[j])
         h = joint_h[j]
-        k_n = material_law[law, LAW_PF] / h         # penalty stiffness per unit area, Pa/m
+        k_n = law_t[lw + LAW_PF] / h                # penalty stiffness per unit area, Pa/m
         breakable = joint_breakable[j]
         ft = c = h_inv_pf = op = inv_op = sp_t = inv_sp_t = tanphi = inv_dopen = inv_dslip = 0.0
         if breakable:
-            ft = material_law[law, LAW_FT]
-            c = material_law[law, LAW_C]
-            h_inv_pf = h * material_law[law, LAW_INV_PF]
+            ft = law_t[lw + LAW_FT]
+            c = law_t[lw + LAW_C]
+            h_inv_pf = h * law_t[lw + LAW_INV_PF]
             op = 2.0 * ft * h_inv_pf                # peak opening, m
-            inv_op = k_n * material_law[law, LAW_HALF_INV_FT]
+            inv_op = k_n * law_t[lw + LAW_HALF_INV_FT]
             sp_t = 2.0 * c * h_inv_pf               # peak slip without compression, m
-            inv_sp_t = k_n * material_law[law, LAW_HALF_INV_C]
-            tanphi = material_law[law, LAW_TANPHI]
-            inv_dopen = material_law[law, LAW_INV_DOPEN]
-            inv_dslip = material_law[law, LAW_INV_DSLIP]
-        # every load first, every store last: the arrays may alias as far as the compiler knows, so a store in
-        # between would force it to load again what it already holds
-        x_n0, y_n0, x_n1, y_n1 = node_x[n0, 0], node_x[n0, 1], node_x[n1, 0], node_x[n1, 1]
-        x_m0, y_m0, x_m1, y_m1 = node_x[m0, 0], node_x[m0, 1], node_x[m1, 0], node_x[m1, 1]
+            inv_sp_t = k_n * law_t[lw + LAW_HALF_INV_C]
+            tanphi = law_t[lw + LAW_TANPHI]
+            inv_dopen = law_t[lw + LAW_INV_DOPEN]
+            inv_dslip = law_t[lw + LAW_INV_DSLIP]
         o_off = s_off = 0.0
         if has_offset:
-            o_off, s_off = joint_offset[j, 0], joint_offset[j, 1]
-        D0_old, D1_old = joint_damage[j, 0], joint_damage[j, 1]
-        o0_old, s0_old, o1_old, s1_old = joint_state[j, 0, 0], joint_state[j, 0, 1], joint_state[j, 1, 0], joint_state[j, 1, 1]
+            o_off, s_off = off[2 * u], off[2 * u + 1]
+        D0_old, D1_old = dmg[2 * u], dmg[2 * u + 1]
+        o0_old, s0_old, o1_old, s1_old = st[4 * u], st[4 * u + 1], st[4 * u + 2], st[4 * u + 3]
         o0, s0, D0, sig0, tau0, dw0 = _joint_end(x_m0 - x_n0, y_m0 - y_n0, tx, ty, inv_L, L, o_off, s_off, D0_old,
                                                  o0_old, s0_old, breakable, k_n, ft, c, tanphi, h_inv_pf, op, inv_op,
                                                  sp_t, inv_sp_t, inv_dopen, inv_dslip)
@@ -180,32 +192,32 @@ def joint_forces(node_x, joint_nodes, joint_h, joint_material, material_law, joi
         if soft != 0.0:
             joint_soft_work[j] += soft
         if D0 != D0_old:
-            joint_damage[j, 0] = D0
+            dmg[2 * u] = D0
         if D1 != D1_old:
-            joint_damage[j, 1] = D1
-        joint_state[j, 0, 0] = o0
-        joint_state[j, 0, 1] = s0
-        joint_state[j, 1, 0] = o1
-        joint_state[j, 1, 1] = s1
+            dmg[2 * u + 1] = D1
+        st[4 * u] = o0
+        st[4 * u + 1] = s0
+        st[4 * u + 2] = o1
+        st[4 * u + 3] = s1
         # traction on B is -(sig n + tau t); on A the opposite; end-point quadrature weight L/2. n0 starts A's
         # edge (slot 0) and m0 ends B's (slot 1); n1 ends A's edge and m1 starts B's
         fx0, fy0 = 0.5 * (sig0 * ty + tau0 * tx), 0.5 * (tau0 * ty - sig0 * tx)
         fx1, fy1 = 0.5 * (sig1 * ty + tau1 * tx), 0.5 * (tau1 * ty - sig1 * tx)
-        node_joint_force[n0, 0, 0] = fx0
-        node_joint_force[n0, 0, 1] = fy0
-        node_joint_force[m0, 1, 0] = -fx0
-        node_joint_force[m0, 1, 1] = -fy0
-        node_joint_force[n1, 1, 0] = fx1
-        node_joint_force[n1, 1, 1] = fy1
-        node_joint_force[m1, 0, 0] = -fx1
-        node_joint_force[m1, 0, 1] = -fy1
+        slot[4 * n0] = fx0
+        slot[4 * n0 + 1] = fy0
+        slot[4 * m0 + 2] = -fx0
+        slot[4 * m0 + 3] = -fy0
+        slot[4 * n1 + 2] = fx1
+        slot[4 * n1 + 3] = fy1
+        slot[4 * m1] = -fx1
+        slot[4 * m1 + 1] = -fy1
         if breakable and D0 >= 1.0 and D1 >= 1.0:
             joint_broken[j] = True
             joint_newly_broken[j] = True
             nbroke += 1
-            for q in range(4):
-                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 0] = 0.0
-                node_joint_force[joint_nodes[j, q], SLOT_OF[q], 1] = 0.0
+            for q in (4 * n0, 4 * m1, 4 * n1 + 2, 4 * m0 + 2):
+                slot[q] = 0.0
+                slot[q + 1] = 0.0
     return nbroke
 
 
