@@ -159,6 +159,13 @@ def _ceiling_work(a, reps):
     return s
 
 
+@njit(parallel=True, cache=True)
+def _stream_work(a, b, c):
+    """A memory-bound parallel loop, c = a + 0.5 b over (n,): what two threads give for work that moves memory."""
+    for i in prange(a.shape[0]):
+        c[i] = a[i] + 0.5 * b[i]
+
+
 def _seconds(f):
     t0 = time.perf_counter()
     f()
@@ -171,16 +178,21 @@ def time_threads_paired(name, h, steps, threads=2):
     the same spell of a shared machine (a whole run on two threads after a whole run on one does not); each pair
     also times _ceiling_work, as many calls as the block has steps, each as long as a step on one thread: the
     machine's speed-up in that spell for work that no memory traffic or synchronisation within the step slows (the
-    step has several parallel loops per step, so this is a ceiling, not a reference). Returns {scene, threads,
-    speedup_pairs, speedup_median, ceiling_pairs, ceiling_median}."""
+    step has several parallel loops per step, so this is a ceiling, not a reference), and _stream_work as often over
+    three arrays of 64 bytes per element of the block each (about what a step moves): the speed-up of memory traffic
+    in that spell. Returns {scene, threads, speedup_pairs, speedup_median, ceiling_pairs, ceiling_median,
+    stream_pairs, stream_median}."""
     numba.set_num_threads(threads)
     sim = Simulation(block_scene(h))
     per_block = max(1, steps // BLOCKS)
     a = np.random.default_rng(0).random(4096)
+    n = 8 * (sim.model.n_triangles + sim.model.n_joints)        # 64 bytes per element in each of three arrays
+    sa, sb, sc = np.ones(n), np.ones(n), np.zeros(n)
     for t in (1, threads):      # compile both (one specialisation) and warm each thread count
         numba.set_num_threads(t)
         sim.step()
         _ceiling_work(a, 1)
+        _stream_work(sa, sb, sc)
     numba.set_num_threads(1)
     step_s = _seconds(lambda: [sim.step() for _ in range(per_block)]) / per_block
     reps = max(1, int(step_s / (_seconds(lambda: _ceiling_work(a, 200)) / 200)))
@@ -188,17 +200,20 @@ def time_threads_paired(name, h, steps, threads=2):
     def block(t):
         numba.set_num_threads(t)
         return _seconds(lambda: [sim.step() for _ in range(per_block)]), \
-            _seconds(lambda: [_ceiling_work(a, reps) for _ in range(per_block)])
+            _seconds(lambda: [_ceiling_work(a, reps) for _ in range(per_block)]), \
+            _seconds(lambda: [_stream_work(sa, sb, sc) for _ in range(per_block)])
 
-    speedup, ceiling = [], []
+    speedup, ceiling, stream = [], [], []
     for k in range(PAIRS):
         order = (1, threads) if k % 2 == 0 else (threads, 1)
         got = {t: block(t) for t in order}
         speedup.append(got[1][0] / got[threads][0])
         ceiling.append(got[1][1] / got[threads][1])
+        stream.append(got[1][2] / got[threads][2])
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     return {"scene": name, "threads": threads, "speedup_pairs": speedup, "speedup_median": _median(speedup),
-            "ceiling_pairs": ceiling, "ceiling_median": _median(ceiling), "steps_per_block": per_block}
+            "ceiling_pairs": ceiling, "ceiling_median": _median(ceiling), "stream_pairs": stream,
+            "stream_median": _median(stream), "steps_per_block": per_block}
 
 
 def time_coupled(name, size, variant, threads, steps):
@@ -266,8 +281,9 @@ def targets(records):
                     r = rec[(n, t)]
                     if "speedup_paired_median" in r:
                         lines.append(f"{n}: {r['speedup_paired_median']:.2f}x faster on {t} threads in paired blocks, "
-                                     f"median of {len(r['speedup_paired'])} pairs (a compute-bound loop in the same "
-                                     f"pairs: {r['ceiling_paired_median']:.2f}x; target >= 1.8)")
+                                     f"median of {len(r['speedup_paired'])} pairs (in the same pairs a compute-bound "
+                                     f"loop {r['ceiling_paired_median']:.2f}x, a memory-bound one "
+                                     f"{r.get('stream_paired_median', float('nan')):.2f}x; target >= 1.8)")
         for r in records:
             if r["threads"] == t and r.get("variant") in ("explicit", "implicit"):
                 dry = med.get((f"{r['base_scene']}_dry", t))
@@ -312,8 +328,8 @@ def main(args):
                 if not frag and not n.endswith("_permeable"):
                     p = time_threads_paired(n, h, steps)
                     print(f"{n}: paired blocks, 1 / 2 threads {' '.join(f'{x:.2f}' for x in p['speedup_pairs'])}; "
-                          f"the compute-bound loop beside them {' '.join(f'{x:.2f}' for x in p['ceiling_pairs'])}",
-                          flush=True)
+                          f"the compute-bound loop beside them {' '.join(f'{x:.2f}' for x in p['ceiling_pairs'])}; "
+                          f"the memory-bound one {' '.join(f'{x:.2f}' for x in p['stream_pairs'])}", flush=True)
                     paired.setdefault(n, []).append(p)
     # whole runs of the family, repeated: the scenes interleave in time, so a slow spell of a shared machine
     # (seconds long, longer than one scene's blocks) does not fall on one scene only; the fastest run is kept, with
@@ -333,8 +349,9 @@ def main(args):
         if p:
             sp = [x for q in p for x in q["speedup_pairs"]]
             ce = [x for q in p for x in q["ceiling_pairs"]]
+            st = [x for q in p for x in q["stream_pairs"]]
             r.update(speedup_paired=sp, speedup_paired_median=_median(sp), ceiling_paired=ce,
-                     ceiling_paired_median=_median(ce))
+                     ceiling_paired_median=_median(ce), stream_paired=st, stream_paired_median=_median(st))
         records.append(r)
     if repeat > 1:
         print(f"fastest of {repeat} runs\n{HEADER}")

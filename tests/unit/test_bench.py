@@ -53,10 +53,11 @@ def test_target_lines_come_from_the_records():
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)
     lines = targets([rec("block_10k", 1, 30.0), dict(rec("block_10k", 2, 20.0), speedup_paired=[1.5, 1.7, 1.9],
                                                      speedup_paired_median=1.7, ceiling_paired=[1.9, 2.0, 1.95],
-                                                     ceiling_paired_median=1.95)])
+                                                     ceiling_paired_median=1.95, stream_paired=[1.2, 1.6, 1.7],
+                                                     stream_paired_median=1.6)])
     assert "block_10k: 1.50x faster on 2 threads (target >= 1.8)" in lines
-    assert "block_10k: 1.70x faster on 2 threads in paired blocks, median of 3 pairs (a compute-bound loop in the " \
-        "same pairs: 1.95x; target >= 1.8)" in lines
+    assert "block_10k: 1.70x faster on 2 threads in paired blocks, median of 3 pairs (in the same pairs a " \
+        "compute-bound loop 1.95x, a memory-bound one 1.60x; target >= 1.8)" in lines
     lines = targets([rec("block_10k", 1, 30.0), rec("block_10k_permeable", 1, 75.0), rec("block_2k", 1, 33.0)])
     assert "permeable / impermeable 10k on 1 thread(s): 2.50x (the matrix effect's cost)" in lines
     assert any(line.startswith("intact 2k-40k on 1 thread(s): 30.0-33.0") for line in lines)   # not the permeable one
@@ -84,7 +85,7 @@ def test_paired_blocks_record_every_pair():
     threads = min(2, numba.config.NUMBA_NUM_THREADS)
     p = time_threads_paired("block_2k", 0.1, 10, threads=threads)
     assert p["threads"] == threads and p["steps_per_block"] == 2
-    assert len(p["speedup_pairs"]) == len(p["ceiling_pairs"]) == PAIRS
-    assert all(x > 0 for x in p["speedup_pairs"] + p["ceiling_pairs"])
+    assert len(p["speedup_pairs"]) == len(p["ceiling_pairs"]) == len(p["stream_pairs"]) == PAIRS
+    assert all(x > 0 for x in p["speedup_pairs"] + p["ceiling_pairs"] + p["stream_pairs"])
     assert min(p["speedup_pairs"]) <= p["speedup_median"] <= max(p["speedup_pairs"])
     assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS      # left as it found it
