@@ -31,6 +31,7 @@ from .reference import ReferenceUnavailable, library, reference_arrays, referenc
 
 BLOCKS = 5       # timed blocks per scene and thread count
 PAIRS = 6        # pairs of blocks on one and two threads (time_threads_paired)
+WARM_STEPS = 5   # untimed steps before each block of a pair
 FAMILY = [("block_2k", 0.024, False), ("block_10k", 0.0107, False), ("block_40k", 0.0054, False),
           ("block_10k_fragmenting", 0.0107, True), ("block_10k_permeable", 0.0107, False)]
 # the permeable block's matrix: a sandstone-like k = 1e-15 m^2, alpha = 0.8, M = 10 GPa, water
@@ -175,7 +176,8 @@ def _seconds(f):
 def time_threads_paired(name, h, steps, threads=2):
     """The two-thread speed-up of an intact block, measured in PAIRS pairs of blocks of steps // BLOCKS on one thread
     and on `threads`, alternating on one simulation (one then two, two then one), so that both halves of a pair see
-    the same spell of a shared machine (a whole run on two threads after a whole run on one does not); each pair
+    the same spell of a shared machine (a whole run on two threads after a whole run on one does not), each block
+    after WARM_STEPS untimed steps at its thread count; each pair
     also times _ceiling_work, as many calls as the block has steps, each as long as a step on one thread: the
     machine's speed-up in that spell for work that no memory traffic or synchronisation within the step slows (the
     step has several parallel loops per step, so this is a ceiling, not a reference), and _stream_work as often over
@@ -199,6 +201,12 @@ def time_threads_paired(name, h, steps, threads=2):
 
     def block(t):
         numba.set_num_threads(t)
+        # a few untimed steps and passes first: each thread's share of the arrays moves into its own core's cache
+        # after the other thread count's block (timed at once, the two-thread block paid for that move: 1.0-1.4x
+        # for the memory-bound loop over the 10k block's 5 MB, 1.6-2.0x over the 2k block's 1 MB)
+        for _ in range(WARM_STEPS):
+            sim.step()
+            _stream_work(sa, sb, sc)
         return _seconds(lambda: [sim.step() for _ in range(per_block)]), \
             _seconds(lambda: [_ceiling_work(a, reps) for _ in range(per_block)]), \
             _seconds(lambda: [_stream_work(sa, sb, sc) for _ in range(per_block)])
