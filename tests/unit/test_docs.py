@@ -164,6 +164,28 @@ def test_what_performance_md_says_of_the_bench_holds():
     assert f"On one thread every coupled scene is within {min(one):.2f}-{max(one):.2f}x" in text
 
 
+def test_what_performance_md_says_of_two_threads_holds():
+    """The two-thread figures of docs/performance.md (item 3 of issue #26) are docs/bench.json's: the whole runs'
+    medians, and the table of the paired blocks with the loops beside them."""
+    from verification import doc_tables
+    text = " ".join(open(os.path.join(ROOT, "docs", "performance.md")).read().split())
+    bench = json.load(open(doc_tables.BENCH))
+    med = {(b["scene"], b["threads"]): b["ns_per_element_step_median"] for b in bench}
+    whole = [f"{med[(f'block_{n}', 1)] / med[(f'block_{n}', 2)]:.2f}x ({n})" for n in ("2k", "10k", "40k")]
+    assert f"Whole runs, medians of eight: {whole[0]}, {whole[1]} and {whole[2]} faster" in text
+    paired = [b for b in bench if b["threads"] == 2 and "speedup_paired" in b]
+    assert len(paired) == 3
+    for b in paired:
+        n = b["speedup_paired"]
+        row = (f"| {b['scene']} | {b['speedup_paired_median']:.2f}x | {b['ceiling_paired_median']:.2f}x | "
+               f"{b['stream_paired_median']:.2f}x | {sum(x >= 1.8 for x in n)} of {len(n)} |")
+        assert row in text, row
+    top = max(x for b in paired if b["scene"] != "block_2k" for x in b["speedup_paired"])
+    assert f"where it reaches 1.8x (up to {top:.1f}x)" in text
+    low = min(b["ceiling_paired"] for b in paired if b["scene"] == "block_2k")
+    assert f"falls as low as {min(low):.1f}x (on the 2k block's pairs)" in text
+
+
 def test_what_performance_md_says_of_the_cold_start_holds():
     """The verdict under docs/performance.md's cold-start table: the ranges it quotes are the table's (data/cold_start.json),
     and 'not met' while any example's first progress is past 20 s."""
