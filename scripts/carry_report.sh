@@ -7,7 +7,7 @@
 #   scripts/carry_report.sh restore OUT  # unpack them into OUT (a clean checkout of that commit's docs/verification)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-dest="$here/report-under-way"
+dest="${CARRY_DIR:-$here/report-under-way}"     # CARRY_DIR: another folder (the tests)
 case "${1:-}:${2:-}" in
   save:?*)
     out="$2"
@@ -25,7 +25,9 @@ case "${1:-}:${2:-}" in
     out="$2"
     [ -f "$dest/state.tar.xz" ] || { echo "carry_report: $dest/state.tar.xz: nothing carried" >&2; exit 2; }
     want="$(cat "$dest/COMMIT")"
-    have="$(git -C "$out" rev-parse HEAD)"
+    probe="$out"       # OUT may not exist yet: its checkout is that of its nearest existing folder
+    while [ ! -d "$probe" ]; do probe="$(dirname "$probe")"; done
+    have="$(git -C "$probe" rev-parse HEAD 2>/dev/null || echo "no git checkout")"
     [ "$want" = "$have" ] || { echo "carry_report: $out is at $have; the carried report is of $want: check that out first" >&2; exit 2; }
     mkdir -p "$out"
     xz -dc "$dest/state.tar.xz" | tar -C "$out" -xf -
