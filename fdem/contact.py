@@ -48,6 +48,7 @@ class PairScratch:
         self.node_lo = np.linspace(0, n_nodes, (node_parts or numba.get_num_threads()) + 1).astype(np.int64)
         self.part_pairs = np.zeros((len(self.node_lo) - 1, 2), dtype=np.int64)
         self.part_pairs[:, 1] = n_pairs
+        self.pair_nodes = np.arange(n_nodes, dtype=np.int64)      # every node, until scatter_ranges lists the pairs'
         self.tri_box = np.zeros((n_triangles, 4))
         self.tri_xy = np.zeros((n_triangles, 6))
         self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
@@ -62,7 +63,9 @@ class PairScratch:
     def scatter_ranges(self, pairs, tri_nodes):
         """Narrow each node range's pairs to those from the first to the last with a node in it (the list is
         sorted by key and the nodes numbered along the triangles' bandwidth-reducing order, so each range reads
-        about its share of the list instead of all of it)."""
+        about its share of the list instead of all of it); and list the nodes of the pairs' triangles, ascending,
+        the only ones where the contact force can be nonzero."""
+        self.pair_nodes = np.unique(tri_nodes[pairs].ravel()).astype(np.int64)
         if len(pairs) == 0:
             return
         part = np.searchsorted(self.node_lo, tri_nodes[pairs].reshape(len(pairs), 6), side="right") - 1
@@ -184,13 +187,14 @@ class Contact(Effect):
         self.friction_dissipated += self.scratch.forces(sim.node_x, sim.node_v, m.tri_nodes, pairs, self.pair_pn,
                                                         self.pair_pt, self.pair_mu, self.slip, self.stamp, self.calls,
                                                         sim.dt, self.node_force, boxes_now=True)
-        self._power_old = ck.add_forces(sim.node_f, self.node_force, sim.node_v)
+        self._power_old = ck.add_forces(sim.node_f, self.node_force, sim.node_v, self.scratch.pair_nodes)
 
     def compile_after_pairs(self, sim):
         """Compile (or load from the cache) the kernels a step calls after the pair kernels, its own and the node
         update, on empty views of their arrays: nothing is computed."""
-        ck.add_forces(sim.node_f[:0], self.node_force[:0], sim.node_v[:0])
-        ck.power(self.node_force[:0], sim.node_v[:0])
+        none = np.zeros(0, dtype=np.int64)
+        ck.add_forces(sim.node_f[:0], self.node_force[:0], sim.node_v[:0], none)
+        ck.power(self.node_force[:0], sim.node_v[:0], none)
         sim.compile_node_update()
 
     def build(self, sim):
@@ -229,7 +233,7 @@ class Contact(Effect):
     def after_step(self, sim):
         """Accumulate the work of this step's contact forces, f . (v_old + v_new) dt / 2."""
         if self._power_old is not None:
-            self.work += 0.5 * sim.dt * (self._power_old + ck.power(self.node_force, sim.node_v))
+            self.work += 0.5 * sim.dt * (self._power_old + ck.power(self.node_force, sim.node_v, self.scratch.pair_nodes))
 
     def stable_dt(self, sim):
         m = sim.model

@@ -573,10 +573,13 @@ def pair_forces(node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, 
 
 
 @njit(parallel=True, cache=True)
-def add_forces(node_f, node_force, node_v):
-    """node_f += node_force (nn, 2), N/m; returns the power of node_force at the velocities node_v, W/m."""
+def add_forces(node_f, node_force, node_v, nodes):
+    """node_f += node_force (nn, 2), N/m, at the nodes listed in nodes (k,) ascending (the nodes of the pair list's
+    triangles: node_force is zero elsewhere); returns the power of node_force at the velocities node_v, W/m. Over the
+    listed nodes only: a crack's pairs touch a small part of a large mesh, whose every node this pass read before."""
     s = 0.0
-    for i in prange(node_force.shape[0]):
+    for k in prange(nodes.shape[0]):
+        i = nodes[k]
         node_f[i, 0] += node_force[i, 0]
         node_f[i, 1] += node_force[i, 1]
         s += node_force[i, 0] * node_v[i, 0] + node_force[i, 1] * node_v[i, 1]
@@ -584,10 +587,12 @@ def add_forces(node_f, node_force, node_v):
 
 
 @njit(parallel=True, cache=True)
-def power(node_force, node_v):
-    """Sum of node_force . node_v over the nodes (nn, 2): W/m."""
+def power(node_force, node_v, nodes):
+    """Sum of node_force . node_v (nn, 2) over the nodes listed in nodes (k,), those where node_force may be
+    nonzero: W/m."""
     s = 0.0
-    for i in prange(node_force.shape[0]):
+    for k in prange(nodes.shape[0]):
+        i = nodes[k]
         s += node_force[i, 0] * node_v[i, 0] + node_force[i, 1] * node_v[i, 1]
     return s
 
