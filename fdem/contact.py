@@ -48,7 +48,9 @@ class PairScratch:
         self.node_lo = np.linspace(0, n_nodes, (node_parts or numba.get_num_threads()) + 1).astype(np.int64)
         self.part_pairs = np.zeros((len(self.node_lo) - 1, 2), dtype=np.int64)
         self.part_pairs[:, 1] = n_pairs
-        self.pair_nodes = np.arange(n_nodes, dtype=np.int64)      # every node, until scatter_ranges lists the pairs'
+        # every node and triangle, until scatter_ranges lists the pairs'
+        self.pair_nodes = np.arange(n_nodes, dtype=np.int64)
+        self.pair_tris = np.arange(n_triangles, dtype=np.int64)
         self.tri_box = np.zeros((n_triangles, 4))
         self.tri_xy = np.zeros((n_triangles, 6))
         self.chunk_lo = np.linspace(0, n_pairs, n_chunks + 1).astype(np.int64)
@@ -63,9 +65,10 @@ class PairScratch:
     def scatter_ranges(self, pairs, tri_nodes):
         """Narrow each node range's pairs to those from the first to the last with a node in it (the list is
         sorted by key and the nodes numbered along the triangles' bandwidth-reducing order, so each range reads
-        about its share of the list instead of all of it); and list the nodes of the pairs' triangles, ascending,
-        the only ones where the contact force can be nonzero."""
+        about its share of the list instead of all of it); and list the pairs' triangles, the only ones whose boxes
+        the passes read, and their nodes, the only ones where the contact force can be nonzero (ascending)."""
         self.pair_nodes = np.unique(tri_nodes[pairs].ravel()).astype(np.int64)
+        self.pair_tris = np.unique(pairs.ravel()).astype(np.int64)
         if len(pairs) == 0:
             return
         part = np.searchsorted(self.node_lo, tri_nodes[pairs].reshape(len(pairs), 6), side="right") - 1
@@ -75,7 +78,7 @@ class PairScratch:
 
     def boxes(self, node_x, tri_nodes, node_x_ref):
         """The triangles' boxes and coordinate rows now; returns the largest displacement since node_x_ref (m)."""
-        return ck.triangle_boxes(node_x, tri_nodes, self.tri_box, self.tri_xy, node_x_ref)
+        return ck.triangle_boxes(node_x, tri_nodes, self.tri_box, self.tri_xy, node_x_ref, self.pair_tris)
 
     def forces(self, node_x, node_v, tri_nodes, pairs, pair_pn, pair_pt, pair_mu, pair_slip, pair_stamp, stamp, dt,
                node_force, boxes_now=False):

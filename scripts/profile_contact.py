@@ -43,7 +43,7 @@ def main():
     x, v, tn, P, S = sim.node_x, sim.node_v, m.tri_nodes, co.pairs, co.scratch
     slip, stamp = co.slip.copy(), co.stamp.copy()
     passes = [
-        ("boxes of the triangles", lambda: ck.triangle_boxes(x, tn, S.tri_box, S.tri_xy, co.x_build)),
+        ("boxes of the triangles", lambda: ck.triangle_boxes(x, tn, S.tri_box, S.tri_xy, co.x_build, S.pair_tris)),
         ("pass 1, boxes", lambda: ck.screen_boxes(P, S.tri_box, S.chunk_lo, S.chunk_n, S.cand)),
         ("pass 2, edge lines", lambda: ck.screen_edges(S.tri_xy, P, S.chunk_lo, S.chunk_n, S.cand, S.edge_x, S.keep)),
         ("pass 3, normal, friction", lambda: ck.normal_forces(S.tri_xy, v, tn, P, co.pair_pn, co.pair_pt, co.pair_mu, slip,

@@ -246,12 +246,13 @@ def _beyond(px, py, qx, qy, ax, ay, bx, by, cx, cy):
 
 
 @njit(parallel=True, cache=True)
-def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy, node_x_ref):
-    """tri_box (nt, 4) = xmin, ymin, xmax, ymax of each triangle now, and tri_xy (nt, 6) its vertices x0 y0 x1 y1
-    x2 y2, m (the later passes read a triangle's coordinates as one row). Returns the largest |x - x_ref| of the
-    triangles' nodes, m: how far anything has moved since the pair list was built (node_x_ref, (nn, 2))."""
-    d2 = 0.0
-    for t in prange(tri_nodes.shape[0]):
+def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy, node_x_ref, tris):
+    """tri_box (nt, 4) = xmin, ymin, xmax, ymax of each triangle listed in tris (k,) now, and tri_xy (nt, 6) its
+    vertices x0 y0 x1 y1 x2 y2, m (the later passes read a triangle's coordinates as one row, and only those of the
+    pair list's triangles, which tris lists). Returns the largest |x - x_ref| over every node, m: how far anything
+    has moved since the pair list was built (node_x_ref, (nn, 2))."""
+    for k in prange(tris.shape[0]):
+        t = tris[k]
         a, b, c = tri_nodes[t, 0], tri_nodes[t, 1], tri_nodes[t, 2]
         x0, y0, x1, y1, x2, y2 = node_x[a, 0], node_x[a, 1], node_x[b, 0], node_x[b, 1], node_x[c, 0], node_x[c, 1]
         tri_xy[t, 0], tri_xy[t, 1], tri_xy[t, 2], tri_xy[t, 3], tri_xy[t, 4], tri_xy[t, 5] = x0, y0, x1, y1, x2, y2
@@ -259,10 +260,9 @@ def triangle_boxes(node_x, tri_nodes, tri_box, tri_xy, node_x_ref):
         tri_box[t, 1] = _mn(_mn(y0, y1), y2)
         tri_box[t, 2] = _mx(_mx(x0, x1), x2)
         tri_box[t, 3] = _mx(_mx(y0, y1), y2)
-        u0 = (x0 - node_x_ref[a, 0]) ** 2 + (y0 - node_x_ref[a, 1]) ** 2
-        u1 = (x1 - node_x_ref[b, 0]) ** 2 + (y1 - node_x_ref[b, 1]) ** 2
-        u2 = (x2 - node_x_ref[c, 0]) ** 2 + (y2 - node_x_ref[c, 1]) ** 2
-        d2 = max(d2, max(u0, max(u1, u2)))
+    d2 = 0.0
+    for i in prange(node_x.shape[0]):
+        d2 = max(d2, (node_x[i, 0] - node_x_ref[i, 0]) ** 2 + (node_x[i, 1] - node_x_ref[i, 1]) ** 2)
     return math.sqrt(d2)
 
 
