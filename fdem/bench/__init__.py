@@ -10,8 +10,8 @@ edge: the matrix's cost is its own column). The intact blocks on one thread are 
 Each scene runs on 1 and 2 threads. Timing excludes set-up and the first (JIT) step; the steps run in five blocks and
 the figures are the fastest block's (the median block's is recorded too); `--repeat N` runs the family N times and
 records every run's figure and their median. The intact blocks' two-thread speed-up is measured a second way too, in
-pairs of blocks on one and two threads that alternate on one simulation, each pair beside a compute-bound loop on one
-and two threads (the machine's own ceiling in that spell): time_threads_paired.
+pairs of blocks on one and two threads that alternate on one simulation, each pair beside a compute-bound and a
+memory-bound loop on one and two threads (what the machine gives in that spell): time_threads_paired.
 """
 from __future__ import annotations
 
@@ -127,7 +127,7 @@ def time_scene(name, h, fragmenting, threads, steps):
     t0 = time.perf_counter()
     sim.step()
     jit_s = time.perf_counter() - t0
-    intact = not fragmenting and not name.endswith("_permeable") and threads == 1
+    intact = _intact(name, fragmenting) and threads == 1
     reference = None
     if intact:
         try:
@@ -167,6 +167,11 @@ def _stream_work(a, b, c):
         c[i] = a[i] + 0.5 * b[i]
 
 
+def _intact(name, fragmenting):
+    """Whether a solid-family scene is an intact block (the reference loop's and the two-thread targets' scenes)."""
+    return not fragmenting and not name.endswith("_permeable")
+
+
 def _seconds(f):
     t0 = time.perf_counter()
     f()
@@ -201,9 +206,8 @@ def time_threads_paired(name, h, steps, threads=2):
 
     def block(t):
         numba.set_num_threads(t)
-        # a few untimed steps and passes first: each thread's share of the arrays moves into its own core's cache
-        # after the other thread count's block (timed at once, the two-thread block paid for that move: 1.0-1.4x
-        # for the memory-bound loop over the 10k block's 5 MB, 1.6-2.0x over the 2k block's 1 MB)
+        # a few untimed steps and passes first, so that each thread's share of the arrays is in its own core's cache
+        # before the clock starts, not where the other thread count's block left it
         for _ in range(WARM_STEPS):
             sim.step()
             _stream_work(sa, sb, sc)
@@ -273,7 +277,7 @@ def targets(records):
         if ("block_10k_permeable", t) in med and ("block_10k", t) in med:
             lines.append(f"permeable / impermeable 10k on {t} thread(s): "
                          f"{med[('block_10k_permeable', t)] / med[('block_10k', t)]:.2f}x (the matrix effect's cost)")
-        intact = [med[(n, t)] for n, _, frag in FAMILY if not frag and not n.endswith("_permeable") and (n, t) in med]
+        intact = [med[(n, t)] for n, _, frag in FAMILY if _intact(n, frag) and (n, t) in med]
         if len(intact) > 1:
             lines.append(f"intact 2k-40k on {t} thread(s): {min(intact):.1f}-{max(intact):.1f} ns per element-step, "
                          f"spread {100 * (max(intact) / min(intact) - 1):.0f}% (target: <= 35 on one thread, +-20%)")
@@ -284,14 +288,14 @@ def targets(records):
                              f" (fastest runs {r['over_reference']:.2f}; target <= 1.15)")
         if t > 1:
             for n, _, frag in FAMILY:
-                if not frag and not n.endswith("_permeable") and (n, 1) in med and (n, t) in med:
+                if _intact(n, frag) and (n, 1) in med and (n, t) in med:
                     lines.append(f"{n}: {med[(n, 1)] / med[(n, t)]:.2f}x faster on {t} threads (target >= 1.8)")
                     r = rec[(n, t)]
                     if "speedup_paired_median" in r:
                         lines.append(f"{n}: {r['speedup_paired_median']:.2f}x faster on {t} threads in paired blocks, "
                                      f"median of {len(r['speedup_paired'])} pairs (in the same pairs a compute-bound "
                                      f"loop {r['ceiling_paired_median']:.2f}x, a memory-bound one "
-                                     f"{r.get('stream_paired_median', float('nan')):.2f}x; target >= 1.8)")
+                                     f"{r['stream_paired_median']:.2f}x; target >= 1.8)")
         for r in records:
             if r["threads"] == t and r.get("variant") in ("explicit", "implicit"):
                 dry = med.get((f"{r['base_scene']}_dry", t))
@@ -333,7 +337,7 @@ def main(args):
                 runs.setdefault((r["scene"], threads), []).append(r)
         if not coupled_family and max_threads >= 2:
             for n, h, frag in family:
-                if not frag and not n.endswith("_permeable"):
+                if _intact(n, frag):
                     p = time_threads_paired(n, h, steps)
                     print(f"{n}: paired blocks, 1 / 2 threads {' '.join(f'{x:.2f}' for x in p['speedup_pairs'])}; "
                           f"the compute-bound loop beside them {' '.join(f'{x:.2f}' for x in p['ceiling_pairs'])}; "
