@@ -10,7 +10,9 @@ import csv
 import io
 import os
 import platform
+import threading
 import time
+import zlib
 
 import numpy as np
 
@@ -28,6 +30,7 @@ class RunWriter:
         self.out = self.folder.out
         out = scene["output"]
         self.fields = set(out["fields"])
+        self.compression_level = out["compression_level"] if out["compression"] == "zlib" else None
         self.checkpoint_interval = out["checkpoint_interval"]
         self.checkpoint_time = out["checkpoint_time_interval"]
         self.checkpoint_keep = out["checkpoint_keep"]
@@ -207,7 +210,7 @@ class RunWriter:
         path = os.path.join(self.out, name)
         tmp = f"{path}.tmp{os.getpid()}"
         try:
-            m.write(tmp, file_format="vtu")
+            write_vtu(tmp, m, self.compression_level)
             os.replace(tmp, path)
         finally:
             if os.path.exists(tmp):
@@ -378,6 +381,41 @@ def _truncate_lines(path, n_lines):
     with open(path, "r+b") as f:
         f.truncate(pos)
     return open(path, "ab")
+
+
+class _ZlibAtLevel:
+    """zlib for meshio's VTU writer at a chosen level (meshio calls zlib.compress(block) at zlib's default, 6)."""
+
+    def __init__(self, level):
+        self.level = level
+
+    def compress(self, data):
+        return zlib.compress(data, self.level)
+
+    def __getattr__(self, name):
+        return getattr(zlib, name)    # decompress and the rest, for a reader in another thread
+
+
+_VTU_WRITE = threading.Lock()
+
+
+def write_vtu(path, mesh, level):
+    """Write a meshio Mesh as a binary VTU file: its arrays zlib-compressed at `level` (1-9), or uncompressed for
+    None. meshio takes no level, so its writer's module-level zlib is swapped for the time of the write (under a
+    lock: one write at a time in a process); tests/unit/test_outputs.py checks that the blocks are zlib's at the
+    level asked for, which would fail if meshio stopped calling its module's zlib."""
+    import meshio.vtu._vtu as vtu_writer
+
+    if level is None:
+        vtu_writer.write(path, mesh, binary=True, compression=None)
+        return
+    with _VTU_WRITE:
+        saved = vtu_writer.zlib
+        vtu_writer.zlib = _ZlibAtLevel(level)
+        try:
+            vtu_writer.write(path, mesh, binary=True, compression="zlib")
+        finally:
+            vtu_writer.zlib = saved
 
 
 def _pad3(a):

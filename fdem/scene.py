@@ -167,6 +167,12 @@ SECTIONS = {
                    "network flags are always written"),
         "probes": ("tables", [], None, "-", "probe points: {name, point = [x, y]}: fluid pressure at the nearest fluid node (pore pressure at the nearest vertex of a permeable matrix)"),
         "pictures": ("bool", True, None, "-", "draw PNG pictures at the end"),
+        "compression": ("str", "zlib", (lambda v: v in ("zlib", "none"), "'zlib' or 'none'"), "-",
+                        "how the VTU frames' arrays are stored: 'zlib' (compressed) or 'none' (larger files, the fastest "
+                        "to write); ParaView and meshio read both (docs/performance.md, \"Writing frames\")"),
+        "compression_level": ("int", 1, (lambda v: 1 <= v <= 9, "an integer in [1, 9]"), "-",
+                              "zlib's level for the frames: 1 the fastest to write (the default), 9 the smallest files "
+                              "(docs/performance.md, \"Writing frames\")"),
         "checkpoint_interval": ("int", 0, (lambda v: 0 <= v <= 2**53, "an integer >= 0"), "steps",
                                 "steps between checkpoints (the whole state, for `fdem resume`; docs/runs.md); 0 = none by steps"),
         "checkpoint_time_interval": ("float", 0.0, (_nonneg, "a number >= 0"), "s",

@@ -142,3 +142,67 @@ def test_fracture_geometry_over_time():
     row = sim.monitors()
     assert row["wetted_length"] == pytest.approx(1.0, rel=1e-12)
     assert row["mean_aperture"] == pytest.approx(3e-5, rel=1e-12) and row["max_aperture"] == pytest.approx(3e-5, rel=1e-12)
+
+
+def _first_block(path, name):
+    """The header (UInt32 or UInt64 words) and the zlib bytes of a one-block DataArray `name` of a VTU file written
+    by meshio: base64 of the header, then base64 of the compressed blocks (the VTK XML "binary" layout)."""
+    import base64
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(path).getroot()
+    word = {"UInt32": np.uint32, "UInt64": np.uint64}[root.get("header_type", "UInt32")]
+    text = next(e for e in root.iter("DataArray") if e.get("Name") == name).text.strip()
+    nhead = 4 * np.dtype(word).itemsize                  # one block: [count, block size, last size, its length]
+    head_chars = 4 * -(-nhead // 3)
+    head = np.frombuffer(base64.b64decode(text[:head_chars]), dtype=word)
+    return head, base64.b64decode(text[head_chars:])
+
+
+@pytest.mark.parametrize("level", [1, 9])
+def test_frames_are_compressed_at_the_level_asked_for(tmp_path, level):
+    """output.compression_level reaches zlib: the block in the file is zlib.compress(data, level) byte for byte
+    (levels 1 and 9 give different bytes for this array, so meshio's own level 6 fails one case or both), and meshio
+    reads the array back unchanged; compression = 'none' writes it raw."""
+    import zlib
+
+    from fdem.output import write_vtu
+
+    rng = np.random.default_rng(7)
+    values = np.round(rng.normal(size=1500), 3)          # some redundancy: the levels differ on it
+    mesh = meshio.Mesh(np.c_[rng.random((1500, 2)), np.zeros(1500)], [("vertex", np.arange(1500).reshape(-1, 1))],
+                       point_data={"values": values})
+    assert zlib.compress(values.tobytes(), 1) != zlib.compress(values.tobytes(), 9)
+    path = str(tmp_path / "f.vtu")
+    write_vtu(path, mesh, level)
+    head, block = _first_block(path, "values")
+    assert head[0] == 1 and head[2] == values.nbytes and head[3] == len(block)
+    assert block == zlib.compress(values.tobytes(), level)
+    assert np.array_equal(meshio.read(path).point_data["values"], values)
+    write_vtu(path, mesh, None)
+    root = open(path).read()
+    assert "compressor" not in root
+    assert np.array_equal(meshio.read(path).point_data["values"], values)
+
+
+def test_a_scene_chooses_the_frames_compression(tmp_path):
+    """compression = 'none' through the scene and the run: frames written raw, read back as the zlib ones."""
+    base = fdem.Simulation(scene_from_text(tmp_path, STRETCH)).scene
+    sims = {}
+    for comp in ("zlib", "none"):
+        scene = base.with_changes({"output.compression": comp, "time.steps": 20})
+        sim = fdem.Simulation(scene)
+        w = RunWriter(str(tmp_path / comp), scene)
+        sim.run(writer=w)
+        sims[comp] = meshio.read(tmp_path / comp / "frames" / "solid_00001.vtu")
+        assert ("compressor" in (tmp_path / comp / "frames" / "solid_00001.vtu").read_text()) == (comp == "zlib")
+    assert np.array_equal(sims["zlib"].point_data["displacement"], sims["none"].point_data["displacement"])
+
+
+@pytest.mark.parametrize("key, value, expected", [("compression", "lzma", "'zlib' or 'none'"),
+                                                  ("compression_level", 0, "an integer in [1, 9]")])
+def test_a_bad_compression_is_refused_by_name(tmp_path, key, value, expected):
+    base = fdem.Simulation(scene_from_text(tmp_path, STRETCH)).scene
+    with pytest.raises(fdem.SceneError) as e:
+        base.with_changes({f"output.{key}": value})
+    assert f"output.{key}" in str(e.value) and expected in str(e.value)
