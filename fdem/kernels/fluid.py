@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit
 
 from . import sparse_ldl
+from .integrate import add_face_pressure
 from .joints import joint_mean_opening
 
 
@@ -306,14 +307,7 @@ def crack_pressure_forces(node_x, joint_nodes, net_cracks, crack_joint, crack_fl
                 a, b, p0, p1 = n0, n1, pa, pb       # face of triangle A, CCW
             else:
                 a, b, p0, p1 = m1, m0, pb, pa       # face of triangle B, CCW
-            dx = node_x[b, 0] - node_x[a, 0]
-            dy = node_x[b, 1] - node_x[a, 1]
-            wa = (2.0 * p0 + p1) / 6.0
-            wb = (p0 + 2.0 * p1) / 6.0
-            node_f[a, 0] -= wa * dy
-            node_f[a, 1] += wa * dx
-            node_f[b, 0] -= wb * dy
-            node_f[b, 1] += wb * dx
+            add_face_pressure(node_x, a, b, p0, p1, node_f)
 
 
 @njit(inline="always")

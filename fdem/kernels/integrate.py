@@ -96,37 +96,26 @@ def find_bad_node(node_x, node_v, vmax):
     return -1
 
 
+@njit(inline="always")
+def add_face_pressure(node_x, a, b, p_a, p_b, node_f):
+    """Add to node_f the consistent nodal forces of a pressure varying linearly from p_a (Pa, at node a) to p_b (at
+    b) on the face a-b (counter-clockwise on its triangle), compression positive, acting along -n with n the outward
+    normal: node a gets (2 p_a + p_b) L / 6, node b (p_a + 2 p_b) L / 6 (Eq. 11 made consistent)."""
+    dx = node_x[b, 0] - node_x[a, 0]
+    dy = node_x[b, 1] - node_x[a, 1]
+    # outward normal times length: (dy, -dx)
+    wa = (2.0 * p_a + p_b) / 6.0
+    wb = (p_a + 2.0 * p_b) / 6.0
+    node_f[a, 0] -= wa * dy
+    node_f[a, 1] += wa * dx
+    node_f[b, 0] -= wb * dy
+    node_f[b, 1] += wb * dx
+
+
 @njit(cache=True)
 def face_pressure_forces(node_x, face_nodes, face_p0, face_p1, node_f):
-    """Add consistent nodal forces of a linearly distributed pressure on faces (k,2) (CCW node pairs of a triangle).
-
-    Pressure p (Pa, compression positive) acts along -n, n the outward normal; node a gets (2 p_a + p_b) L / 6,
-    node b (p_a + 2 p_b) L / 6 (Eq. 11 made consistent). Serial: faces of one triangle share corner nodes.
-    """
+    """Add the consistent nodal forces of a linearly distributed pressure on faces (k,2) (CCW node pairs of a
+    triangle), face_p0 / face_p1 (k,) Pa at their first and second node (add_face_pressure). Serial: faces of one
+    triangle share corner nodes."""
     for k in range(face_nodes.shape[0]):
-        a, b = face_nodes[k, 0], face_nodes[k, 1]
-        dx = node_x[b, 0] - node_x[a, 0]
-        dy = node_x[b, 1] - node_x[a, 1]
-        # outward normal times length: (dy, -dx)
-        pa, pb = face_p0[k], face_p1[k]
-        wa = (2.0 * pa + pb) / 6.0
-        wb = (pa + 2.0 * pb) / 6.0
-        node_f[a, 0] -= wa * dy
-        node_f[a, 1] += wa * dx
-        node_f[b, 0] -= wb * dy
-        node_f[b, 1] += wb * dx
-
-
-@njit(cache=True)
-def face_traction_power(node_v, face_nodes, face_p0, face_p1, node_x):
-    """Power (W/m) of the face pressure forces at the current velocities."""
-    pw = 0.0
-    for k in range(face_nodes.shape[0]):
-        a, b = face_nodes[k, 0], face_nodes[k, 1]
-        dx = node_x[b, 0] - node_x[a, 0]
-        dy = node_x[b, 1] - node_x[a, 1]
-        pa, pb = face_p0[k], face_p1[k]
-        wa = (2.0 * pa + pb) / 6.0
-        wb = (pa + 2.0 * pb) / 6.0
-        pw += -wa * dy * node_v[a, 0] + wa * dx * node_v[a, 1] - wb * dy * node_v[b, 0] + wb * dx * node_v[b, 1]
-    return pw
+        add_face_pressure(node_x, face_nodes[k, 0], face_nodes[k, 1], face_p0[k], face_p1[k], node_f)
