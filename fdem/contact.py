@@ -16,6 +16,7 @@ from scipy.sparse.csgraph import connected_components
 from . import warmup
 from .effects import Effect, _material_array
 from .kernels import contact as ck
+from .model import csr_from_pairs
 
 
 def fan_labels(tri_vertices, tri_neighbors, tri_bonded):
@@ -109,17 +110,10 @@ class Contact(Effect):
         nt = m.n_triangles
         self.pn_tri = _material_array(sim, "pn")
         # neighbours across each local edge, and whether an intact joint bonds them
-        tris = sim.mesh.triangles
-        self.neighbors = -np.ones((nt, 3), dtype=np.int64)
-        self.neighbor_joint = -np.ones((nt, 3), dtype=np.int64)
-        edge_index = {tuple(e): i for i, e in enumerate(m.edge_vertices)}
-        for t in range(nt):
-            for k in range(3):
-                a, b = tris[t, k], tris[t, (k + 1) % 3]
-                e = edge_index[(min(a, b), max(a, b))]
-                other = m.edge_tris[e, 1] if m.edge_tris[e, 0] == t else m.edge_tris[e, 0]
-                self.neighbors[t, k] = other
-                self.neighbor_joint[t, k] = m.edge_joint[e] if m.edge_joint is not None else -1
+        e = m.tri_edges
+        first = m.edge_tris[e, 0]
+        self.neighbors = np.where(first == np.arange(nt)[:, None], m.edge_tris[e, 1], first).astype(np.int64)
+        self.neighbor_joint = m.edge_joint[e] if m.edge_joint is not None else -np.ones((nt, 3), dtype=np.int64)
         # Verlet margin: a quarter of the smallest triangle altitude (decision, docs/physics.md)
         self.margin = 0.25 * float(m.tri_h.min())
         self.cell = 1.01 * float(np.max(np.ptp(m.node_x0[m.tri_nodes], axis=1))) + self.margin
@@ -130,10 +124,8 @@ class Contact(Effect):
         self.active = np.zeros(nt, dtype=np.bool_)
         if self.n_bodies > 1:
             self.active |= (self.neighbors < 0).any(axis=1)
-        self.vertex_tris = [[] for _ in range(len(sim.mesh.points))]
-        for t in range(nt):
-            for v in tris[t]:
-                self.vertex_tris[v].append(t)
+        # the triangles at each mesh vertex (CSR; corner slot 3 t + k), for activate_joints
+        self.vertex_ptr, self.vertex_corner = csr_from_pairs(sim.mesh.triangles.ravel(), len(sim.mesh.points))
         coh = sim.effect("cohesion") if sim.has("cohesion") else None
         broken = coh.broken if coh is not None else m.joint_preset
         self.activate_joints(sim, np.flatnonzero(broken))
@@ -158,7 +150,7 @@ class Contact(Effect):
         self.stale = True        # new active triangles, and pairs no longer bonded
         for j in js:
             for v in m.edge_vertices[m.joint_edge[j]]:
-                self.active[self.vertex_tris[v]] = True
+                self.active[self.vertex_corner[self.vertex_ptr[v]:self.vertex_ptr[v + 1]] // 3] = True
         self.any_active = bool(self.active.any())
 
     def bonded(self, sim):

@@ -505,16 +505,29 @@ def _half_edges(tris):
     return np.vstack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
 
 
+def unique_rows(pairs, return_inverse=False, return_counts=False):
+    """np.unique(pairs, axis=0, ...) of a (k, 2) array of non-negative integers, the same arrays (rows in
+    lexicographic order, of pairs' dtype; the inverse (k,)), through one int64 code a (max + 1) + b per row: numpy
+    sorts rows as a structured view, some 4 s of a 400k-triangle set-up for three calls."""
+    pairs = np.asarray(pairs)
+    base = np.int64(pairs.max()) + 1 if pairs.size else np.int64(1)
+    code = pairs[:, 0].astype(np.int64) * base + pairs[:, 1].astype(np.int64)
+    out = np.unique(code, return_inverse=return_inverse, return_counts=return_counts)
+    codes = out[0] if isinstance(out, tuple) else out
+    rows = np.column_stack([codes // base, codes % base]).astype(pairs.dtype, copy=False)
+    return (rows,) + tuple(out[1:]) if isinstance(out, tuple) else rows
+
+
 def _boundary_edge_pairs(tris):
     e = _half_edges(tris)
     key = np.sort(e, axis=1)
-    _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    return e[cnt[inv.ravel()] == 1]
+    _, inv, cnt = unique_rows(key, return_inverse=True, return_counts=True)
+    return e[cnt[inv] == 1]
 
 
 def all_edge_pairs(tris):
     """Every edge of the triangulation once, as sorted vertex pairs (k,2), in lexicographic order."""
-    return np.unique(np.sort(_half_edges(tris), axis=1), axis=0)
+    return unique_rows(np.sort(_half_edges(tris), axis=1))
 
 
 def _on_segment(p, a, b, tol):

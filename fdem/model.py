@@ -11,8 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
-from .mesh import Mesh, signed_areas
+from .mesh import Mesh, signed_areas, unique_rows
 
 
 def csr_from_pairs(owner: np.ndarray, n_owner: int):
@@ -42,6 +43,7 @@ class Model:
     edge_tris: np.ndarray      # (ne, 2) the triangles on each side, -1 for none
     edge_internal: np.ndarray  # (ne,) bool
     edge_preset: np.ndarray    # (ne,) bool: on a pre-set crack
+    tri_edges: np.ndarray = None       # (nt, 3) mesh edge of each triangle's local edge k (corners k and k+1)
     # joints (None in rigid scenes)
     joint_edge: np.ndarray = None      # (nj,) mesh edge of each joint
     joint_nodes: np.ndarray = None     # (nj, 4): n0, n1 on triangle A; m0, m1 on triangle B (m_k coincides with n_k)
@@ -89,7 +91,10 @@ def build_model(mesh: Mesh, scene) -> Model:
 
     p = pts[tris]
     D = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]], axis=2)  # columns are edges
-    Dinv = np.linalg.inv(D)
+    # one LAPACK call per 2x2 matrix: OpenBLAS's threads cost some 17 us a call (1.8 s for 100k triangles on 2
+    # cores), one thread 0.3 us, and a 2x2 solve is not split between threads, so the bits are the same
+    with threadpool_limits(limits=1, user_api="blas"):
+        Dinv = np.linalg.inv(D)
     elen = np.stack([np.linalg.norm(p[:, (k + 1) % 3] - p[:, k], axis=1) for k in range(3)], axis=1)
     tri_h = 2.0 * area / elen.max(axis=1)
 
@@ -98,8 +103,7 @@ def build_model(mesh: Mesh, scene) -> Model:
     loc_tri = np.concatenate([np.arange(nt)] * 3)
     loc_k = np.repeat(np.arange(3), nt)
     key = np.sort(loc, axis=1)
-    edge_vertices, inv = np.unique(key, axis=0, return_inverse=True)
-    inv = inv.ravel()
+    edge_vertices, inv = unique_rows(key, return_inverse=True)
     ne = len(edge_vertices)
     edge_tris = -np.ones((ne, 2), dtype=np.int64)
     edge_k = -np.ones((ne, 2), dtype=np.int64)
@@ -115,14 +119,14 @@ def build_model(mesh: Mesh, scene) -> Model:
     edge_internal = edge_tris[:, 1] >= 0
 
     weak_names = {c["name"] for c in scene["geometry"]["cracks"] if not c["broken"]}
-    preset_keys, weak_keys = set(), set()
-    for name, e in mesh.crack_edges.items():
-        (weak_keys if name in weak_names else preset_keys).update(tuple(sorted(x)) for x in e)
-    edge_preset = np.array([tuple(x) in preset_keys for x in edge_vertices], dtype=bool)
+    preset_edges = [e for name, e in mesh.crack_edges.items() if name not in weak_names]
+    weak_edges = [e for name, e in mesh.crack_edges.items() if name in weak_names]
+    edge_preset = _edges_in(edge_vertices, preset_edges, len(pts))
 
     model = Model(mesh=mesh, node_x0=node_x0, node_vertex=node_vertex, node_mass=node_mass, tri_nodes=tri_nodes,
                   tri_material=mesh.tri_material.copy(), tri_area0=area, tri_Dinv0=Dinv, tri_h=tri_h,
-                  edge_vertices=edge_vertices, edge_tris=edge_tris, edge_internal=edge_internal, edge_preset=edge_preset)
+                  edge_vertices=edge_vertices, edge_tris=edge_tris, edge_internal=edge_internal, edge_preset=edge_preset,
+                  tri_edges=inv.reshape(3, nt).T.copy())
     if continuous:
         model.continuous = True
         model.node_corner_ptr, model.node_corner_slot = csr_from_pairs(tri_nodes.ravel(), len(node_x0))
@@ -147,9 +151,9 @@ def build_model(mesh: Mesh, scene) -> Model:
     elif isinstance(where, list):
         breakable_mat &= np.array([n in where for n in mesh.material_names], dtype=bool)
     joint_breakable = breakable_mat[mesh.tri_material[A]] & breakable_mat[mesh.tri_material[B]]
-    if weak_keys and where != "nowhere":
+    if weak_edges and where != "nowhere":
         # a weak plane (a crack with broken = false) may break whatever its materials say
-        joint_breakable |= np.array([tuple(sorted(x)) in weak_keys for x in edge_vertices[je]], dtype=bool)
+        joint_breakable |= _edges_in(edge_vertices[je], weak_edges, len(pts))
     edge_joint = -np.ones(ne, dtype=np.int64)
     edge_joint[je] = np.arange(len(je))
     model.joint_edge = je
@@ -160,6 +164,17 @@ def build_model(mesh: Mesh, scene) -> Model:
     model.joint_length0 = np.linalg.norm(node_x0[n1] - node_x0[n0], axis=1)
     model.edge_joint = edge_joint
     return model
+
+
+def _edges_in(edges, edge_lists, n_vertices):
+    """(k,) bool: whether each edge (k, 2) of vertex pairs (smaller first) is among the edges of edge_lists (arrays
+    (m, 2), either order)."""
+    pairs = [np.asarray(e, dtype=np.int64).reshape(-1, 2) for e in edge_lists]
+    if not pairs:
+        return np.zeros(len(edges), dtype=bool)
+    e = np.sort(np.concatenate(pairs), axis=1)
+    edges = np.asarray(edges, dtype=np.int64)
+    return np.isin(edges[:, 0] * n_vertices + edges[:, 1], e[:, 0] * n_vertices + e[:, 1])
 
 
 def boundary_nodes(model: Model, edges: np.ndarray):

@@ -182,3 +182,58 @@ def test_continuous_nodes_carry_a_third_of_each_triangle_around_them(tmp_path):
     for k in range(3):
         np.add.at(expected, mesh.triangles[:, k], third)
     assert np.allclose(m.node_mass, expected, rtol=1e-12)
+
+
+@pytest.mark.parametrize("dtype", [np.int32, np.int64, np.uint64])
+def test_unique_rows_is_numpys_unique_over_rows(dtype):
+    """The set-up's fast row unique gives what np.unique(axis=0) gives: rows, inverse, counts and dtype."""
+    from fdem.mesh import unique_rows
+    rng = np.random.default_rng(3)
+    pairs = rng.integers(0, 40, size=(500, 2)).astype(dtype)      # many repeats
+    rows, inv, cnt = np.unique(pairs, axis=0, return_inverse=True, return_counts=True)
+    r2, inv2, cnt2 = unique_rows(pairs, return_inverse=True, return_counts=True)
+    assert r2.dtype == rows.dtype and np.array_equal(r2, rows)
+    assert np.array_equal(inv2, inv.ravel()) and np.array_equal(cnt2, cnt)
+    assert np.array_equal(unique_rows(pairs), rows)
+    assert unique_rows(np.zeros((0, 2), dtype=dtype)).shape == (0, 2)
+
+
+def test_each_local_edge_knows_its_mesh_edge_and_the_triangle_across(built):
+    """model.tri_edges and contact's neighbours against a search over the vertex pairs written out here: local edge
+    k of triangle t joins corners k and k + 1; across it lies the other triangle with both vertices, or none (-1)."""
+    import fdem
+    scene, mesh, model = built
+    tris = mesh.triangles
+    index = {tuple(e): i for i, e in enumerate(model.edge_vertices.tolist())}
+    owners = {}
+    for t, tri in enumerate(tris.tolist()):
+        for k in range(3):
+            owners.setdefault(frozenset((tri[k], tri[(k + 1) % 3])), []).append(t)
+    sim = fdem.Simulation(scene)                       # a pre-set crack: contact is among its effects
+    contact = sim.effect("contact")
+    for t, tri in enumerate(tris.tolist()):
+        for k in range(3):
+            a, b = tri[k], tri[(k + 1) % 3]
+            assert model.tri_edges[t, k] == index[(min(a, b), max(a, b))]
+            other = [u for u in owners[frozenset((a, b))] if u != t]
+            assert contact.neighbors[t, k] == (other[0] if other else -1)
+
+
+def test_a_weak_plane_and_a_preset_crack_mark_their_own_edges(tmp_path):
+    """edge_preset on the broken crack's edges only; the weak plane's joints breakable in an unbreakable material."""
+    text = SCENE.replace('cracks = [{ name = "c", start = [1.1, 0.1], end = [1.4, 0.4] }]',
+                         'cracks = [{ name = "c", start = [1.1, 0.1], end = [1.4, 0.4] },\n'
+                         '          { name = "w", start = [1.1, 0.45], end = [1.4, 0.15], broken = false }]')
+    scene = scene_from_text(tmp_path, text)
+    mesh = build_mesh(scene)
+    model = build_model(mesh, scene)
+    on = lambda name: {frozenset(e) for e in mesh.crack_edges[name].tolist()}
+    crack, weak = on("c"), on("w")
+    assert crack and weak
+    edges = [frozenset(e) for e in model.edge_vertices.tolist()]
+    assert [e in crack for e in edges] == model.edge_preset.tolist()
+    joint_edges = [edges[e] for e in model.joint_edge]
+    in_hard = mesh.tri_material[model.edge_tris[model.joint_edge, 0]] == mesh.material_names.index("hard")
+    for j, e in enumerate(joint_edges):
+        if in_hard[j] and e not in crack:
+            assert model.joint_breakable[j] == (e in weak)
