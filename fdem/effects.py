@@ -43,12 +43,12 @@ class Elasticity(Effect):
     def __init__(self, sim):
         m = sim.model
         plane_stress = sim.scene["model"]["plane"] == "stress"
-        E = _material_array(sim, "youngs_modulus")
-        nu = _material_array(sim, "poisson_ratio")
-        self.lam = np.empty(m.n_triangles)
-        self.mu = np.empty(m.n_triangles)
-        for t in range(m.n_triangles):
-            self.lam[t], self.mu[t] = elastic.lame_parameters(E[t], nu[t], plane_stress)
+        # per material, then per triangle: a call per triangle was a second of a 1M-triangle set-up
+        mats = [sim.scene["materials"][n] for n in sim.mesh.material_names]
+        lam_mu = np.array([elastic.lame_parameters(float(mt["youngs_modulus"]), float(mt["poisson_ratio"]),
+                                                   plane_stress) for mt in mats], dtype=np.float64).reshape(-1, 2)
+        self.lam = lam_mu[m.tri_material, 0].copy()
+        self.mu = lam_mu[m.tri_material, 1].copy()
         self.rho = _material_array(sim, "density")
         self.visc = np.zeros(m.n_triangles)
         s0 = sim.scene["in_situ_stress"]

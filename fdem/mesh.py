@@ -288,7 +288,9 @@ def _gmsh(scene, mats):
         with _meshing_notices(scene.path):
             gmsh.model.mesh.generate(2)
         node_tags, coords, _ = gmsh.model.mesh.getNodes()
-        tag_to_idx = {int(t): i for i, t in enumerate(node_tags)}
+        node_tags = np.asarray(node_tags, dtype=np.int64)
+        tag_to_idx = np.full(int(node_tags.max()) + 1 if len(node_tags) else 1, -1, dtype=np.int64)
+        tag_to_idx[node_tags] = np.arange(len(node_tags), dtype=np.int64)
         points = coords.reshape(-1, 3)[:, :2].copy()
         tris, tri_mat = [], []
         for stag, mi in piece_mat.items():
@@ -296,7 +298,7 @@ def _gmsh(scene, mats):
             for et, en in zip(etypes, enodes):
                 if et != 2:
                     raise SceneError(scene.path, "geometry", None, message=f"{scene.path}: gmsh produced non-triangle elements (type {et})")
-                conn = np.array([tag_to_idx[int(t)] for t in en], dtype=np.int64).reshape(-1, 3)
+                conn = tag_to_idx[np.asarray(en, dtype=np.int64)].reshape(-1, 3)
                 tris.append(conn)
                 tri_mat.append(np.full(len(conn), mi, dtype=np.int64))
     finally:
