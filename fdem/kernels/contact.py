@@ -451,6 +451,8 @@ def _normal_rows(cand_x, cand_row, n, dt):
         cand_row[o + 21] = 1.0 if on else 0.0
 
 
+_rows_compiled = False      # compile_row_kernels has found or made both builds in this process
+
 _ROW_KERNEL_SIGNATURES = ((_separated_rows, (float64[::1], uint8[::1], int64)),
                          (_normal_rows, (float64[::1], float64[::1], int64, float64)))
 
@@ -460,9 +462,13 @@ def compile_row_kernels():
     that vectorise them, and restore LLVM's default before any other kernel compiles. Call it before the first call
     of screen_edges or normal_forces, which then link these builds; without it they run scalar (the same bits).
     A plain Python function: it compiles, it computes nothing."""
+    global _rows_compiled
+    if _rows_compiled:
+        return      # every step calls this: a test of numba's overloads hashes their types, some microseconds
     if not all(hasattr(k, "overloads") for k, _ in _ROW_KERNEL_SIGNATURES):
         return      # NUMBA_DISABLE_JIT: plain Python functions, nothing to compile
     if all(sig in k.overloads for k, sig in _ROW_KERNEL_SIGNATURES):
+        _rows_compiled = True
         return
     _llvm.set_option("fdem", _SCEV_CHECKS_ROWS)
     try:
@@ -470,6 +476,7 @@ def compile_row_kernels():
             kernel.compile(sig)
     finally:
         _llvm.set_option("fdem", _SCEV_CHECKS_DEFAULT)
+    _rows_compiled = True
 
 
 @njit(parallel=True, cache=True)
