@@ -25,9 +25,13 @@ from .kernels import elastic, fluid, integrate, joints, leakoff, network
 from .model import boundary_faces, boundary_nodes, csr_from_pairs
 
 
+def _material_values(sim, key):
+    """(nm,) the value of `key` of each material, in the mesh's material order."""
+    return np.array([sim.scene["materials"][n][key] for n in sim.mesh.material_names], dtype=np.float64)
+
+
 def _material_array(sim, key, per="tri"):
-    mats = [sim.scene["materials"][n] for n in sim.mesh.material_names]
-    vals = np.array([m[key] for m in mats], dtype=np.float64)
+    vals = _material_values(sim, key)
     idx = sim.model.tri_material if per == "tri" else sim.model.joint_material
     return vals[idx]
 
@@ -44,9 +48,9 @@ class Elasticity(Effect):
         m = sim.model
         plane_stress = sim.scene["model"]["plane"] == "stress"
         # per material, then per triangle: a call per triangle was a second of a 1M-triangle set-up
-        mats = [sim.scene["materials"][n] for n in sim.mesh.material_names]
-        lam_mu = np.array([elastic.lame_parameters(float(mt["youngs_modulus"]), float(mt["poisson_ratio"]),
-                                                   plane_stress) for mt in mats], dtype=np.float64).reshape(-1, 2)
+        lam_mu = np.array([elastic.lame_parameters(E, nu, plane_stress) for E, nu in
+                           zip(_material_values(sim, "youngs_modulus"), _material_values(sim, "poisson_ratio"))],
+                          dtype=np.float64).reshape(-1, 2)
         self.lam = lam_mu[m.tri_material, 0].copy()
         self.mu = lam_mu[m.tri_material, 1].copy()
         self.rho = _material_array(sim, "density")

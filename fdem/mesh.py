@@ -507,13 +507,19 @@ def _half_edges(tris):
     return np.vstack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
 
 
+def pair_codes(pairs, base):
+    """One int64 a base + b per row (a, b) of a (k, 2) array of integers below base: ordered as the rows are
+    lexicographically."""
+    return pairs[:, 0].astype(np.int64) * np.int64(base) + pairs[:, 1].astype(np.int64)
+
+
 def unique_rows(pairs, return_inverse=False, return_counts=False):
     """np.unique(pairs, axis=0, ...) of a (k, 2) array of non-negative integers, the same arrays (rows in
     lexicographic order, of pairs' dtype; the inverse (k,)), through one int64 code a (max + 1) + b per row: numpy
     sorts rows as a structured view, some 4 s of a 400k-triangle set-up for three calls."""
     pairs = np.asarray(pairs)
     base = np.int64(pairs.max()) + 1 if pairs.size else np.int64(1)
-    code = pairs[:, 0].astype(np.int64) * base + pairs[:, 1].astype(np.int64)
+    code = pair_codes(pairs, base)
     out = np.unique(code, return_inverse=return_inverse, return_counts=return_counts)
     codes = out[0] if isinstance(out, tuple) else out
     rows = np.column_stack([codes // base, codes % base]).astype(pairs.dtype, copy=False)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from .mesh import Mesh, signed_areas, unique_rows
+from .mesh import Mesh, pair_codes, signed_areas, unique_rows
 
 
 def csr_from_pairs(owner: np.ndarray, n_owner: int):
@@ -173,8 +173,7 @@ def _edges_in(edges, edge_lists, n_vertices):
     if not pairs:
         return np.zeros(len(edges), dtype=bool)
     e = np.sort(np.concatenate(pairs), axis=1)
-    edges = np.asarray(edges, dtype=np.int64)
-    return np.isin(edges[:, 0] * n_vertices + edges[:, 1], e[:, 0] * n_vertices + e[:, 1])
+    return np.isin(pair_codes(np.asarray(edges), n_vertices), pair_codes(e, n_vertices))
 
 
 def boundary_nodes(model: Model, edges: np.ndarray):
