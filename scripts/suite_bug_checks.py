@@ -1,12 +1,15 @@
-"""Deliberate physics bugs in the permeable matrix, its coupling and leak-off (issue #27) that the test suite must
-catch (docs/verification.md, "What the suite catches"), applied one at a time to this tree's source:
+"""Deliberate physics bugs that the test suite must catch (docs/verification.md, "What the suite catches"), applied
+one at a time to this tree's source:
 
     .venv/bin/python scripts/suite_bug_checks.py [--out DIR] [NUMBER ...]
 
-For each bug (or the numbered ones): the source line is replaced, the tests of TESTS run (`pytest -x`, two
-workers), and the file is restored (always, and checked byte for byte, by quick_bug_checks.bug_applied). Each result
-is appended to DIR/log.jsonl (default runs/suite-bug-checks): whether a test failed (it must) and which. Run it on a
-clean tree; it leaves the tree as it found it.
+Bugs 1-10 are in the permeable matrix, its coupling and leak-off (issue #27), and run the matrix's tests
+(MATRIX_TESTS); bugs 11 on are in the core (the triangles, the joints, contact, the integrator, the fracture flow and
+the network: a sign, a factor, an exponent, a swapped parameter, a lumping, a stable step) and run the whole unit and
+verification suite (CORE_TESTS). For each bug (or the numbered ones): the source line is replaced, its tests run
+(`pytest -x`, two workers), and the file is restored (always, and checked byte for byte, by
+quick_bug_checks.bug_applied). Each result is appended to DIR/log.jsonl (default runs/suite-bug-checks): whether a
+test failed (it must) and which. Run it on a clean tree; it leaves the tree as it found it.
 """
 import json
 import os
@@ -17,11 +20,13 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from quick_bug_checks import ROOT, bug_applied, out_option  # noqa: E402
 
-TESTS = ["tests/unit/test_matrix_flow.py", "tests/unit/test_pore_joints.py", "tests/unit/test_pore_joint_handover.py",
-         "tests/unit/test_leak_off.py", "tests/verification/test_terzaghi.py", "tests/verification/test_mandel.py",
-         "tests/verification/test_permeable_borehole.py", "tests/verification/test_matrix_exchange.py"]
+MATRIX_TESTS = ["tests/unit/test_matrix_flow.py", "tests/unit/test_pore_joints.py",
+                "tests/unit/test_pore_joint_handover.py", "tests/unit/test_leak_off.py",
+                "tests/verification/test_terzaghi.py", "tests/verification/test_mandel.py",
+                "tests/verification/test_permeable_borehole.py", "tests/verification/test_matrix_exchange.py"]
+CORE_TESTS = ["tests/unit", "tests/verification"]
 # (the bug in words, file, the source as it is, the source with the bug)
-BUGS = [
+MATRIX_BUGS = [
     ("the triangles' pore-pressure force reversed", "fdem/kernels/poro.py",
      "s = 0.5 * tri_alpha[t] * dp", "s = -0.5 * tri_alpha[t] * dp"),
     ("the content alpha (A - A0) lumped as 1/2 per vertex for 1/3", "fdem/kernels/poro.py",
@@ -44,6 +49,79 @@ BUGS = [
     ("the undrained modulus alpha^2 M left out of the stable step", "fdem/matrix_flow.py",
      "+ self.tri_alpha ** 2 * np.where(permeable, M, 0.0)", "+ 0.0 * np.where(permeable, M, 0.0)"),
 ]
+CORE_BUGS = [
+    # the triangles
+    ("the Lame parameters swapped (lambda for mu)", "fdem/kernels/elastic.py",
+     "    return lam, mu\n", "    return mu, lam\n"),
+    ("the shear strain E01 doubled (the engineering strain for the tensor's)", "fdem/kernels/elastic.py",
+     "E01 = 0.5 * (F00 * F01 + F10 * F11)", "E01 = (F00 * F01 + F10 * F11)"),
+    ("the Cauchy stress without 1/J (the Kirchhoff stress)", "fdem/kernels/elastic.py",
+     "s00 = (FS00 * F00 + FS01 * F01) / J", "s00 = (FS00 * F00 + FS01 * F01)"),
+    ("Munjiza's viscous shear stress reversed", "fdem/kernels/elastic.py",
+     "s01 += visc * D01", "s01 -= visc * D01"),
+    ("the lumped mass 1/2, 1/4, 1/4 per triangle for 1/3 each (the same total)", "fdem/model.py",
+     "        node_mass = np.repeat(rho * area / 3.0, 3)\n",
+     "        node_mass = (rho * area)[:, None] * np.array([0.5, 0.25, 0.25])[None, :]\n"
+     "        node_mass = node_mass.ravel()\n"),
+    ("the triangles' stable step doubled (h / c_p for the P-wave crossing)", "fdem/effects.py",
+     "dt = sim.model.tri_h / self.p_wave", "dt = 2.0 * sim.model.tri_h / self.p_wave"),
+    # the joints
+    ("Mohr-Coulomb: compression weakens the joint's shear strength", "fdem/kernels/joints.py",
+     "fs = c - k_n * o * tanphi", "fs = c + k_n * o * tanphi"),
+    ("the mixed-mode damage as max(opening, slip) for their root sum of squares", "fdem/kernels/joints.py",
+     "d = math.sqrt(ro * ro + rs * rs)", "d = max(ro, rs)"),
+    ("Munjiza's softening exponent 5 for 6 (its integral, and so GI, kept consistent)", "fdem/kernels/joints.py",
+     "SOFT_C = 6.0", "SOFT_C = 5.0"),
+    ("the pre-peak tensile curve 2x - x^3 for 2x - x^2", "fdem/kernels/joints.py",
+     "sig = ft * (2.0 * x - x * x) * z", "sig = ft * (2.0 * x - x * x * x) * z"),
+    ("the shear traction's sign lost (always along +t)", "fdem/kernels/joints.py",
+     "return sig, (-tau if sl < 0.0 else tau)", "return sig, tau"),
+    ("the joint's shear force on the normal component reversed", "fdem/kernels/joints.py",
+     "fx0, fy0 = 0.5 * (sig0 * ty + tau0 * tx), 0.5 * (tau0 * ty - sig0 * tx)",
+     "fx0, fy0 = 0.5 * (sig0 * ty - tau0 * tx), 0.5 * (tau0 * ty - sig0 * tx)"),
+    ("the joints' stable step from pf / 4 per end for pf / 2", "fdem/effects.py",
+     "np.repeat(self.pf / 2.0, 4)", "np.repeat(self.pf / 4.0, 4)"),
+    # contact
+    ("the contact potential's force halved (3 pn I / 2)", "fdem/kernels/contact.py",
+     "g = 3.0 * pn * I if pos else 0.0", "g = 1.5 * pn * I if pos else 0.0"),
+    ("Coulomb's limit at 2 mu |Fn|", "fdem/kernels/contact.py", "cap = mu * Fn", "cap = 2.0 * mu * Fn"),
+    # the integrator
+    ("the mass-proportional damping's sign reversed", "fdem/kernels/integrate.py",
+     "a = 0.5 * damping_c * dt", "a = -0.5 * damping_c * dt"),
+    ("Cundall's local damping pushing along the motion", "fdem/kernels/integrate.py",
+     "(1.0 if v_old > 0.0 else (-1.0 if v_old < 0.0 else 0.0))",
+     "(-1.0 if v_old > 0.0 else (1.0 if v_old < 0.0 else 0.0))"),
+    ("explicit Euler: the position advanced with the old velocity", "fdem/kernels/integrate.py",
+     "x[k] += dt * v_new", "x[k] += dt * v_old"),
+    # the fracture flow
+    ("the saturation weight s (3 - 2 s) for s^2 (3 - 2 s) (Eq. 5)", "fdem/kernels/fluid.py",
+     "return s * s * (3.0 - 2.0 * s)", "return s * (3.0 - 2.0 * s)"),
+    ("gravity's sign reversed in the explicit cubic-law flow", "fdem/kernels/fluid.py",
+     "q = k * (p_i - p_j + rho_g * (y_i - y_j))", "q = k * (p_i - p_j + rho_g * (y_j - y_i))"),
+    ("the saturation weight of the downstream node", "fdem/kernels/fluid.py",
+     "        return q * saturation_weight(s_i)\n    return q * saturation_weight(s_j)",
+     "        return q * saturation_weight(s_j)\n    return q * saturation_weight(s_i)"),
+    ("the fluid's stable step doubled (Eq. 10)", "fdem/kernels/fluid.py",
+     "d = fluid_V[n] / (fluid_Kw[n] * fluid_ksum[n])", "d = 2.0 * fluid_V[n] / (fluid_Kw[n] * fluid_ksum[n])"),
+    ("the pressure Kw e / V doubled (Eq. 9)", "fdem/kernels/fluid.py",
+     "return e, supply, Kw * e / V, 1.0", "return e, supply, 2.0 * Kw * e / V, 1.0"),
+    ("an unsaturated node's saturation 1 + e / (2 V) for 1 + e / V", "fdem/kernels/fluid.py",
+     "return e, supply, 0.0, 1.0 + e / V", "return e, supply, 0.0, 1.0 + 0.5 * e / V"),
+    ("the mechanical aperture a0 + u_n / 2 for a0 + u_n", "fdem/kernels/fluid.py",
+     "    a = a0 + u_n\n", "    a = a0 + 0.5 * u_n\n"),
+    ("gravity's sign reversed in the implicit step's flows", "fdem/kernels/fluid.py",
+     "q = crack_w[c] * (fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[i] - fluid_y[j]))",
+     "q = crack_w[c] * (fluid_p[i] - fluid_p[j] + rho_g * (fluid_y[j] - fluid_y[i]))"),
+    # the network
+    ("the network grows into cracks that are not active (not broken)", "fdem/kernels/network.py",
+     "if crack_active[cc] and not crack_in_network[cc]:", "if not crack_in_network[cc]:"),
+    # gravity on the solid
+    ("gravity on the solid at half its weight", "fdem/effects.py",
+     "self.force = sim.model.node_mass[:, None] * g[None, :]",
+     "self.force = 0.5 * sim.model.node_mass[:, None] * g[None, :]"),
+]
+# (the bug in words, file, the source as it is, the source with the bug, the tests that must catch it)
+BUGS = [b + (MATRIX_TESTS,) for b in MATRIX_BUGS] + [b + (CORE_TESTS,) for b in CORE_BUGS]
 
 
 def main(argv):
@@ -55,16 +133,15 @@ def main(argv):
     os.makedirs(out, exist_ok=True)
     log = open(os.path.join(out, "log.jsonl"), "a")
     for k in chosen:
-        what, rel, old, new = BUGS[k - 1]
+        what, rel, old, new, tests = BUGS[k - 1]
         try:
             with bug_applied(rel, old, new):
                 r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-n", "2",
-                                    *TESTS], cwd=ROOT, capture_output=True, text=True,
+                                    *tests], cwd=ROOT, capture_output=True, text=True,
                                    env=dict(os.environ, FDEM_NO_WARMUP="1"))
         except ValueError as e:
             print(f"suite_bug_checks.py: {e} (bug {k}): update BUGS", file=sys.stderr)
             return 2
-        # a test that failed (with -x under xdist pytest exits 2, "interrupted"); a collection error is no catch
         # caught: a test failed (pytest -x under xdist exits 2, "interrupted", then); a collection error, which
         # lists no FAILED test, is no catch
         failed = re.findall(r"^FAILED (\S+)", r.stdout, re.M)
