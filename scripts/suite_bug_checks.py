@@ -24,7 +24,8 @@ MATRIX_TESTS = ["tests/unit/test_matrix_flow.py", "tests/unit/test_pore_joints.p
                 "tests/unit/test_pore_joint_handover.py", "tests/unit/test_leak_off.py",
                 "tests/verification/test_terzaghi.py", "tests/verification/test_mandel.py",
                 "tests/verification/test_permeable_borehole.py", "tests/verification/test_matrix_exchange.py"]
-CORE_TESTS = ["tests/unit", "tests/verification"]
+# the whole suite but the test that the bugs apply (which fails on every bug, as the bug's source has gone)
+CORE_TESTS = ["tests/unit", "tests/verification", "--ignore=tests/unit/test_bug_checks.py"]
 # (the bug in words, file, the source as it is, the source with the bug)
 MATRIX_BUGS = [
     ("the triangles' pore-pressure force reversed", "fdem/kernels/poro.py",

@@ -29,4 +29,5 @@ def test_each_bug_applies_once_and_leaves_valid_python(name, rel, old, new):
 def test_the_suite_bugs_name_existing_tests():
     for _what, _rel, _old, _new, tests in suite_bug_checks.BUGS:
         for t in tests:
+            t = t.split("=", 1)[-1]         # an --ignore=PATH names a path too
             assert os.path.exists(os.path.join(ROOT, t)), t
