@@ -146,8 +146,10 @@ def main(argv):
         # caught: a test failed (pytest -x under xdist exits 2, "interrupted", then); a collection error, which
         # lists no FAILED test, is no catch
         failed = re.findall(r"^FAILED (\S+)", r.stdout, re.M)
+        # the short summary's line, "FAILED test - the error's first line": why the test failed
+        reasons = re.findall(r"^FAILED \S+ - (.*)$", r.stdout, re.M)
         rec = {"bug": k, "what": what, "file": rel, "rc": r.returncode, "caught": bool(failed),
-               "failed": failed, "summary": (r.stdout.strip().splitlines() or [""])[-1]}
+               "failed": failed, "reasons": reasons, "summary": (r.stdout.strip().splitlines() or [""])[-1]}
         log.write(json.dumps(rec) + "\n")
         log.flush()
         print(f"{k}: {'CAUGHT' if rec['caught'] else 'NOT CAUGHT'} ({what}): {', '.join(failed) or rec['summary']}",
