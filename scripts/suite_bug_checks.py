@@ -2,6 +2,7 @@
 one at a time to this tree's source:
 
     .venv/bin/python scripts/suite_bug_checks.py [--out DIR] [NUMBER ...]
+    .venv/bin/python scripts/suite_bug_checks.py --publish DIR/log.jsonl    # docs/data/suite_bug_checks.json
 
 Bugs 1-10 are in the permeable matrix, its coupling and leak-off (issue #27), and run the matrix's tests
 (MATRIX_TESTS); bugs 11 on are in the core (the triangles, the joints, contact, the integrator, the fracture flow and
@@ -11,6 +12,7 @@ verification suite (CORE_TESTS). For each bug (or the numbered ones): the source
 quick_bug_checks.bug_applied). Each result is appended to DIR/log.jsonl (default runs/suite-bug-checks): whether a
 test failed (it must) and which. Run it on a clean tree; it leaves the tree as it found it.
 """
+import datetime
 import json
 import os
 import re
@@ -19,6 +21,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from quick_bug_checks import ROOT, bug_applied, out_option  # noqa: E402
+from fdem.provenance import cpu_model  # noqa: E402
 
 MATRIX_TESTS = ["tests/unit/test_matrix_flow.py", "tests/unit/test_pore_joints.py",
                 "tests/unit/test_pore_joint_handover.py", "tests/unit/test_leak_off.py",
@@ -125,7 +128,56 @@ CORE_BUGS = [
 BUGS = [b + (MATRIX_TESTS,) for b in MATRIX_BUGS] + [b + (CORE_TESTS,) for b in CORE_BUGS]
 
 
+PUBLISHED = os.path.join(ROOT, "docs", "data", "suite_bug_checks.json")
+
+
+def publish(log_path):
+    """docs/data/suite_bug_checks.json from a log: the last record of every bug, all of one clean commit and of the
+    bugs as this script lists them now; the rows of docs/verification.md's tables printed (bug, what, file, the
+    first test that failed). Refused (exit 2, the reason printed) if a bug has no record, a record is of another
+    commit, a dirty tree or another wording, or a bug was not caught: a run that is not the whole set, at one
+    commit, is not published."""
+    last = {}
+    for line in open(log_path):
+        rec = json.loads(line)
+        last[rec["bug"]] = rec
+    problems = [f"bug {k}: no record" for k in range(1, len(BUGS) + 1) if k not in last]
+    recs = [last[k] for k in sorted(last)]
+    commits = {r.get("commit") for r in recs}
+    if len(commits) != 1 or None in commits:
+        problems.append(f"the records are of commits {sorted(map(str, commits))}, not one")
+    for r in recs:
+        what, rel = BUGS[r["bug"] - 1][:2] if r["bug"] <= len(BUGS) else (None, None)
+        if (r["what"], r["file"]) != (what, rel):
+            problems.append(f"bug {r['bug']}: recorded as {r['what']!r} in {r['file']}, listed as {what!r} in {rel}")
+        if r.get("dirty") is not False:
+            problems.append(f"bug {r['bug']}: run on a tree with uncommitted changes (dirty: {r.get('dirty')})")
+        if not r["caught"]:
+            problems.append(f"bug {r['bug']} ({r['what']}) was not caught: fix the suite, then run it again")
+    if problems:
+        print("suite_bug_checks.py --publish: " + "; ".join(problems), file=sys.stderr)
+        return 2
+    keep = ("bug", "what", "file", "failed", "reasons", "date")
+    out = {"commit": recs[0]["commit"], "machine": recs[0]["machine"], "command": recs[0]["command"],
+           "bugs": [{k: r[k] for k in keep} for r in recs]}
+    with open(PUBLISHED, "w") as f:
+        json.dump(out, f, indent=1)
+        f.write("\n")
+    for r in recs:
+        print(table_row(r))
+    return 0
+
+
+def table_row(rec):
+    """The row of docs/verification.md for one bug's record: number, what (file), the tests that failed (`-x` under two
+    workers: each worker's first)."""
+    tests = ", ".join(f"`{re.sub(r'^tests/[a-z]+/', '', t)}`" for t in rec["failed"])
+    return f"| {rec['bug']} | {rec['what']} ({rec['file']}) | {tests} |"
+
+
 def main(argv):
+    if argv[:1] == ["--publish"] and len(argv) == 2:
+        return publish(argv[1])
     out = out_option(argv, "runs/suite-bug-checks")
     chosen = [int(a) for a in argv if a.isdigit()] or list(range(1, len(BUGS) + 1))
     if len(chosen) != len(argv) and argv or any(not 1 <= k <= len(BUGS) for k in chosen):
@@ -133,13 +185,20 @@ def main(argv):
         return 2
     os.makedirs(out, exist_ok=True)
     log = open(os.path.join(out, "log.jsonl"), "a")
+    # the tree the bugs go into, taken before the first is applied (this clone's, not the fdem that python imports)
+    git = lambda *a: subprocess.run(["git", *a], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    where = {"commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
+             "machine": f"{cpu_model()}, {os.cpu_count()} cores",
+             "command": "scripts/suite_bug_checks.py " + " ".join(argv)}
     for k in chosen:
         what, rel, old, new, tests = BUGS[k - 1]
         try:
             with bug_applied(rel, old, new):
                 r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-n", "2",
                                     *tests], cwd=ROOT, capture_output=True, text=True,
-                                   env=dict(os.environ, FDEM_NO_WARMUP="1"))
+                                   # pytest cuts the summary line's message to the terminal's width, and drops it
+                                   # when the test's name alone fills 80 columns
+                                   env=dict(os.environ, FDEM_NO_WARMUP="1", COLUMNS="1000"))
         except ValueError as e:
             print(f"suite_bug_checks.py: {e} (bug {k}): update BUGS", file=sys.stderr)
             return 2
@@ -149,7 +208,8 @@ def main(argv):
         # the short summary's line, "FAILED test - the error's first line": why the test failed
         reasons = re.findall(r"^FAILED \S+ - (.*)$", r.stdout, re.M)
         rec = {"bug": k, "what": what, "file": rel, "rc": r.returncode, "caught": bool(failed),
-               "failed": failed, "reasons": reasons, "summary": (r.stdout.strip().splitlines() or [""])[-1]}
+               "failed": failed, "reasons": reasons, "summary": (r.stdout.strip().splitlines() or [""])[-1],
+               **where, "date": datetime.datetime.now().isoformat(timespec="seconds")}
         log.write(json.dumps(rec) + "\n")
         log.flush()
         print(f"{k}: {'CAUGHT' if rec['caught'] else 'NOT CAUGHT'} ({what}): {', '.join(failed) or rec['summary']}",

@@ -1,7 +1,8 @@
 """Cundall's local damping (model.local_damping, fdem/kernels/integrate.py): a force -alpha |f| sign(v) on each free
 component of every node, f the node's unbalanced force, v its velocity at the half step before. Checked against the
 update written out by hand, and on a block whose static settlement is known in closed form (plane strain, nu = 0.31,
-so that lambda != mu): the damping brings it to rest there, and what it dissipates closes the energy balance."""
+so that lambda != mu): the damping brings it to rest there, and what it dissipates closes the energy balance. The
+mass-proportional damping -c m v beside it, against its update written out by hand and its exponential decay."""
 import numpy as np
 import pytest
 
@@ -10,16 +11,22 @@ from fdem.kernels import integrate
 from fdem.scene import SceneError
 
 
+def x_step(v0, f, m, dt, damping_c, alpha):
+    """One node update of free nodes moving along x with velocities v0 under forces f (N/m) and masses m (kg/m), (n,):
+    the new velocities (n,2) and the kernel's (work, dissipated, speed2)."""
+    n = len(v0)
+    node_v, node_f = np.column_stack([v0, np.zeros(n)]), np.column_stack([f, np.zeros(n)])
+    out = integrate.central_difference(np.zeros((n, 2)), node_v, node_f, np.zeros((0, 2, 2)), np.zeros((0, 2)), m,
+                                       np.zeros((n, 2), dtype=np.bool_), np.zeros((n, 2)), dt, damping_c, alpha)
+    return node_v, out
+
+
 def test_the_node_update_opposes_the_motion_by_a_fraction_of_the_force():
     """Three free nodes moving +, - and not at all under the same force, alpha = 0.3, no mass damping: v' = v + dt
     (f - alpha |f| sign(v)) / m, and the dissipated work is sum alpha |f| sign(v) (v + v') / 2 dt."""
     alpha, dt, f, m = 0.3, 1e-3, np.array([3.0, -2.0, 5.0]), np.array([2.0, 4.0, 1.0])
     v0 = np.array([2.0, -1.0, 0.0])
-    node_x, node_v = np.zeros((3, 2)), np.column_stack([v0, np.zeros(3)])
-    node_f = np.column_stack([f, np.zeros(3)])
-    fixed, vfix = np.zeros((3, 2), dtype=np.bool_), np.zeros((3, 2))
-    work, dissipated, _ = integrate.central_difference(node_x, node_v, node_f, np.zeros((0, 2, 2)), np.zeros((0, 2)),
-                                                       m, fixed, vfix, dt, 0.0, alpha)
+    node_v, (work, dissipated, _) = x_step(v0, f, m, dt, 0.0, alpha)
     f_local = alpha * np.abs(f) * np.sign(v0)
     v1 = v0 + dt * (f - f_local) / m
     assert np.allclose(node_v[:, 0], v1, rtol=1e-14)
@@ -27,6 +34,21 @@ def test_the_node_update_opposes_the_motion_by_a_fraction_of_the_force():
     assert dissipated == pytest.approx(float((f_local * 0.5 * (v0 + v1)).sum() * dt), rel=1e-12)
     assert work == 0.0
 
+
+def test_the_mass_damping_is_the_drag_minus_c_m_v_at_the_mid_step():
+    """Mass-proportional damping alone, c = 40 /s: m (v' - v) / dt = f - c m (v + v') / 2 solved for v' by hand,
+    the dissipated work c m ((v + v') / 2)^2 dt; and unforced, 200 steps of c dt = 0.04 take v to
+    exp(-c t) within 2e-3, twice the trapezoidal rule's error (c dt)^2 c t / 12 = 1.07e-3: a reversed sign grows v."""
+    c, dt, f, m = 40.0, 1e-3, np.array([3.0, -2.0, 0.0]), np.array([2.0, 4.0, 1.0])
+    v0 = np.array([2.0, -1.0, 1.5])
+    node_v, (_, dissipated, _) = x_step(v0, f, m, dt, c, 0.0)
+    v1 = (v0 + dt * f / m - 0.5 * c * dt * v0) / (1.0 + 0.5 * c * dt)
+    assert np.allclose(node_v[:, 0], v1, rtol=1e-14)
+    assert dissipated == pytest.approx(float((c * m * (0.5 * (v0 + v1)) ** 2).sum() * dt), rel=1e-12)
+    v = np.array([1.0, -2.0, 0.5])
+    for _ in range(200):
+        v = x_step(v, np.zeros(3), m, dt, c, 0.0)[0][:, 0]
+    assert np.allclose(v, np.array([1.0, -2.0, 0.5]) * np.exp(-c * 200 * dt), rtol=2e-3)
 
 def block(local_damping, global_damping=0.0, steps=6000):
     """A 0.5 m x 1 m block, rollers on its sides and base, a 1 MPa traction on its top: at rest it settles by
