@@ -2,7 +2,8 @@
 one at a time to this tree's source:
 
     .venv/bin/python scripts/suite_bug_checks.py [--out DIR] [NUMBER ...]
-    .venv/bin/python scripts/suite_bug_checks.py --publish DIR/log.jsonl    # docs/data/suite_bug_checks.json
+    .venv/bin/python scripts/suite_bug_checks.py --own [--out DIR] [NUMBER ...]     # each core bug's own test alone
+    .venv/bin/python scripts/suite_bug_checks.py --publish DIR/log.jsonl DIR/own.jsonl   # docs/data/suite_bug_checks.json
 
 Bugs 1-10 are in the permeable matrix, its coupling and leak-off (issue #27), and run the matrix's tests
 (MATRIX_TESTS); bugs 11 on are in the core (the triangles, the joints, contact, the integrator, the fracture flow and
@@ -10,7 +11,9 @@ the network: a sign, a factor, an exponent, a swapped parameter, a lumping, a st
 verification suite (CORE_TESTS). For each bug (or the numbered ones): the source line is replaced, its tests run
 (`pytest -x`, two workers), and the file is restored (always, and checked byte for byte, by
 quick_bug_checks.bug_applied). Each result is appended to DIR/log.jsonl (default runs/suite-bug-checks): whether a
-test failed (it must) and which. Run it on a clean tree; it leaves the tree as it found it.
+test failed (it must) and which. With --own, each core bug runs instead the test file written to see it
+(OWN_TESTS), alone and whole (no -x), appended to DIR/own.jsonl. Run it on a clean tree; it leaves the tree as it
+found it.
 """
 import datetime
 import json
@@ -128,74 +131,120 @@ CORE_BUGS = [
 BUGS = [b + (MATRIX_TESTS,) for b in MATRIX_BUGS] + [b + (CORE_TESTS,) for b in CORE_BUGS]
 
 
+# each core bug's own test: the file whose tests are written to see it, run alone with the bug (`--own`, no -x), so
+# that a bug the whole suite first sees in a broad test (a speed guard, the borehole's pressure) is shown caught by
+# a test of its law too
+_U, _V = "tests/unit/", "tests/verification/"
+OWN_TESTS = {
+    11: _V + "test_solid_kernels.py", 12: _V + "test_solid_kernels.py", 13: _V + "test_solid_kernels.py",
+    14: _U + "test_triangle_viscosity.py", 15: _U + "test_model.py", 16: _U + "test_stable_step.py",
+    17: _U + "test_joint_law.py", 18: _U + "test_joint_law.py", 19: _U + "test_joint_law.py",
+    20: _U + "test_joint_law.py", 21: _U + "test_joint_law.py", 22: _U + "test_joint_law.py",
+    23: _U + "test_stable_step.py", 24: _U + "test_contact_potential.py", 25: _V + "test_contact.py",
+    26: _U + "test_local_damping.py", 27: _U + "test_local_damping.py", 28: _V + "test_waves_energy.py",
+    29: _U + "test_fluid_law.py", 30: _U + "test_fluid_law.py", 31: _U + "test_fluid_law.py",
+    32: _U + "test_fluid_law.py", 33: _U + "test_fluid_law.py", 34: _U + "test_fluid_law.py",
+    35: _U + "test_fluid_law.py", 36: _U + "test_fluid_law.py", 37: _U + "test_network.py", 38: _V + "test_contact.py"}
+
 PUBLISHED = os.path.join(ROOT, "docs", "data", "suite_bug_checks.json")
 
 
-def publish(log_path):
-    """docs/data/suite_bug_checks.json from a log: the last record of every bug, all of one clean commit and of the
-    bugs as this script lists them now; the rows of docs/verification.md's tables printed (bug, what, file, the
-    first test that failed). Refused (exit 2, the reason printed) if a bug has no record, a record is of another
-    commit, a dirty tree or another wording, or a bug was not caught: a run that is not the whole set, at one
-    commit, is not published."""
+def _last_records(log_path, wanted, own):
+    """The last record of each bug in wanted from a log, and what stops them being published: a bug without one, more
+    than one commit, a dirty tree, a bug or test other than the script lists now, a bug not caught."""
     last = {}
     for line in open(log_path):
         rec = json.loads(line)
         last[rec["bug"]] = rec
-    problems = [f"bug {k}: no record" for k in range(1, len(BUGS) + 1) if k not in last]
-    recs = [last[k] for k in sorted(last)]
+    problems = [f"bug {k}: no record" for k in wanted if k not in last]
+    recs = [last[k] for k in wanted if k in last]
     commits = {r.get("commit") for r in recs}
     if len(commits) != 1 or None in commits:
         problems.append(f"the records are of commits {sorted(map(str, commits))}, not one")
     for r in recs:
-        what, rel = BUGS[r["bug"] - 1][:2] if r["bug"] <= len(BUGS) else (None, None)
+        what, rel = BUGS[r["bug"] - 1][:2]
         if (r["what"], r["file"]) != (what, rel):
             problems.append(f"bug {r['bug']}: recorded as {r['what']!r} in {r['file']}, listed as {what!r} in {rel}")
+        if own and r.get("tests") != [OWN_TESTS[r["bug"]]]:
+            problems.append(f"bug {r['bug']}: its own test run was {r.get('tests')}, listed as {OWN_TESTS[r['bug']]}")
         if r.get("dirty") is not False:
             problems.append(f"bug {r['bug']}: run on a tree with uncommitted changes (dirty: {r.get('dirty')})")
         if not r["caught"]:
             problems.append(f"bug {r['bug']} ({r['what']}) was not caught: fix the suite, then run it again")
+    return recs, problems
+
+
+def publish(log_path, own_path):
+    """docs/data/suite_bug_checks.json from the two logs: the last record of every bug under the whole suite (log_path)
+    and of every core bug under its own test (own_path), each set of one clean commit and of the bugs as this script
+    lists them now; the rows of docs/verification.md's tables printed. Refused (exit 2, the reasons printed) if a bug
+    has no record, a set spans commits, a tree was dirty, a record's wording or test is not the script's, or a bug
+    was not caught: what is published is whole sets, each of one commit."""
+    recs, problems = _last_records(log_path, range(1, len(BUGS) + 1), own=False)
+    own, own_problems = _last_records(own_path, sorted(OWN_TESTS), own=True)
+    problems += [f"{own_path}: {p}" for p in own_problems]
     if problems:
         print("suite_bug_checks.py --publish: " + "; ".join(problems), file=sys.stderr)
         return 2
-    keep = ("bug", "what", "file", "failed", "reasons", "date")
-    out = {"commit": recs[0]["commit"], "machine": recs[0]["machine"], "command": recs[0]["command"],
-           "bugs": [{k: r[k] for k in keep} for r in recs]}
+    where = lambda r: {"commit": r["commit"], "machine": r["machine"], "command": r["command"]}
+    out = {**where(recs[0]), "bugs": [{k: r[k] for k in ("bug", "what", "file", "failed", "reasons", "date")} for r in recs],
+           "own": {**where(own[0]), "bugs": [{k: r[k] for k in ("bug", "tests", "failed", "summary", "date")}
+                                             for r in own]}}
     with open(PUBLISHED, "w") as f:
         json.dump(out, f, indent=1)
         f.write("\n")
-    for r in recs:
+    for r in out["bugs"]:
         print(table_row(r))
+    for r in out["own"]["bugs"]:
+        print(own_row(r))
     return 0
+
+
+def _short(test):
+    return f"`{re.sub(r'^tests/[a-z]+/', '', test)}`"
 
 
 def table_row(rec):
     """The row of docs/verification.md for one bug's record: number, what (file), the tests that failed (`-x` under two
     workers: each worker's first)."""
-    tests = ", ".join(f"`{re.sub(r'^tests/[a-z]+/', '', t)}`" for t in rec["failed"])
-    return f"| {rec['bug']} | {rec['what']} ({rec['file']}) | {tests} |"
+    return f"| {rec['bug']} | {rec['what']} ({rec['file']}) | {', '.join(map(_short, rec['failed']))} |"
+
+
+def own_row(rec):
+    """The row of docs/verification.md for one bug's own-test record: number, the test file, how many of its tests
+    failed (pytest's summary) and the first."""
+    return f"| {rec['bug']} | {_short(rec['tests'][0])} | {rec['summary'].split(' in ')[0]} | {_short(rec['failed'][0])} |"
 
 
 def main(argv):
-    if argv[:1] == ["--publish"] and len(argv) == 2:
-        return publish(argv[1])
+    if argv[:1] == ["--publish"] and len(argv) == 3:
+        return publish(argv[1], argv[2])
     out = out_option(argv, "runs/suite-bug-checks")
-    chosen = [int(a) for a in argv if a.isdigit()] or list(range(1, len(BUGS) + 1))
-    if len(chosen) != len(argv) and argv or any(not 1 <= k <= len(BUGS) for k in chosen):
-        print(f"suite_bug_checks.py: bugs are numbered 1-{len(BUGS)}, not {argv}", file=sys.stderr)
+    own = "--own" in argv
+    argv = [a for a in argv if a != "--own"]
+    every = sorted(OWN_TESTS) if own else list(range(1, len(BUGS) + 1))
+    chosen = [int(a) for a in argv if a.isdigit()] or every
+    if len(chosen) != len(argv) and argv or any(k not in every for k in chosen):
+        print(f"suite_bug_checks.py: {'--own takes the core bugs' if own else 'bugs are numbered'} "
+              f"{every[0]}-{every[-1]}, not {argv}", file=sys.stderr)
         return 2
     os.makedirs(out, exist_ok=True)
-    log = open(os.path.join(out, "log.jsonl"), "a")
+    log = open(os.path.join(out, "own.jsonl" if own else "log.jsonl"), "a")
     # the tree the bugs go into, taken before the first is applied (this clone's, not the fdem that python imports)
     git = lambda *a: subprocess.run(["git", *a], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     where = {"commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
              "machine": f"{cpu_model()}, {os.cpu_count()} cores",
-             "command": "scripts/suite_bug_checks.py " + " ".join(argv)}
+             "command": "scripts/suite_bug_checks.py " + " ".join((["--own"] if own else []) + argv)}
     for k in chosen:
         what, rel, old, new, tests = BUGS[k - 1]
+        if own:
+            tests = [OWN_TESTS[k]]
+        # the whole suite stops at its first failure, on two workers; a bug's own test runs whole, on one
+        how = ["-q"] if own else ["-x", "-q", "-n", "2"]
         try:
             with bug_applied(rel, old, new):
-                r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-n", "2",
-                                    *tests], cwd=ROOT, capture_output=True, text=True,
+                r = subprocess.run([sys.executable, "-m", "pytest", *how, "-p", "no:cacheprovider", *tests], cwd=ROOT,
+                                   capture_output=True, text=True,
                                    # pytest cuts the summary line's message to the terminal's width, and drops it
                                    # when the test's name alone fills 80 columns
                                    env=dict(os.environ, FDEM_NO_WARMUP="1", COLUMNS="1000"))
@@ -207,8 +256,8 @@ def main(argv):
         failed = re.findall(r"^FAILED (\S+)", r.stdout, re.M)
         # the short summary's line, "FAILED test - the error's first line": why the test failed
         reasons = re.findall(r"^FAILED \S+ - (.*)$", r.stdout, re.M)
-        rec = {"bug": k, "what": what, "file": rel, "rc": r.returncode, "caught": bool(failed),
-               "failed": failed, "reasons": reasons, "summary": (r.stdout.strip().splitlines() or [""])[-1],
+        rec = {"bug": k, "what": what, "file": rel, "rc": r.returncode, "caught": bool(failed), "tests": tests,
+               "failed": failed, "reasons": reasons, "summary": (r.stdout.strip().splitlines() or [""])[-1].strip("= "),
                **where, "date": datetime.datetime.now().isoformat(timespec="seconds")}
         log.write(json.dumps(rec) + "\n")
         log.flush()

@@ -31,3 +31,52 @@ def test_the_suite_bugs_name_existing_tests():
         for t in tests:
             t = t.split("=", 1)[-1]         # an --ignore=PATH names a path too
             assert os.path.exists(os.path.join(ROOT, t)), t
+    # every core bug has its own test, an existing file
+    core = range(len(suite_bug_checks.MATRIX_BUGS) + 1, len(suite_bug_checks.BUGS) + 1)
+    assert sorted(suite_bug_checks.OWN_TESTS) == list(core)
+    for t in suite_bug_checks.OWN_TESTS.values():
+        assert os.path.exists(os.path.join(ROOT, t)), t
+
+
+PUBLISHED = os.path.join(ROOT, "docs", "data", "suite_bug_checks.json")
+
+
+def test_publish_refuses_logs_that_are_not_the_whole_sets_of_one_clean_commit(tmp_path, monkeypatch, capsys):
+    import json
+    monkeypatch.setattr(suite_bug_checks, "PUBLISHED", str(tmp_path / "out.json"))
+
+    def rec(k, **kw):
+        what, rel = suite_bug_checks.BUGS[k - 1][:2]
+        r = {"bug": k, "what": what, "file": rel, "caught": True, "failed": ["tests/unit/test_model.py::t"],
+             "reasons": [], "date": "2026-12-24T23:00:00", "commit": "a" * 40, "dirty": False, "machine": "m",
+             "command": "c", "tests": [suite_bug_checks.OWN_TESTS.get(k, "x")], "summary": "1 failed in 1s"}
+        return {**r, **kw}
+
+    def write(name, recs):
+        (tmp_path / name).write_text("".join(json.dumps(r) + "\n" for r in recs))
+        return str(tmp_path / name)
+
+    n = len(suite_bug_checks.BUGS)
+    every, core = range(1, n + 1), sorted(suite_bug_checks.OWN_TESTS)
+    good_own = write("own.jsonl", [rec(k) for k in core])
+    cases = {"no record": [rec(k) for k in range(1, n)],
+             "not one": [rec(k, commit="b" * 40 if k == 2 else "a" * 40) for k in every],
+             "uncommitted": [rec(k, dirty=k == 3) for k in every],
+             "not caught": [rec(k, caught=k != 4, failed=[] if k == 4 else ["x"]) for k in every],
+             "listed as": [rec(k, what="other" if k == 5 else suite_bug_checks.BUGS[k - 1][0]) for k in every]}
+    for word, recs in cases.items():
+        assert suite_bug_checks.publish(write("log.jsonl", recs), good_own) == 2
+        assert word in capsys.readouterr().err
+        assert not (tmp_path / "out.json").exists()
+    good = write("log.jsonl", [rec(k) for k in every])
+    # the own tests' set is judged alike, and its test must be the one the script lists
+    for word, recs in {"no record": [rec(k) for k in core[1:]],
+                       "its own test run was": [rec(k, tests=["tests/unit/test_api.py"] if k == 20 else rec(k)["tests"])
+                                                for k in core]}.items():
+        assert suite_bug_checks.publish(good, write("own_bad.jsonl", recs)) == 2
+        assert word in capsys.readouterr().err
+    # a later record of a bug replaces its earlier one
+    log = write("log.jsonl", [rec(4, caught=False, failed=[])] + [rec(k) for k in every])
+    assert suite_bug_checks.publish(log, good_own) == 0
+    pub = json.load(open(tmp_path / "out.json"))
+    assert len(pub["bugs"]) == n and len(pub["own"]["bugs"]) == len(core)
