@@ -186,7 +186,7 @@ def publish(log_path, own_path):
     if problems:
         print("suite_bug_checks.py --publish: " + "; ".join(problems), file=sys.stderr)
         return 2
-    where = lambda r: {"commit": r["commit"], "machine": r["machine"], "command": r["command"]}
+    where = lambda r: {"commit": r["commit"], "machine": r["machine"], "command": r["command"].strip()}
     out = {**where(recs[0]), "bugs": [{k: r[k] for k in ("bug", "what", "file", "failed", "reasons", "date")} for r in recs],
            "own": {**where(own[0]), "bugs": [{k: r[k] for k in ("bug", "tests", "failed", "summary", "date")}
                                              for r in own]}}
@@ -234,7 +234,7 @@ def main(argv):
     git = lambda *a: subprocess.run(["git", *a], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     where = {"commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
              "machine": f"{cpu_model()}, {os.cpu_count()} cores",
-             "command": "scripts/suite_bug_checks.py " + " ".join((["--own"] if own else []) + argv)}
+             "command": " ".join(["scripts/suite_bug_checks.py"] + (["--own"] if own else []) + argv)}
     for k in chosen:
         what, rel, old, new, tests = BUGS[k - 1]
         if own:

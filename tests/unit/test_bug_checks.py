@@ -41,6 +41,30 @@ def test_the_suite_bugs_name_existing_tests():
 PUBLISHED = os.path.join(ROOT, "docs", "data", "suite_bug_checks.json")
 
 
+def test_the_published_bug_checks_are_the_whole_sets_of_one_commit_all_caught_and_in_the_docs():
+    """docs/data/suite_bug_checks.json (`suite_bug_checks.py --publish`) holds every bug the script lists now, in its
+    words and file, all of one commit, each caught by tests that exist, and every core bug caught by its own test;
+    docs/verification.md's tables are its rows and its sentences name each set's commit, machine, dates and command."""
+    import json
+    pub = json.load(open(PUBLISHED))
+    listed = [(k, what, rel) for k, (what, rel, *_rest) in enumerate(suite_bug_checks.BUGS, 1)]
+    assert [(b["bug"], b["what"], b["file"]) for b in pub["bugs"]] == listed
+    own = pub["own"]
+    assert [(b["bug"], b["tests"]) for b in own["bugs"]] == [(k, [t]) for k, t in sorted(suite_bug_checks.OWN_TESTS.items())]
+    doc = open(os.path.join(ROOT, "docs", "verification.md")).read()
+    for ran, row in ((pub, suite_bug_checks.table_row), (own, suite_bug_checks.own_row)):
+        assert len(ran["commit"]) == 40 and int(ran["commit"], 16) >= 0
+        for b in ran["bugs"]:
+            assert b["failed"], f"bug {b['bug']} published as not caught"
+            for t in b["failed"]:
+                assert os.path.exists(os.path.join(ROOT, t.split("::")[0])), t
+            assert row(b) in doc, f"docs/verification.md lacks bug {b['bug']}'s row {row(b)}"
+        dates = sorted(b["date"][:10] for b in ran["bugs"])
+        when = dates[0] if dates[0] == dates[-1] else f"{dates[0]} to {dates[-1]}"
+        said = f"commit {ran['commit'][:7]}, {ran['machine']}, {when}, `{ran['command']}`"
+        assert said in doc, f"docs/verification.md does not say where the bug checks ran: {said}"
+
+
 def test_publish_refuses_logs_that_are_not_the_whole_sets_of_one_clean_commit(tmp_path, monkeypatch, capsys):
     import json
     monkeypatch.setattr(suite_bug_checks, "PUBLISHED", str(tmp_path / "out.json"))
