@@ -193,11 +193,20 @@ def publish(log_path, own_path):
     with open(PUBLISHED, "w") as f:
         json.dump(out, f, indent=1)
         f.write("\n")
+    print(run_line(out))
     for r in out["bugs"]:
         print(table_row(r))
+    print(run_line(out["own"]))
     for r in out["own"]["bugs"]:
         print(own_row(r))
     return 0
+
+
+def run_line(ran):
+    """The line of docs/verification.md that says where a published set ran: commit, machine, dates, command."""
+    dates = sorted(b["date"][:10] for b in ran["bugs"])
+    when = dates[0] if dates[0] == dates[-1] else f"{dates[0]} to {dates[-1]}"
+    return f"commit {ran['commit'][:7]}, {ran['machine']}, {when}, `{ran['command']}`"
 
 
 def _short(test):

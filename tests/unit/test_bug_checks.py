@@ -59,9 +59,7 @@ def test_the_published_bug_checks_are_the_whole_sets_of_one_commit_all_caught_an
             for t in b["failed"]:
                 assert os.path.exists(os.path.join(ROOT, t.split("::")[0])), t
             assert row(b) in doc, f"docs/verification.md lacks bug {b['bug']}'s row {row(b)}"
-        dates = sorted(b["date"][:10] for b in ran["bugs"])
-        when = dates[0] if dates[0] == dates[-1] else f"{dates[0]} to {dates[-1]}"
-        said = f"commit {ran['commit'][:7]}, {ran['machine']}, {when}, `{ran['command']}`"
+        said = suite_bug_checks.run_line(ran)
         assert said in doc, f"docs/verification.md does not say where the bug checks ran: {said}"
 
 
