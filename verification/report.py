@@ -583,10 +583,30 @@ def report_html(markdown_text, outdir):
     return f"<!doctype html><html><head><meta charset='utf-8'><title>FDEM verification report</title><style>{style}</style></head><body>\n" + "\n".join(out) + "\n</body></html>\n"
 
 
-def write_report(results, outdir):
+def _plots_apart(case, outdir):
+    """_plots in a process of its own: what it adds to the case (its figures, a figure's failure), returned."""
+    _plots(case, outdir)
+    return case["figures"], case["failures"]
+
+
+def write_report(results, outdir, workers=1):
+    """results.json, report.md, index.html and the figures in outdir; workers > 1: the cases' figures drawn in that
+    many processes (spawned, so that they hold nothing of this one's threads), since matplotlib's layout of the
+    log axes takes most of a quick report's last minute on one core."""
     os.makedirs(outdir, exist_ok=True)
-    for c in results["cases"]:
-        _plots(c, outdir)
+    drawn = [c for c in results["cases"] if any(not r["failed"] for r in c["runs"])]
+    if workers > 1 and len(drawn) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=min(workers, len(drawn)),
+                                 mp_context=multiprocessing.get_context("spawn")) as pool:
+            for c, (figures, failures) in zip(drawn, pool.map(_plots_apart, drawn, [outdir] * len(drawn))):
+                c["figures"], c["failures"] = figures, failures
+        for c in results["cases"]:
+            c.setdefault("figures", [])
+    else:
+        for c in results["cases"]:
+            _plots(c, outdir)
     with open(os.path.join(outdir, "results.json"), "w") as f:
         json.dump(results, f, indent=1, default=float)
     md = report_markdown(results)
@@ -648,7 +668,8 @@ def main(args):
                "cases": [assemble_case(n, [r for r in rows if r[0] == "case" and r[1] == n], skipped(n, args.quick))
                          for n in selected if n != "stability"],
                "stability": assemble_stability([r for r in rows if r[0] == "stability"])}
-    write_report(results, args.out)
+    # the figures in as many processes as the tasks had workers (an outside scheduler's: this machine's cores)
+    write_report(results, args.out, workers=engine.get("workers", usable_cores() if args.scheduler else 1))
     bad = [c["name"] for c in results["cases"] if c["passed"] is False and unknown_failures(c)] + \
         [s["name"] for s in results["stability"] if not s["passed"]]
     for c in results["cases"]:

@@ -53,13 +53,15 @@ def K_Ic():
 
 
 def tasks(quick):
+    # the continuum and cohesive tasks each solve their references too (K_I / p at L/160 or L/80, 320 segments):
+    # some 40 s each here, so that they are not left to the end of a run
     coh = [{"method": "cohesive continuum", "resolution": f"{n} segments", "h": 8 * _l_cz() / n, "n_segments": n,
-            "target": n == 160} for n in (80, 160)]
+            "target": n == 160, "cost": 40.0} for n in (80, 160)]
     if quick:
         # the continuum's K_I / p (seconds) is judged in CI too: a judged quantity no target run gives is a failure
         return [{"method": "fdem", "resolution": "h = 8 mm at the crack", "h": 0.008, "target": True,
                  "cost": 60.0, "tolerance": QUICK_BOUNDS, "tolerance_reason": QUICK_REASON},
-                {"method": "continuum", "resolution": f"h = L/{40}", "h": L / 40, "n": 40, "target": True},
+                {"method": "continuum", "resolution": f"h = L/{40}", "h": L / 40, "n": 40, "target": True, "cost": 40.0},
                 ] + coh
     out = [{"method": "fdem", "resolution": f"h = {h * 1e3:g} mm at the crack", "h": h, "target": False,
             "cost": 60.0 * (0.008 / h) ** 3} for h in (0.008, 0.007, 0.006, 0.005)]
@@ -68,10 +70,10 @@ def tasks(quick):
     out += [{"method": "fdem, mesh line on the path, pf/E = 100", "resolution": f"h = {h * 1e3:g} mm at the crack", "h": h,
              "target": h == 0.008, "path_line": True, "pf_ratio": 100.0, "cost": 300.0 * (0.008 / h) ** 3}
             for h in (0.008, 0.006)]
-    out += [{"method": "continuum", "resolution": f"h = L/{n}", "h": L / n, "n": n, "target": n == 40}
+    out += [{"method": "continuum", "resolution": f"h = L/{n}", "h": L / n, "n": n, "target": n == 40, "cost": 40.0}
             for n in (20, 40, 80)]
     return out + coh + [{"method": "cohesive continuum", "resolution": "320 segments", "h": 8 * _l_cz() / 320,
-                         "n_segments": 320, "target": False}]
+                         "n_segments": 320, "target": False, "cost": 40.0}]
 
 
 def _l_cz():
