@@ -97,6 +97,27 @@ def dirichlet_component(V, comp, marker, value):
     return fem.dirichletbc(zero, dofs, V.sub(comp))
 
 
+def pin_component(V, comp, on_edge, point, value=0.0):
+    """A Dirichlet condition on component comp at the one dof, among those where on_edge(x) holds, nearest to point
+    (x, y), the same dof on every rank (ties go to the lowest coordinates). None where on_edge holds at no dof: the
+    caller names what it pins (a marker that asks for a node exactly at the point finds none on a coarse edge)."""
+    Vi, _ = V.sub(comp).collapse()
+    dofs = fem.locate_dofs_geometrical((V.sub(comp), Vi), on_edge)
+    xy = Vi.tabulate_dof_coordinates()[dofs[1], :2]
+    best = (np.inf, np.inf, np.inf)
+    if len(xy):
+        d = np.hypot(xy[:, 0] - point[0], xy[:, 1] - point[1])
+        k = np.lexsort((xy[:, 1], xy[:, 0], d))[0]
+        best = (float(d[k]), float(xy[k, 0]), float(xy[k, 1]))
+    best = min(V.mesh.comm.allgather(best))
+    if not np.isfinite(best[0]):
+        return None
+    at = (xy[:, 0] == best[1]) & (xy[:, 1] == best[2])
+    zero = fem.Function(Vi)
+    zero.x.array[:] = value
+    return fem.dirichletbc(zero, [dofs[0][at], dofs[1][at]], V.sub(comp))
+
+
 def solve_linear(a, L, bcs, factor="mumps"):
     """Solve a(u, v) = L(v) with Dirichlet bcs by one LU factorisation. Returns (Function, PETSc converged reason).
     Through PETSc objects set directly, not the options database: dolfinx 0.5.2's LinearProblem adds every solve's

@@ -392,11 +392,16 @@ def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6
     if not loaded:
         raise ContinuumError("notched_borehole: wall_pressure = crack_pressure = False: expected a load on the wall, the faces or both")
     Lform = -pressure * ufl.inner(n, v) * ds(loaded)
-    # three far pins: the centre of each of three outer edges, held in the component along that edge
+    # three far pins, each the node nearest the centre of an outer edge, held in the component along that edge: they
+    # take out the rigid motions and carry nothing (the load is self-equilibrated). Once they were the nodes within
+    # h_tip of the centre, which a coarse outer edge has none of when the cracks do not point at it (at 30 degrees):
+    # the system was singular and K_I took up some of the LU's arbitrary rotation (3e-4 of it at L/20)
     eps = 1e-9 * width
-    bcs = [dx.dirichlet_component(V, 1, lambda x: np.isclose(x[0], 0.0, atol=eps) & np.isclose(x[1], c, atol=ht), 0.0),
-           dx.dirichlet_component(V, 1, lambda x: np.isclose(x[0], width, atol=eps) & np.isclose(x[1], c, atol=ht), 0.0),
-           dx.dirichlet_component(V, 0, lambda x: np.isclose(x[1], width, atol=eps) & np.isclose(x[0], c, atol=ht), 0.0)]
+    bcs = [dx.pin_component(V, 1, lambda x: np.isclose(x[0], 0.0, atol=eps), (0.0, c)),
+           dx.pin_component(V, 1, lambda x: np.isclose(x[0], width, atol=eps), (width, c)),
+           dx.pin_component(V, 0, lambda x: np.isclose(x[1], width, atol=eps), (c, width))]
+    if any(b is None for b in bcs):
+        raise ContinuumError("notched_borehole: an outer edge has no node to pin (the mesh lost an edge of the square)")
     uh, _ = dx.solve_linear(a, Lform, bcs)
     Ep = E / (1 - nu ** 2)
     K = []

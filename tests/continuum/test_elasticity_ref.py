@@ -93,6 +93,30 @@ def test_notched_borehole_loads_the_wall_and_the_faces_linearly():
         notched_borehole(crack_pressure=False, wall_pressure=False)
 
 
+def test_notched_borehole_at_an_angle_is_a_well_posed_problem():
+    """Cracks at 30 degrees: the three far pins hold a node each (they once held none there, the outer edges being
+    coarse, and the singular system's rigid rotation, whatever the LU made of it, entered K_I: MUMPS and PETSc's own
+    LU then differed by 3e-4). Two LU packages give the same K_I and T to 1e-9, as two solves of one regular system
+    do (rounding times the condition number)."""
+    from petsc4py import PETSc
+
+    import continuum_ref._dolfinx as dx
+    from continuum_ref.elasticity import notched_borehole
+    if not PETSc.Sys.hasExternalPackage("mumps"):
+        pytest.skip("PETSc without MUMPS: one LU package only")
+    kw = dict(angle_deg=30.0, h_tip=0.02 / 20, pressure=1e6)
+    runs = {}
+    for factor in ("mumps", "petsc"):
+        real = dx.LinearSolver.__init__
+        dx.LinearSolver.__init__ = lambda self, a, bcs, V, f=None, _r=real, _p=factor: _r(self, a, bcs, V, _p)
+        try:
+            runs[factor] = notched_borehole(**kw)
+        finally:
+            dx.LinearSolver.__init__ = real
+    for key in ("K_I_tips", "T_eff_tips"):
+        assert runs["mumps"][key] == pytest.approx(runs["petsc"][key], rel=1e-9), key
+
+
 def test_kfouri_auxiliary_field_and_what_its_interaction_integral_measures():
     """The auxiliary field of `t_stress`: Hooke's law on its gradient gives Kfouri's closed-form stresses (1e-12),
     and the contour integral of its interaction with a uniform state sigma_0 around the tip, times E' / f, is
