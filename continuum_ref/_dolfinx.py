@@ -135,10 +135,12 @@ class LinearSolver:
     solve(L) returns the Function for the linear form L (a form object compiled once may be re-assembled with
     new Constant values)."""
 
-    def __init__(self, a, bcs, V, factor="mumps"):
+    def __init__(self, a, bcs, V, factor=None):
         """factor: PETSc's LU package ('mumps', 'superlu_dist', ...) where it is built in, else (and with None)
-        PETSc's own. MUMPS by default: the same solution to rounding (K_I / p to 1e-13), and the notched borehole's
-        reference at 574k P2 dofs took 37 s with it against 131 s with PETSc's own LU (AMD EPYC, 2026-12-25)."""
+        PETSc's own. solve_linear (one solve) takes MUMPS: the same solution to rounding (K_I / p to 1e-13), and the
+        notched borehole's reference at 574k P2 dofs took 37 s with it against 131 s with PETSc's own LU; a solver
+        of many right-hand sides chooses (continuum_ref.cohesive keeps PETSc's own: its Griffith tables' runs took
+        20-32 s with MUMPS against 5-8 s; AMD EPYC, 2026-12-25)."""
         self.bcs, self.V = bcs, V
         self.a = fem.form(a)
         self.A = dolfinx.fem.petsc.assemble_matrix(self.a, bcs=bcs)
