@@ -139,8 +139,9 @@ class LinearSolver:
         """factor: PETSc's LU package ('mumps', 'superlu_dist', ...) where it is built in, else (and with None)
         PETSc's own. solve_linear (one solve) takes MUMPS: the same solution to rounding (K_I / p to 1e-13), and the
         notched borehole's reference at 574k P2 dofs took 37 s with it against 131 s with PETSc's own LU; a solver
-        of many right-hand sides chooses (continuum_ref.cohesive keeps PETSc's own: its Griffith tables' runs took
-        20-32 s with MUMPS against 5-8 s; AMD EPYC, 2026-12-25)."""
+        of many right-hand sides chooses (continuum_ref.cohesive keeps PETSc's own: its Griffith crack at 40 l_cz took
+        5.0 and 9.7 s with MUMPS against 3.7 and 6.8 s, alternating, on a host with 20% of its time stolen; AMD EPYC,
+        2026-12-25)."""
         self.bcs, self.V = bcs, V
         self.a = fem.form(a)
         self.A = dolfinx.fem.petsc.assemble_matrix(self.a, bcs=bcs)
