@@ -88,10 +88,14 @@ def notched_borehole():
             r = run(angle_deg=ang, h_tip=0.02 / f, pressure=p)
             k1, k2 = r["K_I_tips"]
             t1, t2 = r["T_eff_tips"]
+            m1, m2 = r["K_II_over_K_I_tips"]
+            a1, a2 = r["kink_angle_deg_tips"]
             rows.append([f"{ang:g} deg", f"L/{f}", str(r["dofs"]), f"{k1 / p:.4f}, {k2 / p:.4f}",
-                         f"{r['initiation_pressure'](Kic) / 1e3:.1f}", f"{t1 / p:.3f}, {t2 / p:.3f}", f"{r['wall_s']:.2f}"])
+                         f"{r['initiation_pressure'](Kic) / 1e3:.1f}", f"{t1 / p:.3f}, {t2 / p:.3f}",
+                         f"{m1:.1e}, {m2:.1e}", f"{a1:.2f}, {a2:.2f}", f"{r['wall_s']:.2f}"])
     return {"header": ["angle", "h at the crack", "dofs", "K_I/p (m^0.5), tips 1 and 2", "p_i = K_Ic/(K_I/p) (kPa)",
-                       "T_eff / p, tips 1 and 2", "wall s"], "rows": rows}
+                       "T_eff / p, tips 1 and 2", "K_II / K_I, tips 1 and 2", "kink (deg), tips 1 and 2", "wall s"],
+            "rows": rows}
 
 
 BIOT = dict(E=1e9, nu=0.3, alpha=0.9, M=5e9, kappa=1e-10)     # the rock of tests/continuum/test_poroelastic_ref.py
