@@ -94,6 +94,9 @@ class MatrixFlow:
         self.exchange_in = 0.0          # m^2 per m the matrix has taken from the fracture network
         self.handed_over = 0.0          # m^2 per m the joints joining the network took with them (in exchange_in, < 0)
         self.exchange_due = np.zeros(0)     # (nf,) m^2 each network node owes the matrix (negative: is owed)
+        self.vertex_T = np.zeros(nv)        # (nv,) m^2/(Pa s): the exchange conductance now (none without a network)
+        self.vertex_p_net = np.zeros(nv)    # (nv,) Pa: the network pressure it sees
+        self.vertex_node = -np.ones(nv, dtype=np.int64)     # (nv,) the network node it sees
         self.exchange = sim.has("fluid_flow")
         if self.exchange:
             self._exchange_setup(sim)
@@ -134,49 +137,28 @@ class MatrixFlow:
         self.wall_T = np.concatenate(wT) if wT else np.zeros(0)
         self.wall_node = np.concatenate(wn) if wn else np.zeros(0, np.int64)
         self.exchange_due = np.zeros(len(fl.p))
-        self.vertex_T = np.zeros(len(self.storage))          # (nv,) m^2/(Pa s): the exchange conductance now
-        self.vertex_p_net = np.zeros(len(self.storage))      # (nv,) Pa: the network pressure it sees
-        self.vertex_node = -np.ones(len(self.storage), dtype=np.int64)
         self._T_key = None
-        self._T_raw = np.zeros(len(self.storage))
-        self._compliance = np.zeros(len(fl.p))
+        self._T_raw = np.zeros(len(self.storage))            # (nv,) the raw conductances the factorisation holds
+        self._compliance = np.zeros(len(fl.p))               # (nf,) each node's V / Kw it was factorised with
+        self._T_work = None                                  # work arrays of poro.exchange_state
 
     def _exchange_state(self, sim):
         """vertex_T and vertex_p_net from the cracks in the network now and the wells; True when the conductances
-        changed (the factorisation is then redone)."""
+        changed (the factorisation is then redone). The network's side is taken implicitly: a saturated node of
+        volume V gives up dq with a pressure drop of Kw dq / V, so in series with the skin the conductance is
+        T / (1 + dt T_node Kw / V) (T_node: all its vertices'); the factorisation holds it while the network is
+        unchanged and no node's V / Kw has fallen below half the value it was factorised with
+        (fdem.kernels.poro.exchange_state)."""
         fl = sim.effect("fluid_flow")
-        c = np.flatnonzero(fl.crack_in_network)
-        T = np.zeros(len(self.storage))
-        np.add.at(T, self.crack_v0[c], self.crack_T[c])
-        np.add.at(T, self.crack_v1[c], self.crack_T[c])
-        np.add.at(T, self.wall_vertex, self.wall_T)
-        T[self.held] = 0.0             # a held vertex's pressure is its boundary's
-        T[~self.active] = 0.0
-        node = self.vertex_node
-        node[self.crack_v0[c]] = fl.crack_f0[c]
-        node[self.crack_v1[c]] = fl.crack_f1[c]
-        node[self.wall_vertex] = self.wall_node
-        live = T > 0
-        self.vertex_p_net[:] = 0.0
-        self.vertex_p_net[live] = fl.p[node[live]]
-        # the network's side taken implicitly: a saturated node of volume V gives up dq with a pressure drop of
-        # Kw dq / V, so in series with the skin the conductance is T / (1 + dt T_node Kw / V) (T_node: all its
-        # vertices'); the factorisation holds it while the network is unchanged and no node's V / Kw has fallen
-        # below half the value it was factorised with
-        n = node[live]
-        T_node = np.zeros(len(fl.p))
-        np.add.at(T_node, n, T[live])
-        compliance = np.where(fl.s > 0.999, fl.V / np.maximum(fl.Kw_node, 1e-300), np.inf)     # m^2 / Pa
-        stale = self._T_key is None or not np.array_equal(T, self._T_raw) or \
-            bool((compliance[n] < 0.5 * self._compliance[n]).any())
-        if stale:
-            self._T_raw = T.copy()
-            self._compliance = compliance.copy()
-            with np.errstate(divide="ignore"):
-                stiff = np.where(np.isfinite(compliance[n]), sim.dt * T_node[n] / compliance[n], 0.0)
-            T[live] = T[live] / (1.0 + stiff)
-            self.vertex_T[:] = T
-            self._T_key = True
+        if self._T_work is None:
+            self._T_work, self._T_node, self._compliance_work = np.zeros(len(self.storage)), np.zeros(len(fl.p)), \
+                np.zeros(len(fl.p))
+        stale = poro.exchange_state(fl.crack_in_network, self.crack_v0, self.crack_v1, self.crack_T, self.wall_vertex,
+                                    self.wall_T, self.wall_node, self.held, self.active, fl.crack_f0, fl.crack_f1, fl.p,
+                                    fl.s, fl.V, fl.Kw_node, sim.dt, self._T_key is None, self._T_raw, self._compliance,
+                                    self.vertex_T, self.vertex_p_net, self.vertex_node, self._T_work, self._T_node,
+                                    self._compliance_work)
+        self._T_key = True
         return stale
 
     def fluid_losses(self, sim, fl, t, dt):
@@ -278,7 +260,6 @@ class MatrixFlow:
 
     def after_node_update(self, sim, dt):
         """Backward Euler for p at the end of the step just integrated (positions x^(n+1), time t + dt)."""
-        m = sim.model
         self.vertex_dA_prev[:] = self.vertex_dA
         self._volume_change(sim)
         q_old = self.pore_q.copy()
@@ -289,36 +270,30 @@ class MatrixFlow:
         if len(f):
             if self._lu is None or self._lu_dt != dt or refactor:
                 self._lu, self._lu_dt = self._factorise(sim, dt), dt
-                self._K_fh = self.K[f][:, h]
+                self._K_fh = self.K[f][:, h].tocsr()
             # for q = p - p0 (K has the constants in its kernel, so K p = K q)
-            rhs = self.storage[f] * q_old[f] - dC[f]
-            if len(h):
-                rhs -= dt * (self._K_fh @ self.pore_q[h])
-            if self.exchange:
-                rhs += dt * self.vertex_T[f] * (self.vertex_p_net[f] - self.p0)
+            rhs = np.empty(len(f))
+            Kfh = self._K_fh
+            poro.backward_euler_rhs(f, h, self.storage, q_old, dC, Kfh.indptr, Kfh.indices, Kfh.data, self.pore_q, dt,
+                                    self.exchange, self.vertex_T, self.vertex_p_net, self.p0, rhs)
             x = np.empty(len(f))
             self._lu.solve(rhs, x)
             self.pore_q[f] = x
-        if self.exchange:
-            # backward Euler's exchange over the step, owed by the network's nodes until they pay (fluid_losses)
-            live = np.flatnonzero(self.vertex_T > 0)
-            vol = dt * self.vertex_T[live] * ((self.vertex_p_net[live] - self.p0) - self.pore_q[live])
-            self.exchange_in += float(vol.sum())
-            self.boundary_work += float((self.pore_q[live] * vol).sum())
-            np.add.at(self.exchange_due, self.vertex_node[live], vol)
-        q = self.pore_q
-        Kq = self.K @ q
-        if len(h):
-            inflow = self.storage[h] * (q[h] - q_old[h]) + dC[h] + dt * Kq[h]
-            self.boundary_in += float(inflow.sum())
-            self.boundary_work += float((q[h] * inflow).sum())
-        dp = q - q_old
-        self.dissipated += dt * float(q @ Kq) + 0.5 * float((self.storage * dp * dp).sum())
-        if not np.isfinite(self.pore_q).all():
+        # backward Euler's exchange over the step, owed by the network's nodes until they pay (fluid_losses); the
+        # inflow at the held vertices is each one's residual; the dissipation is Darcy's flow's and the step's own
+        K = self.K
+        ex_in, ex_work, b_in, b_work, dissipated, bad = poro.backward_euler_books(
+            h, self.storage, self.pore_q, q_old, dC, K.indptr, K.indices, K.data, dt, self.exchange, self.vertex_T,
+            self.vertex_p_net, self.vertex_node, self.p0, self.exchange_due)
+        self.exchange_in += ex_in
+        self.boundary_work += ex_work
+        self.boundary_in += b_in
+        self.boundary_work += b_work
+        self.dissipated += dissipated
+        if bad >= 0:
             from .errors import NumericalError
-            v = int(np.flatnonzero(~np.isfinite(self.pore_q))[0])
-            raise NumericalError(f"step {sim.step_count}: pore pressure at vertex {v} is not finite; likely cause: "
-                                 f"{sim._load_cause()}", step=sim.step_count, entity=f"vertex {v}", cause="non-finite pore pressure")
+            raise NumericalError(f"step {sim.step_count}: pore pressure at vertex {bad} is not finite; likely cause: "
+                                 f"{sim._load_cause()}", step=sim.step_count, entity=f"vertex {bad}", cause="non-finite pore pressure")
 
     def stable_dt(self, sim):
         el = sim.effect("elasticity")

@@ -7,6 +7,7 @@ pressure and its current area A (so rigid rotations change nothing): the force o
 dA/dx_i, and the content a vertex gains is alpha dA / 3 of each of its triangles. The two are each other's
 transpose, so the coupling neither makes nor loses energy (docs/physics.md, "Permeable matrix").
 """
+import numpy as np
 from numba import njit
 
 
@@ -123,3 +124,138 @@ def joint_pore_forces(node_x, joint_nodes, joints, joint_vertex, pore_q, p_offse
         gx_m1, gy_m1 = 0.5 * (yn1 - by), 0.5 * (bx - xn1)
         gx_n1, gy_n1 = 0.5 * (ay - ym1), 0.5 * (xm1 - ax)
         _push_end(node_f, p1, n1, n0, m1, m0, gx_n1, gy_n1, gx_m1, gy_m1, gx_a, gy_a, gx_b, gy_b)
+
+
+
+@njit(cache=True)
+def _csr_row(indptr, indices, data, x, i):
+    """Row i of a CSR matrix times x, summed in storage order from 0.0, as scipy's csr_matvec does."""
+    s = 0.0
+    for k in range(indptr[i], indptr[i + 1]):
+        s += data[k] * x[indices[k]]
+    return s
+
+
+@njit(cache=True)
+def backward_euler_rhs(free, held, storage, q_old, dC, Kfh_indptr, Kfh_indices, Kfh_data, pore_q, dt, exchange,
+                       vertex_T, vertex_p_net, p0, rhs):
+    """rhs (nfree,) m^2 of backward Euler's (S + dt (K + T)) q^(n+1) = rhs on the free vertices free (nfree,): S q^n
+    - dC, less dt K_fh q_h (K_fh the CSR block of the flux matrix K, m^2/(Pa s), from the free vertices to the held
+    ones, held (nh,), whose q is already of t + dt), plus with the exchange dt T (p_net - p0). storage S (nv,) m^2/Pa;
+    q_old, pore_q (nv,) Pa (q = p - p0); dC (nv,) m^2, the content's change over the step; vertex_T (nv,) m^2/(Pa s);
+    vertex_p_net (nv,) Pa. Term for term the arithmetic of the NumPy expression it replaced, so the same bits."""
+    q_held = pore_q[held]
+    for r in range(free.shape[0]):
+        v = free[r]
+        b = storage[v] * q_old[v] - dC[v]
+        if held.shape[0]:
+            b -= dt * _csr_row(Kfh_indptr, Kfh_indices, Kfh_data, q_held, r)
+        if exchange:
+            b += dt * vertex_T[v] * (vertex_p_net[v] - p0)
+        rhs[r] = b
+
+
+@njit(cache=True)
+def backward_euler_books(held, storage, pore_q, q_old, dC, K_indptr, K_indices, K_data, dt, exchange,
+                         vertex_T, vertex_p_net, vertex_node, p0, exchange_due):
+    """After the step's solve: what each network node owes the matrix for the exchange over the step, added to
+    exchange_due (nf,) m^2 at vertex_node (nv,), in vertex order; returns (the exchange's volume into the matrix
+    m^2, its work J/m, the inflow at the held vertices m^2, their work J/m, the flow's and backward Euler's
+    dissipation J/m, the first vertex whose q is not finite or -1). Arrays as backward_euler_rhs, K the whole flux
+    matrix (CSR). The sums run in vertex order (NumPy's pairwise sums differ from them at rounding)."""
+    ex_in = 0.0
+    ex_work = 0.0
+    if exchange:
+        for v in range(pore_q.shape[0]):
+            if vertex_T[v] > 0:
+                vol = dt * vertex_T[v] * ((vertex_p_net[v] - p0) - pore_q[v])
+                ex_in += vol
+                ex_work += pore_q[v] * vol
+                exchange_due[vertex_node[v]] += vol
+    b_in = 0.0
+    b_work = 0.0
+    for r in range(held.shape[0]):
+        v = held[r]
+        inflow = storage[v] * (pore_q[v] - q_old[v]) + dC[v] + dt * _csr_row(K_indptr, K_indices, K_data, pore_q, v)
+        b_in += inflow
+        b_work += pore_q[v] * inflow
+    flow = 0.0
+    damp = 0.0
+    bad = -1
+    for v in range(pore_q.shape[0]):
+        q = pore_q[v]
+        if bad < 0 and not np.isfinite(q):
+            bad = v
+        flow += q * _csr_row(K_indptr, K_indices, K_data, pore_q, v)
+        dp = q - q_old[v]
+        damp += storage[v] * dp * dp
+    return ex_in, ex_work, b_in, b_work, dt * flow + 0.5 * damp, bad
+
+
+@njit(cache=True)
+def exchange_state(crack_in_network, crack_v0, crack_v1, crack_T, wall_vertex, wall_T, wall_node, held, active,
+                   crack_f0, crack_f1, fluid_p, fluid_s, fluid_V, fluid_Kw, dt, first, T_raw, node_compliance,
+                   vertex_T, vertex_p_net, vertex_node, T, T_node, compliance):
+    """The exchange's conductance at each vertex now (MatrixFlow._exchange_state): T (nv,) m^2/(Pa s) from the
+    network's cracks (crack_T (nc,) at both end vertices crack_v0, crack_v1 where crack_in_network) and the wells'
+    walls (wall_T at wall_vertex), nil at the held vertices held (k,) and off the matrix (active (nv,) False); the
+    network node each vertex sees (vertex_node (nv,), from crack_f0, crack_f1 (nc,) and wall_node) and its pressure
+    vertex_p_net (nv,) Pa from fluid_p (nf,). The conductance in series with the node's own compressibility, T /
+    (1 + dt T_node Kw / V) (T_node the node's vertices' sum; a node not saturated, fluid_s <= 0.999, none), goes to
+    vertex_T only when the raw T differ from T_raw (nv,) or some node's V / Kw has fallen below half the
+    node_compliance (nf,) it was set with (or first): then T_raw and node_compliance take the new values and it
+    returns True (the factorisation is redone). T, T_node (nf,) and compliance (nf,) are work arrays. The additions
+    run in the order of the NumPy expressions it replaced (np.add.at over the cracks' first ends, their second
+    ends, then the walls), so the same bits."""
+    nv = T.shape[0]
+    for v in range(nv):
+        T[v] = 0.0
+    nc = crack_in_network.shape[0]
+    for c in range(nc):
+        if crack_in_network[c]:
+            T[crack_v0[c]] += crack_T[c]
+    for c in range(nc):
+        if crack_in_network[c]:
+            T[crack_v1[c]] += crack_T[c]
+    for k in range(wall_vertex.shape[0]):
+        T[wall_vertex[k]] += wall_T[k]
+    for k in range(held.shape[0]):
+        T[held[k]] = 0.0
+    for v in range(nv):
+        if not active[v]:
+            T[v] = 0.0
+    for c in range(nc):
+        if crack_in_network[c]:
+            vertex_node[crack_v0[c]] = crack_f0[c]
+    for c in range(nc):
+        if crack_in_network[c]:
+            vertex_node[crack_v1[c]] = crack_f1[c]
+    for k in range(wall_vertex.shape[0]):
+        vertex_node[wall_vertex[k]] = wall_node[k]
+    nf = T_node.shape[0]
+    for i in range(nf):
+        T_node[i] = 0.0
+        compliance[i] = fluid_V[i] / max(fluid_Kw[i], 1e-300) if fluid_s[i] > 0.999 else np.inf
+    stale = first
+    for v in range(nv):
+        vertex_p_net[v] = 0.0
+        if T[v] > 0:
+            n = vertex_node[v]
+            vertex_p_net[v] = fluid_p[n]
+            T_node[n] += T[v]
+            if compliance[n] < 0.5 * node_compliance[n]:
+                stale = True
+        if T[v] != T_raw[v]:
+            stale = True
+    if stale:
+        for v in range(nv):
+            T_raw[v] = T[v]
+        for i in range(nf):
+            node_compliance[i] = compliance[i]
+        for v in range(nv):
+            if T[v] > 0:
+                n = vertex_node[v]
+                stiff = dt * T_node[n] / compliance[n] if np.isfinite(compliance[n]) else 0.0
+                T[v] = T[v] / (1.0 + stiff)
+            vertex_T[v] = T[v]
+    return stale
