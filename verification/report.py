@@ -194,12 +194,27 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
         client = Client(cluster)
         engine = {"engine": "dask LocalCluster", "workers": min(n, len(jobs)), "threads_per_worker": 1}
     try:
-        # longest first, so that the slow tasks do not end up last on one worker
+        # longest first, so that the slow tasks do not end up last on one worker; and no more tasks in flight than
+        # the workers have threads, since Dask hands out what it holds by its own estimates, not in this order (a
+        # quick report once ran its second-longest task last, alone, for two minutes)
         order = sorted(range(len(jobs)), key=lambda i: -float(jobs[i][2].get("cost", 1.0)))
-        futures = {client.submit(execute, *jobs[i], task_folder(tasks_dir, jobs[i], quick), pure=False,
-                                 key=f"{jobs[i][1]}-{i}"): jobs[i] for i in order}
-        for f in as_completed(list(futures)):
-            done(futures[f], f.result())
+        pending = list(reversed(order))
+        futures = {}
+        running = as_completed()
+
+        def top_up():
+            # the workers' threads now (an outside scheduler's cluster may grow); none yet: one task waits for them
+            while pending and len(futures) < max(sum(client.nthreads().values()), 1):
+                i = pending.pop()
+                f = client.submit(execute, *jobs[i], task_folder(tasks_dir, jobs[i], quick), pure=False,
+                                  key=f"{jobs[i][1]}-{i}")
+                futures[f] = jobs[i]
+                running.add(f)
+
+        top_up()
+        for f in running:
+            done(futures.pop(f), f.result())
+            top_up()
     finally:
         bar.close()
         shut_down(client, cluster)
