@@ -192,6 +192,7 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
         cluster = LocalCluster(n_workers=min(n, len(jobs)), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=40)
         client = Client(cluster)
+        client.wait_for_workers(min(n, len(jobs)))      # the tasks in flight are as many as the workers seen
         engine = {"engine": "dask LocalCluster", "workers": min(n, len(jobs)), "threads_per_worker": 1}
     try:
         # longest first, so that the slow tasks do not end up last on one worker; and no more tasks in flight than
