@@ -89,20 +89,29 @@ def dirichlet(V, marker, value):
     return fem.dirichletbc(PETSc.ScalarType(value), dofs, V)
 
 
-def dirichlet_component(V, comp, marker, value):
+def _component_dofs(V, comp, marker):
+    """(the collapsed space of component comp, its dofs where marker(x) holds: [in V's sub-space, in the collapsed])."""
     Vi, _ = V.sub(comp).collapse()
-    dofs = fem.locate_dofs_geometrical((V.sub(comp), Vi), marker)
-    zero = fem.Function(Vi)
-    zero.x.array[:] = value
-    return fem.dirichletbc(zero, dofs, V.sub(comp))
+    return Vi, fem.locate_dofs_geometrical((V.sub(comp), Vi), marker)
+
+
+def _constant_bc(V, comp, Vi, dofs, value):
+    """The Dirichlet condition value (a number) on component comp at dofs (the pair _component_dofs gives)."""
+    held = fem.Function(Vi)
+    held.x.array[:] = value
+    return fem.dirichletbc(held, dofs, V.sub(comp))
+
+
+def dirichlet_component(V, comp, marker, value):
+    Vi, dofs = _component_dofs(V, comp, marker)
+    return _constant_bc(V, comp, Vi, dofs, value)
 
 
 def pin_component(V, comp, on_edge, point, value=0.0):
     """A Dirichlet condition on component comp at the one dof, among those where on_edge(x) holds, nearest to point
     (x, y), the same dof on every rank (ties go to the lowest coordinates). None where on_edge holds at no dof: the
     caller names what it pins (a marker that asks for a node exactly at the point finds none on a coarse edge)."""
-    Vi, _ = V.sub(comp).collapse()
-    dofs = fem.locate_dofs_geometrical((V.sub(comp), Vi), on_edge)
+    Vi, dofs = _component_dofs(V, comp, on_edge)
     xy = Vi.tabulate_dof_coordinates()[dofs[1], :2]
     best = (np.inf, np.inf, np.inf)
     if len(xy):
@@ -113,9 +122,7 @@ def pin_component(V, comp, on_edge, point, value=0.0):
     if not np.isfinite(best[0]):
         return None
     at = (xy[:, 0] == best[1]) & (xy[:, 1] == best[2])
-    zero = fem.Function(Vi)
-    zero.x.array[:] = value
-    return fem.dirichletbc(zero, [dofs[0][at], dofs[1][at]], V.sub(comp))
+    return _constant_bc(V, comp, Vi, [dofs[0][at], dofs[1][at]], value)
 
 
 def solve_linear(a, L, bcs, factor="mumps"):
