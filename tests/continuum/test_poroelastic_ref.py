@@ -131,9 +131,10 @@ def test_mandel_undrained_start_and_the_rigid_plate():
 
 def test_mandel_within_two_percent_with_the_mandel_cryer_rise():
     """Issue #27: the centre's pore pressure over time (the rise above p0 included) and the plate's displacement
-    within 2% (of p0; relative) at the target, 32 x 32 cells and 40 steps per decade of T, chosen after a first
-    sweep of 8-32 cells with backward Euler (first order in dt, it led the error at late times); BDF2 since."""
-    r = mandel(nx=32, ny=32, steps_per_decade=40, **MPAR)
+    within 2% (of p0; relative), BDF2 (backward Euler, first order in dt, led the error at late times in a first sweep
+    of 8-32 cells), at the quick report's target: 16 x 16 cells and 40 steps per decade of T (the full report judges
+    32 x 32 at 80 steps per decade; verification/cases/mandel.py)."""
+    r = mandel(nx=16, ny=16, steps_per_decade=40, **MPAR)
     ec, eu, par = mandel_errors(r)
     assert ec < 0.02 and eu < 0.02, (ec, eu)
     assert max(r["p_centre"]) > 1.03 * par["p0"]          # the Mandel-Cryer effect, computed
