@@ -74,7 +74,6 @@ def _run(scene, args):
     from .estimate import check_size
     from .output import RunWriter
     from .runfolder import RunFolder, RunFolderError, check_folder, file_error, is_run_folder
-    from .simulation import Simulation
 
     if args.steps is not None and args.steps < 1:
         raise SceneError("<command line>", "--steps", args.steps, "a positive number of steps")
@@ -105,6 +104,7 @@ def _run(scene, args):
         check_size(scene, max_memory=args.max_memory)
         from . import warmup
         warmup.start_for(scene)      # the contact kernels compile beside the meshing and the other kernels
+        from .simulation import Simulation
         sim = Simulation(scene)
     target = args.steps if args.steps is not None else (meta["target_steps"] if meta and meta["target_steps"] else sim.n_steps)
     _handle_sigterm()            # again: gmsh's library resets the signal handlers when it meshes
@@ -178,12 +178,11 @@ def _finish_quietly(writer, sim, status, reason, pictures=True):
 
 
 def scene_info(path, max_memory=None):
-    from .scene import load_scene
-    from .simulation import Simulation
-
     from .estimate import check_size
+    from .scene import load_scene
     scene = load_scene(path)
     est = check_size(scene, max_memory=max_memory)
+    from .simulation import Simulation          # after the scene is accepted: a bad file is refused without Numba
     sim = Simulation(scene)
     est = dict(est, wall_time_s=sim.elements() * sim.n_steps * NS_PER_ELEMENT_STEP * 1e-9,
                ns_per_element_step_assumed=NS_PER_ELEMENT_STEP)

@@ -26,3 +26,20 @@ def test_bad_scene_is_refused_clearly(path, tmp_path):
         assert "Traceback" not in out
         assert os.path.basename(path) in out   # the message names the file
     assert not folder.exists()                  # refused before the run folder is claimed
+
+
+REFUSED_WITHOUT_NUMBA = r"""
+import sys
+from fdem.cli import main
+codes = [main([cmd, sys.argv[1]] + (["--out", sys.argv[2]] if cmd == "run" else [])) for cmd in ("info", "run")]
+print(codes, sorted(m for m in sys.modules if m == "numba" or m.startswith(("fdem.simulation", "fdem.kernels"))))
+"""
+
+
+def test_a_scene_refused_at_parsing_loads_no_numba(tmp_path):
+    """`fdem info` and `fdem run` read the scene before they import the simulation (and with it Numba and the
+    kernels, some 0.6 s): a file refused at parsing exits 2 at once (docs/performance.md, "A refused scene")."""
+    path = os.path.join(HERE, "..", "bad_scenes", "unknown_top_key.toml")
+    r = subprocess.run([sys.executable, "-c", REFUSED_WITHOUT_NUMBA, path, str(tmp_path / "run")], capture_output=True,
+                       text=True, timeout=120)
+    assert r.stdout.strip().splitlines()[-1] == "[2, 2] []", r.stdout + r.stderr
