@@ -238,25 +238,15 @@ def _gmsh(scene, mats):
         if holes:
             occ.synchronize()
             surfaces = [(2, t) for t in piece_mat]
-            cut_out, cut_map = occ.cut(surfaces, holes, removeObject=True, removeTool=True)
-            new_mat = {}
-            for i, pieces in enumerate(cut_map[: len(surfaces)]):
-                for dt in pieces:
-                    if dt[0] == 2:
-                        new_mat[dt[1]] = piece_mat[surfaces[i][1]]
-            piece_mat = new_mat
+            _, cut_map = occ.cut(surfaces, holes, removeObject=True, removeTool=True)
+            piece_mat = _pieces_material(surfaces, cut_map, piece_mat)
             if cracks:
                 occ.synchronize()
                 # re-embed crack pieces that the cut may have detached
                 surfaces = [(2, t) for t in piece_mat]
                 lines = [dt for dt in gmsh.model.getEntities(1)]
-                out, out_map = occ.fragment(surfaces, lines)
-                new_mat = {}
-                for i, pieces in enumerate(out_map[: len(surfaces)]):
-                    for dt in pieces:
-                        if dt[0] == 2:
-                            new_mat[dt[1]] = piece_mat[surfaces[i][1]]
-                piece_mat = new_mat
+                _, out_map = occ.fragment(surfaces, lines)
+                piece_mat = _pieces_material(surfaces, out_map, piece_mat)
         occ.synchronize()
         for mi, name in enumerate(mats):
             tags = [t for t, m in piece_mat.items() if m == mi]
@@ -311,6 +301,13 @@ def _gmsh(scene, mats):
     points, tris = points[used], remap[tris]
     tris = _orient_ccw(points, tris, strict=False, path=scene.path)
     return Mesh(points, tris, tri_mat, mats)
+
+
+def _pieces_material(surfaces, out_map, piece_mat):
+    """{surface tag: material index} after an OCC boolean operation on surfaces [(2, tag)], whose out_map lists the
+    pieces each input became: every surface piece keeps the material of the surface it came from."""
+    return {dt[1]: piece_mat[surfaces[i][1]] for i, pieces in enumerate(out_map[: len(surfaces)])
+            for dt in pieces if dt[0] == 2}
 
 
 def _curves_where(gmsh, test):
