@@ -71,19 +71,7 @@ def kirsch(radius=0.1, pressure=1e6, sxx=0.0, syy=0.0, E=10e9, nu=0.25, size_fac
     for i, k in enumerate(("wall", "right", "top", "sym")):
         gmsh.model.addPhysicalGroup(1, tags[k], i + 1)
     _mesh_graded(gmsh, tags["wall"], hw, L / 10, 0.0, 4 * (L / 10 - hw))
-    msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
-    gmsh.finalize()
-
-    V = dx.vector_space(msh, degree)
-    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
-    lam = E * nu / ((1 + nu) * (1 - 2 * nu))
-    mu = E / (2 * (1 + nu))
-
-    def sigma(w):
-        eps = ufl.sym(ufl.grad(w))
-        return lam * ufl.tr(eps) * ufl.Identity(2) + 2 * mu * eps
-
-    ds = dx.facet_measure(msh, facets)
+    msh, V, u, v, sigma, ds = _elasticity_on(gmsh, degree, E, nu)
     n = ufl.FacetNormal(msh)
     Lform = (-pressure * ufl.inner(n, v) * ds(1)
              + dx.fem.Constant(msh, sxx) * v[0] * ds(2) + dx.fem.Constant(msh, syy) * v[1] * ds(3))
@@ -125,6 +113,16 @@ def _plane_strain(E, nu):
     return lambda w: hooke(ufl.sym(ufl.grad(w)))
 
 
+def _elasticity_on(gmsh, degree, E, nu):
+    """The mesh the gmsh model holds (gmsh is finalised after reading it) and plane-strain elasticity on it:
+    (mesh, the P`degree` vector space V, trial u, test v, sigma(w) the stress of a displacement, ds the facet measure
+    of the model's physical lines)."""
+    msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
+    gmsh.finalize()
+    V = dx.vector_space(msh, degree)
+    return msh, V, ufl.TrialFunction(V), ufl.TestFunction(V), _plane_strain(E, nu), dx.facet_measure(msh, facets)
+
+
 def sneddon(c=0.1, pressure=1e6, E=10e9, nu=0.25, size_factor=40.0, h_tip=None, degree=2, j_radii=(0.1, 0.4)):
     """Sneddon's pressurised line crack (half-length c, uniform pressure p on its faces), plane strain, on the
     quarter x >= 0, y >= 0 of a square of side size_factor x c: symmetry on x = 0 and on y = 0 ahead of the tip.
@@ -158,13 +156,7 @@ def sneddon(c=0.1, pressure=1e6, E=10e9, nu=0.25, size_factor=40.0, h_tip=None, 
         gmsh.model.addPhysicalGroup(1, [ln], tag)
     gmsh.model.addPhysicalGroup(1, [lines[2], lines[3]], 4)
     _mesh_graded(gmsh, [lines[0]], ht, L / 8, 0.5 * c, 4 * L / 8, sampling=200)
-    msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
-    gmsh.finalize()
-
-    V = dx.vector_space(msh, degree)
-    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
-    sigma = _plane_strain(E, nu)
-    ds = dx.facet_measure(msh, facets)
+    msh, V, u, v, sigma, ds = _elasticity_on(gmsh, degree, E, nu)
     traction = ufl.as_vector((0.0, pressure))          # p pushes the face y = 0+ upwards, into the body
     a = ufl.inner(sigma(u), ufl.grad(v)) * ufl.dx
     Lform = ufl.inner(traction, v) * ds(1)
@@ -378,13 +370,7 @@ def notched_borehole(radius=0.01, crack_length=0.02, angle_deg=0.0, pressure=1e6
     gmsh.model.removePhysicalGroups([(0, 20)])
     gmsh.model.mesh.renumberNodes()          # gmshio wants contiguous node tags
     gmsh.model.mesh.renumberElements()
-    msh, _, facets = dx.mesh_from_gmsh(gmsh.model)
-    gmsh.finalize()
-
-    V = dx.vector_space(msh, degree)
-    u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
-    sigma = _plane_strain(E, nu)
-    ds = dx.facet_measure(msh, facets)
+    msh, V, u, v, sigma, ds = _elasticity_on(gmsh, degree, E, nu)
     n = ufl.FacetNormal(msh)
     faces = ds((10, 11))
     a = ufl.inner(sigma(u), ufl.grad(v)) * ufl.dx
