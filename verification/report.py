@@ -189,8 +189,11 @@ def run_jobs(jobs, scheduler=None, workers=None, progress=True, journal=None, qu
         # one Numba thread per worker, one worker per core: the sweeps are embarrassingly parallel
         os.environ["NUMBA_NUM_THREADS"] = "1"
         n = workers or usable_cores()
+        # no dashboard; the scheduler's own HTTP routes on a free local port, not on 8787, which a second report on
+        # the machine (CI's quick one beside a full one) found taken and warned of
         cluster = LocalCluster(n_workers=min(n, len(jobs)), threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=40)
+                               dashboard_address=None, scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+                               silence_logs=40)
         client = Client(cluster)
         client.wait_for_workers(min(n, len(jobs)))      # the tasks in flight are as many as the workers seen
         engine = {"engine": "dask LocalCluster", "workers": min(n, len(jobs)), "threads_per_worker": 1}

@@ -349,3 +349,26 @@ def test_a_cluster_slow_to_shut_down_does_not_lose_the_report(capsys):
             raise TimeoutError()
     report.shut_down(Slow(), Slow())
     assert "did not shut down cleanly" in capsys.readouterr().err
+
+
+def test_a_second_report_beside_one_that_holds_port_8787_says_nothing_of_it(tmp_path):
+    """The local cluster's scheduler serves its HTTP routes on a free local port: a quick report run while another
+    report's scheduler (or anything) holds Dask's default 8787 prints no warning of it (CI's quick report beside a
+    full one on the same machine did)."""
+    import socket
+    import subprocess
+    import sys
+    holder = socket.socket()
+    try:
+        holder.bind(("127.0.0.1", 8787))
+        holder.listen(1)
+    except OSError:
+        pass                     # held already, by another report or something else: as the test wants
+    try:
+        r = subprocess.run([sys.executable, "-m", "fdem.cli", "verify", "--quick", "--cases", "example2_crack",
+                            "--workers", "1", "--no-progress", "--out", str(tmp_path / "out")],
+                           capture_output=True, text=True, timeout=300)
+    finally:
+        holder.close()
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "already in use" not in r.stdout + r.stderr, r.stderr
